@@ -1,0 +1,74 @@
+# Builds the C++ core twice from the same sources:
+#   make wasm    -> js/generated/rigless_core.{mjs,wasm} (Emscripten, for the page, tests and CLI)
+#   make native  -> build/native/librigless.a and the native tools in tests/native (g++)
+#   make asan    -> the native tests under AddressSanitizer + UBSan
+# Objects are rebuilt only when a source or header they include changed (-MMD).
+
+SRCS := $(sort $(wildcard src/*/*.cpp))
+BUILD := build
+INCLUDE := $(BUILD)/include
+DEFS := -DTINYGLTF_NO_STB_IMAGE -DTINYGLTF_NO_STB_IMAGE_WRITE -DTINYGLTF_NO_EXTERNAL_IMAGE \
+        -DTINYGLTF_NOEXCEPTION -DJSON_NOEXCEPTION -DEIGEN_MPL2_ONLY
+CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -isystem /usr/include/eigen3 -isystem $(INCLUDE) $(DEFS)
+
+EMXX ?= em++
+export NODE_PATH := /usr/share/nodejs
+WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -msimd128 -fno-exceptions
+WASM_LINK := -O3 -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 \
+             -sEXPORT_NAME=createRiglessCore -sINITIAL_MEMORY=33554432 -sTOTAL_STACK=1048576
+WASM_OUT := js/generated/rigless_core.mjs
+
+NATIVE_CXX ?= g++
+NATIVE_FLAGS := $(CXXFLAGS_COMMON) -O3
+ASAN_FLAGS := $(CXXFLAGS_COMMON) -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+
+NATIVE_DIR := ../tests/native
+NATIVE_TOOLS := $(patsubst $(NATIVE_DIR)/%.cpp,$(BUILD)/native/bin/%,$(wildcard $(NATIVE_DIR)/*.cpp))
+ASAN_TOOLS := $(patsubst $(NATIVE_DIR)/%.cpp,$(BUILD)/asan/bin/%,$(wildcard $(NATIVE_DIR)/*.cpp))
+
+.PHONY: all wasm native asan clean
+all: wasm
+wasm: $(WASM_OUT)
+native: $(NATIVE_TOOLS)
+asan: $(ASAN_TOOLS)
+
+$(INCLUDE)/.stamp:
+	mkdir -p $(INCLUDE)
+	ln -sf /usr/include/tiny_gltf.h $(INCLUDE)/tiny_gltf.h
+	ln -sfn /usr/include/nlohmann $(INCLUDE)/nlohmann
+	touch $@
+
+$(BUILD)/wasm/%.o: %.cpp $(INCLUDE)/.stamp
+	@mkdir -p $(dir $@)
+	$(EMXX) $(WASM_FLAGS) -MMD -MP -c $< -o $@
+
+$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) bindings/bindings.cpp)
+	@mkdir -p $(dir $@)
+	$(EMXX) $^ $(WASM_LINK) -o $@
+
+$(BUILD)/native/%.o: %.cpp $(INCLUDE)/.stamp
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(NATIVE_FLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS))
+	ar rcs $@ $^
+
+$(BUILD)/native/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/native/librigless.a
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(NATIVE_FLAGS) -Isrc $^ -o $@
+
+$(BUILD)/asan/%.o: %.cpp $(INCLUDE)/.stamp
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS))
+	ar rcs $@ $^
+
+$(BUILD)/asan/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/asan/librigless.a
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(ASAN_FLAGS) -Isrc $^ -o $@
+
+clean:
+	rm -rf $(BUILD) js/generated
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,36 @@
+// Baked animation: one local TRS per joint per frame. Root motion is kept in the root's
+// translation channel.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "skeleton.h"
+
+namespace rigless {
+
+struct Clip {
+  std::string name;
+  float fps = 30.0f;
+  int frame_count = 0;
+  int joint_count = 0;
+  // #frames*#J, index frame * joint_count + joint; local (relative to parent) transforms.
+  std::vector<Transform> local;
+
+  float duration() const { return frame_count > 1 ? (frame_count - 1) / fps : 0.0f; }
+  Transform& at(int frame, int joint) { return local[static_cast<size_t>(frame) * joint_count + joint]; }
+  const Transform& at(int frame, int joint) const {
+    return local[static_cast<size_t>(frame) * joint_count + joint];
+  }
+  void resize(int frames, int joints) {
+    frame_count = frames;
+    joint_count = joints;
+    local.assign(static_cast<size_t>(frames) * joints, Transform{});
+  }
+
+  // Local pose at a fractional frame (clamped to the clip): lerp translation/scale, slerp rotation.
+  void sample(float frame, std::vector<Transform>& out_local) const;
+
+  Status validate(const Skeleton& skeleton) const;
+};
+
+}  // namespace rigless

@@ -1,0 +1,21 @@
+// Forward kinematics: local joint transforms to model-space (root's parent = identity) matrices.
+#pragma once
+#include <vector>
+
+#include "clip.h"
+#include "skeleton.h"
+
+namespace rigless {
+
+// local: #J local transforms; out_model: #J model-space matrices (parents-first order).
+void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local,
+                    std::vector<Mat4>& out_model);
+
+// Convenience: model-space joint positions of one (fractional) frame of a clip.
+void model_positions(const Skeleton& skeleton, const Clip& clip, float frame,
+                     std::vector<Vec3>& out_positions);
+
+// Height of the figure in the rest pose: max minus min of the joint positions along Y.
+float rest_height(const Skeleton& skeleton);
+
+}  // namespace rigless

@@ -1,0 +1,23 @@
+// Format detection and dispatch: bytes plus a file name in, Asset out.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "../core/asset.h"
+
+namespace rigless {
+
+struct LoadOptions {
+  float unit_scale = 0.0f;  // metres per file unit for formats without units (BVH, OBJ); 0 = detect
+};
+
+// Chooses the format from the content (GLB magic, JSON, HIERARCHY, OBJ statements) and the
+// extension; validates the result.
+Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_name, const LoadOptions& options,
+                  Asset& out);
+
+// "bvh", "glb", "gltf", "obj" or "" when unknown.
+std::string detect_format(const std::vector<uint8_t>& bytes, const std::string& file_name);
+
+}  // namespace rigless
