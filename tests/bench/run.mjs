@@ -1,0 +1,77 @@
+#!/usr/bin/env node
+// npm run bench [-- --json FILE] [--only CASE]
+// Runs every tests/bench/cases/*.mjs in one process and prints one table; each row compares an
+// implementation (our WASM, our native build, JS peers) on the same case. Ratios are against
+// the row marked as the peer of each case, measured in this same run.
+import { execFileSync } from 'node:child_process';
+import { existsSync, readdirSync, writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
+import { loadCore } from '../../wasm/js/core.mjs';
+
+const here = fileURLToPath(new URL('.', import.meta.url));
+const root = join(here, '..', '..');
+const dataDir = join(root, '..', 'shared', 'data');
+const args = process.argv.slice(2);
+const jsonOut = args.includes('--json') ? args[args.indexOf('--json') + 1] : null;
+const only = args.includes('--only') ? args[args.indexOf('--only') + 1] : null;
+
+/** Calls fn repeatedly for at least minMs (after a warm-up) and returns calls per second. */
+function timeIt(fn, { minMs = 500 } = {}) {
+  fn();
+  let calls = 0;
+  const start = performance.now();
+  let elapsed = 0;
+  while (elapsed < minMs) {
+    fn();
+    calls++;
+    elapsed = performance.now() - start;
+  }
+  return (calls * 1000) / elapsed;
+}
+
+const ctx = {
+  core: await loadCore(),
+  hasData: existsSync(dataDir),
+  dataPath: (rel) => join(dataDir, rel),
+  nativeBin: (name) => join(root, 'wasm', 'build', 'native', 'bin', name),
+  /** Runs a native benchmark program and parses the JSON it prints. */
+  runNative: (name, argv) => JSON.parse(execFileSync(ctx.nativeBin(name), argv, { encoding: 'utf8' })),
+  timeIt,
+};
+if (!ctx.hasData) console.warn(`*** ${dataDir} is absent: cases on real files are skipped ***`);
+
+const rows = [];
+const caseFiles = readdirSync(join(here, 'cases')).filter((f) => f.endsWith('.mjs')).sort();
+for (const file of caseFiles) {
+  if (only && !file.startsWith(only)) continue;
+  const mod = await import(join(here, 'cases', file));
+  try {
+    rows.push(...(await mod.run(ctx)));
+  } catch (e) {
+    console.error(`bench case ${file} failed: ${e.stack ?? e}`);
+    process.exitCode = 1;
+  }
+}
+
+// Ratio of each row's speed to the fastest row of the same case that is not ours (the peer).
+const ours = (impl) => impl.startsWith('rigless');
+for (const r of rows) {
+  const peers = rows.filter((p) => p.case === r.case && !ours(p.impl) && p.ops_per_s > 0);
+  const best = peers.sort((a, b) => b.ops_per_s - a.ops_per_s)[0];
+  r.vs_peer = best ? r.ops_per_s / best.ops_per_s : null;
+  r.peer = best?.impl ?? null;
+}
+
+const fmt = (x, d = 3) => (x == null ? '-' : Math.abs(x) >= 1000 ? x.toExponential(3) : x.toPrecision(d + 1));
+const header = ['case', 'impl', 'ops/s', 'error', 'vs fastest peer'];
+const table = rows.map((r) => [r.case, r.impl, fmt(r.ops_per_s), fmt(r.error), r.vs_peer == null ? '-' : `${r.vs_peer.toFixed(2)}x ${r.peer}`]);
+const widths = header.map((h, i) => Math.max(h.length, ...table.map((t) => String(t[i]).length)));
+const line = (cells) => cells.map((c, i) => String(c).padEnd(widths[i])).join('  ');
+console.log(line(header));
+console.log(widths.map((w) => '-'.repeat(w)).join('  '));
+for (const t of table) console.log(line(t));
+if (jsonOut) {
+  writeFileSync(jsonOut, JSON.stringify({ results: rows }, null, 2));
+  console.log(`\nwrote ${jsonOut}`);
+}
