@@ -1,0 +1,34 @@
+// Readable messages in #notice: errors stay until dismissed, infos fade after a while.
+const MAX_LINES = 6;
+const INFO_MS = 6000;
+
+/** el: the #notice element. Returns { error(text), info(text), clear() }. */
+export function createNotice(el) {
+  const list = document.createElement('ul');
+  const close = document.createElement('button');
+  close.type = 'button';
+  close.className = 'notice-close';
+  close.title = 'Dismiss';
+  close.textContent = '×';
+  close.addEventListener('click', clear);
+  el.replaceChildren(close, list);
+
+  function add(text, level) {
+    const li = document.createElement('li');
+    li.className = level;
+    li.textContent = text;
+    list.append(li);
+    while (list.children.length > MAX_LINES) list.firstChild.remove();
+    el.hidden = false;
+    if (level === 'info') setTimeout(() => remove(li), INFO_MS);
+  }
+  function remove(li) {
+    li.remove();
+    if (!list.children.length) el.hidden = true;
+  }
+  function clear() {
+    list.replaceChildren();
+    el.hidden = true;
+  }
+  return { error: (text) => add(text, 'error'), info: (text) => add(text, 'info'), clear };
+}

@@ -1,0 +1,76 @@
+// Timeline bar (play/pause, scrub, frame counter, fps, loop), the keyboard shortcuts, and the
+// playback clock. Controls only write the state; update() shows it.
+
+/** Last frame index of a clip: frames run 0 … frames-1. */
+export const lastFrame = (clip) => Math.max(0, (clip?.frames ?? 1) - 1);
+
+/**
+ * The frame after `dt` seconds of playback → { frame, playing }.
+ * clip: { fps, frames }; speed: playback speed factor; loop wraps, otherwise stops at the end.
+ */
+export function advance(frame, dt, clip, speed, loop) {
+  const last = lastFrame(clip);
+  if (last === 0) return { frame: 0, playing: false };
+  let next = frame + dt * clip.fps * speed;
+  if (next <= last) return { frame: next, playing: true };
+  if (!loop) return { frame: last, playing: false };
+  next %= last;
+  return { frame: next, playing: true };
+}
+
+const isTextInput = (el) => el?.tagName === 'TEXTAREA' || (el?.tagName === 'INPUT' && !['checkbox', 'range', 'button'].includes(el.type));
+
+/** root: the #timeline element; store: the app store; clipOf(): the shown clip info or null. */
+export function createTimeline(root, store, clipOf) {
+  root.innerHTML = `
+    <button type="button" id="play" title="Play / pause (space)">▶</button>
+    <input type="range" id="scrub" min="0" max="0" step="1" value="0" aria-label="Frame" />
+    <span id="frame-counter" title="Frame / last frame">0 / 0</span>
+    <span id="fps" title="Clip frame rate"></span>
+    <label title="Loop playback"><input type="checkbox" id="loop" /> loop</label>`;
+  const play = root.querySelector('#play');
+  const scrub = root.querySelector('#scrub');
+  const counter = root.querySelector('#frame-counter');
+  const fps = root.querySelector('#fps');
+  const loop = root.querySelector('#loop');
+
+  const step = (by) => {
+    const clip = clipOf();
+    if (!clip) return;
+    const frame = Math.min(lastFrame(clip), Math.max(0, Math.round(store.get().frame) + by));
+    store.set({ frame, playing: false });
+  };
+
+  play.addEventListener('click', () => store.set({ playing: !store.get().playing }));
+  scrub.addEventListener('input', () => store.set({ frame: Number(scrub.value), playing: false }));
+  loop.addEventListener('change', () => store.set({ loop: loop.checked }));
+
+  window.addEventListener('keydown', (e) => {
+    if (isTextInput(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
+    if (e.code === 'Space') {
+      e.preventDefault(); // no page scroll, no click on a focused button
+      if (!e.repeat && clipOf()) store.set({ playing: !store.get().playing });
+    } else if (e.code === 'ArrowLeft' || e.code === 'ArrowRight') {
+      e.preventDefault();
+      step(e.code === 'ArrowLeft' ? -1 : 1);
+    }
+  });
+  window.addEventListener('keyup', (e) => e.code === 'Space' && !isTextInput(e.target) && e.preventDefault());
+
+  return {
+    /** Shows state (frame, playing, loop) for the shown clip. */
+    update(state) {
+      const clip = clipOf();
+      root.classList.toggle('disabled', !clip);
+      for (const el of [play, scrub]) el.disabled = !clip;
+      const last = lastFrame(clip);
+      scrub.max = String(last);
+      scrub.value = String(Math.round(state.frame));
+      counter.textContent = clip ? `${Math.floor(state.frame)} / ${last}` : 'no clip';
+      fps.textContent = clip ? `${+clip.fps.toFixed(3)} fps` : '';
+      play.textContent = state.playing ? '❚❚' : '▶';
+      play.setAttribute('aria-pressed', String(state.playing));
+      loop.checked = state.loop;
+    },
+  };
+}

@@ -1,0 +1,119 @@
+// The walk view: renderer, lights, ground grid, orbit camera, and the character being shown.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+const BACKGROUND = 0x25282e;
+const FOV = 40;
+// Camera direction for framing: in front of a character facing +Z, a little to its left and above.
+const VIEW_DIRECTION = new THREE.Vector3(0.55, 0.3, 1).normalize();
+
+/**
+ * A size × size metre grid on y = 0 with 1 m cells, the axes through the origin brighter. Each line
+ * is split into 1 m segments: some rasterisers (SwiftShader, used headless) drop a whole line that
+ * crosses the near plane, and a long grid line under the camera always does.
+ */
+function groundGrid(size, color, axisColor) {
+  const half = size / 2;
+  const positions = [], colors = [];
+  const c = new THREE.Color(color), axis = new THREE.Color(axisColor);
+  for (let i = -half; i <= half; ++i) {
+    const col = i === 0 ? axis : c;
+    for (let t = -half; t < half; ++t) {
+      positions.push(t, 0, i, t + 1, 0, i, i, 0, t, i, 0, t + 1);
+      for (let k = 0; k < 4; ++k) colors.push(col.r, col.g, col.b);
+    }
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  g.setAttribute('color', new THREE.Float32BufferAttribute(colors, 3));
+  const grid = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true }));
+  grid.name = 'ground grid';
+  return grid;
+}
+
+export class WalkScene {
+  /** container: the element the canvas fills. Throws if WebGL is unavailable (caller reports it). */
+  constructor(container) {
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio));
+    this.renderer.setSize(container.clientWidth, container.clientHeight);
+    container.append(this.renderer.domElement);
+
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(BACKGROUND);
+    this.scene.add(new THREE.HemisphereLight(0xdde6ff, 0x3a3128, 1.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 2.2);
+    sun.position.set(3, 6, 4);
+    this.scene.add(sun);
+    this.grid = groundGrid(40, 0x4c525e, 0x8a93a6);
+    this.scene.add(this.grid);
+
+    this.camera = new THREE.PerspectiveCamera(FOV, 1, 0.01, 1000);
+    this.camera.position.set(2, 1.5, 4);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.target.set(0, 1, 0);
+    this.controls.update();
+
+    this.character = null;
+    this.#resize(container);
+    new ResizeObserver(() => this.#resize(container)).observe(container);
+  }
+
+  #resize(container) {
+    const w = Math.max(1, container.clientWidth), h = Math.max(1, container.clientHeight);
+    this.renderer.setSize(w, h);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.needsRender = true;
+  }
+
+  /** Replaces the shown character (a Character of ./character.mjs, or null); disposes the old one. */
+  setCharacter(character) {
+    if (this.character) {
+      this.scene.remove(this.character.group);
+      this.character.dispose();
+    }
+    this.character = character;
+    if (character) this.scene.add(character.group);
+    this.needsRender = true;
+  }
+
+  /** Places the camera so the character's current bounds fill the view. */
+  frameCharacter() {
+    const box = this.character?.bounds();
+    if (!box || box.isEmpty()) return;
+    const size = box.getSize(new THREE.Vector3());
+    const center = box.getCenter(new THREE.Vector3());
+    const radius = Math.max(size.length() / 2, 1e-3);
+    const distance = radius / Math.sin(THREE.MathUtils.degToRad(FOV / 2)) * 1.05;
+    this.setCamera({ target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() });
+  }
+
+  /** { position: [x,y,z], target: [x,y,z] } in world units. */
+  getCamera() {
+    return { position: this.camera.position.toArray(), target: this.controls.target.toArray() };
+  }
+
+  setCamera({ position, target }) {
+    this.camera.position.fromArray(position);
+    this.controls.target.fromArray(target);
+    const distance = this.camera.position.distanceTo(this.controls.target);
+    this.camera.near = Math.max(1e-4, distance / 200);
+    this.camera.far = Math.max(100, distance * 200);
+    this.camera.updateProjectionMatrix();
+    this.camera.lookAt(this.controls.target);
+    this.needsRender = true;
+  }
+
+  /** Moves camera and target together (following the root). */
+  translateCamera(delta) {
+    this.camera.position.add(delta);
+    this.controls.target.add(delta);
+    this.needsRender = true;
+  }
+
+  render() {
+    this.renderer.render(this.scene, this.camera);
+    this.needsRender = false;
+  }
+}
