@@ -239,3 +239,219 @@ EMSCRIPTEN_BINDINGS(rigless_core) {
       .function("exportAs", &AssetHandle::exportAs);
   emscripten::function("sampleNames", &sampleNames);
 }
+
+// ---- IK (issue 3): FABRIK solver handle ------------------------------------------------------
+#include <algorithm>
+#include <cmath>
+
+#include "../src/ik/fabrik_solver.h"
+
+namespace {
+
+// Builds a skeleton from JS arrays; a cycle in the parents is named as such.
+Status skeleton_from_js(const val& names_js, const val& parents_js, const val& rest_js, Skeleton& out) {
+  const int n = names_js["length"].as<int>();
+  const std::vector<int> parents = emscripten::convertJSArrayToNumberVector<int>(parents_js);
+  const std::vector<float> rest = emscripten::convertJSArrayToNumberVector<float>(rest_js);
+  if (static_cast<int>(parents.size()) != n || static_cast<int>(rest.size()) != n * 10)
+    return Status::error("skeleton: expected #J names, #J parents and #J*10 rest floats (got " + std::to_string(n) +
+                         ", " + std::to_string(parents.size()) + ", " + std::to_string(rest.size()) + ")");
+  out = Skeleton{};
+  for (int j = 0; j < n; ++j) {
+    out.names.push_back(names_js[j].as<std::string>());
+    out.parents.push_back(parents[j]);
+    const float* r = &rest[static_cast<size_t>(j) * 10];
+    Transform t;
+    t.translation = Vec3(r[0], r[1], r[2]);
+    t.rotation = Quat(r[6], r[3], r[4], r[5]);
+    t.scale = Vec3(r[7], r[8], r[9]);
+    out.rest_local.push_back(t);
+  }
+  for (int j = 0; j < n; ++j) {
+    int p = parents[j];
+    for (int steps = 0; p >= 0 && p < n && steps <= n; ++steps) {
+      if (p == j) return Status::error("skeleton: cyclic parents: joint '" + out.names[j] + "' is its own ancestor");
+      p = parents[p];
+    }
+  }
+  return out.validate();
+}
+
+// A skeleton with per-joint limits, solved with FABRIK; JS must call delete().
+class IkHandle {
+ public:
+  // names: #J strings; parents: #J ints (-1 root, parents first); rest: #J*10 restLocal layout.
+  val setSkeleton(const val& names, const val& parents, const val& rest) {
+    Status s = skeleton_from_js(names, parents, rest, skeleton_);
+    limits_.assign(s ? skeleton_.joint_count() : 0, JointLimits{});
+    return status_value(s);
+  }
+
+  // params: 16 floats [twist?, min, max, swing?, +u, -u, +v, -v, hinge?, ax, ay, az, min, max, lenMin, lenMax].
+  val setLimits(int joint, const val& params) {
+    if (joint < 0 || joint >= skeleton_.joint_count()) return error_value("limits: joint " + std::to_string(joint) + " is not in the skeleton");
+    const std::vector<float> p = emscripten::convertJSArrayToNumberVector<float>(params);
+    if (p.size() != 16) return error_value("limits: expected 16 numbers");
+    JointLimits l;
+    l.twist = p[0] != 0;
+    l.twist_min = p[1];
+    l.twist_max = p[2];
+    l.swing = p[3] != 0;
+    l.swing_pos_u = p[4];
+    l.swing_neg_u = p[5];
+    l.swing_pos_v = p[6];
+    l.swing_neg_v = p[7];
+    l.hinge = p[8] != 0;
+    l.hinge_axis = Vec3(p[9], p[10], p[11]);
+    l.hinge_min = p[12];
+    l.hinge_max = p[13];
+    l.length_min = p[14];
+    l.length_max = p[15];
+    Status s = l.validate(skeleton_.names[joint]);
+    if (s) limits_[joint] = l;
+    return status_value(s);
+  }
+
+  void clearLimits() { limits_.assign(skeleton_.joint_count(), JointLimits{}); }
+
+  // #J*9 floats: bone axis, u, v of each joint's limit frame (joint's local frame).
+  val jointFrames() const {
+    std::vector<float> out;
+    for (int j = 0; j < skeleton_.joint_count(); ++j) {
+      const JointFrame f = joint_frame(skeleton_, j);
+      for (const Vec3& v : {f.axis, f.u, f.v}) out.insert(out.end(), {v.x(), v.y(), v.z()});
+    }
+    return floats(out);
+  }
+
+  // effectors: #E joint indices; targets: #E*3 model positions; orientations: #E*4 quaternions
+  // xyzw (NaN x = none); chain_roots: #E (-1 = skeleton root); pose: #J*10 local or empty;
+  // options: [tolerance, maxIterations, fixedRoot, deadlockWindow, deadlockStep].
+  val solve(const val& effectors, const val& targets, const val& orientations, const val& chain_roots, const val& pose,
+            const val& options) {
+    FabrikSolver job;
+    Status s = prepare(pose, options, job);
+    if (s) s = parse_effectors(effectors, targets, orientations, chain_roots, job);
+    if (s) s = job.run(result_, context_);
+    if (!s) return error_value(s.message);
+    std::vector<float> local;
+    for (const Transform& t : result_.local) push_transform(local, t);
+    val out = val::object();
+    out.set("ok", true);
+    out.set("local", floats(local));
+    out.set("modelPositions", to_js("Float32Array", result_.model_positions[0].data(), result_.model_positions.size() * 3));
+    out.set("residuals", floats(result_.residuals));
+    out.set("iterations", result_.iterations);
+    out.set("deadlockRestarts", result_.deadlock_restarts);
+    out.set("converged", result_.converged);
+    return out;
+  }
+
+  // Benchmark loop inside the core: solves one effector towards each of #T targets (#T*3 floats)
+  // from the same start pose; returns { ok, solves, iterations, maxResidual, meanResidual }.
+  val solveMany(int effector, int chain_root, const val& targets, const val& options) {
+    const std::vector<float> t = emscripten::convertJSArrayToNumberVector<float>(targets);
+    FabrikSolver job;
+    if (Status s = prepare(val::array(), options, job); !s) return error_value(s.message);
+    job.effectors.assign(1, IkEffector{});
+    job.effectors[0].joint = effector;
+    job.effectors[0].chain_root = chain_root;
+    double iterations = 0, sum = 0, worst = 0;
+    const size_t count = t.size() / 3;
+    for (size_t i = 0; i < count; ++i) {
+      job.effectors[0].target_model = Vec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+      if (Status r = job.run(result_, context_); !r) return error_value(r.message);
+      iterations += result_.iterations;
+      sum += result_.residuals[0];
+      worst = std::max(worst, static_cast<double>(result_.residuals[0]));
+    }
+    val out = val::object();
+    out.set("ok", true);
+    out.set("solves", static_cast<double>(count));
+    out.set("iterations", count ? iterations / count : 0);
+    out.set("meanResidual", count ? sum / count : 0);
+    out.set("maxResidual", worst);
+    return out;
+  }
+
+ private:
+  static val status_value(const Status& s) {
+    if (!s) return error_value(s.message);
+    val out = val::object();
+    out.set("ok", true);
+    return out;
+  }
+
+  // Solver settings and start pose shared by solve() and solveMany().
+  Status prepare(const val& pose_js, const val& options_js, FabrikSolver& job) {
+    if (skeleton_.joint_count() == 0) return Status::error("IK: no skeleton set");
+    const std::vector<float> pose = emscripten::convertJSArrayToNumberVector<float>(pose_js);
+    const std::vector<float> opt = emscripten::convertJSArrayToNumberVector<float>(options_js);
+    if (opt.size() != 5) return Status::error("IK: expected 5 options");
+    job.skeleton = &skeleton_;
+    job.limits = &limits_;
+    job.tolerance = opt[0];
+    job.max_iterations = std::isfinite(opt[1]) ? static_cast<int>(opt[1]) : 0;
+    job.fixed_root = opt[2] != 0;
+    job.deadlock_window = std::isfinite(opt[3]) ? static_cast<int>(opt[3]) : 0;
+    job.deadlock_step = opt[4];
+    pose_.clear();
+    if (!pose.empty()) {
+      if (pose.size() != static_cast<size_t>(skeleton_.joint_count()) * 10)
+        return Status::error("IK pose: expected #J*10 floats (restLocal layout)");
+      pose_.resize(skeleton_.joint_count());
+      for (size_t j = 0; j < pose_.size(); ++j) {
+        const float* r = &pose[j * 10];
+        pose_[j].translation = Vec3(r[0], r[1], r[2]);
+        pose_[j].rotation = Quat(r[6], r[3], r[4], r[5]);
+        pose_[j].scale = Vec3(r[7], r[8], r[9]);
+      }
+      job.pose_local = &pose_;
+    }
+    return Status::success();
+  }
+
+  Status parse_effectors(const val& effectors_js, const val& targets_js, const val& orientations_js,
+                         const val& roots_js, FabrikSolver& job) const {
+    const std::vector<int> joints = emscripten::convertJSArrayToNumberVector<int>(effectors_js);
+    const std::vector<float> targets = emscripten::convertJSArrayToNumberVector<float>(targets_js);
+    const std::vector<float> orient = emscripten::convertJSArrayToNumberVector<float>(orientations_js);
+    const std::vector<int> roots = emscripten::convertJSArrayToNumberVector<int>(roots_js);
+    const size_t e = joints.size();
+    if (targets.size() != e * 3) return Status::error("IK: expected #E*3 target floats");
+    if (!orient.empty() && orient.size() != e * 4) return Status::error("IK: expected #E*4 orientation floats");
+    if (!roots.empty() && roots.size() != e) return Status::error("IK: expected #E chain roots");
+    for (size_t i = 0; i < e; ++i) {
+      IkEffector eff;
+      eff.joint = joints[i];
+      eff.target_model = Vec3(targets[3 * i], targets[3 * i + 1], targets[3 * i + 2]);
+      if (!orient.empty() && !std::isnan(orient[4 * i])) {
+        eff.has_orientation = true;
+        eff.orientation_model = Quat(orient[4 * i + 3], orient[4 * i], orient[4 * i + 1], orient[4 * i + 2]);
+      }
+      if (!roots.empty()) eff.chain_root = roots[i];
+      job.effectors.push_back(eff);
+    }
+    return Status::success();
+  }
+
+  Skeleton skeleton_;
+  std::vector<JointLimits> limits_;
+  std::vector<Transform> pose_;
+  FabrikResult result_;
+  FabrikContext context_;
+};
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_ik) {
+  emscripten::class_<IkHandle>("IkHandle")
+      .constructor<>()
+      .function("setSkeleton", &IkHandle::setSkeleton)
+      .function("setLimits", &IkHandle::setLimits)
+      .function("clearLimits", &IkHandle::clearLimits)
+      .function("jointFrames", &IkHandle::jointFrames)
+      .function("solve", &IkHandle::solve)
+      .function("solveMany", &IkHandle::solveMany);
+}
+// ---- end IK ----------------------------------------------------------------------------------
