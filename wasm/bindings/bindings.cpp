@@ -180,7 +180,7 @@ class AssetHandle {
     return out;
   }
 
-  // format: "glb", "bvh" or "obj"; clip -1 = all clips (GLB) / first clip (BVH); OBJ writes mesh 0.
+  // format: "glb", "bvh" or "obj"; clip -1 = all clips (GLB) / first clip (BVH); OBJ writes every mesh.
   val exportAs(const std::string& format, int clip) const {
     std::vector<uint8_t> bytes;
     std::string text;
@@ -190,8 +190,7 @@ class AssetHandle {
     } else if (format == "bvh") {
       s = export_bvh(asset_, clip < 0 ? 0 : clip, text);
     } else if (format == "obj") {
-      s = asset_.meshes.empty() ? Status::error("nothing to write as OBJ: the asset has no mesh")
-                                : export_obj(asset_.meshes[0], text);
+      s = export_obj(asset_, text);
     } else {
       s = Status::error("unknown export format '" + format + "' (expected glb, bvh or obj)");
     }

@@ -43,7 +43,9 @@ Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_nam
   } else if (format == "glb" || format == "gltf") {
     s = import_gltf(bytes, out);
   } else if (format == "obj") {
-    s = import_obj(std::string(bytes.begin(), bytes.end()), out);
+    ObjImportOptions o;
+    o.unit_scale = options.unit_scale;
+    s = import_obj(std::string(bytes.begin(), bytes.end()), o, out);
   } else {
     return Status::error(file_name + ": unknown format (expected BVH, GLB, glTF or OBJ)");
   }

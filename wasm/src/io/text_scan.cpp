@@ -1,0 +1,70 @@
+#include "text_scan.h"
+
+#include <cfloat>
+#include <cmath>
+#include <cstdlib>
+
+namespace rigless {
+
+static bool blank(char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; }
+
+TextScanner::TextScanner(std::string_view text) : text_(text) {
+  if (text_.size() >= 3 && text_.substr(0, 3) == "\xEF\xBB\xBF") next_line_begin_ = 3;  // UTF-8 BOM
+}
+
+bool TextScanner::next_line() {
+  if (next_line_begin_ >= text_.size()) {
+    pos_ = line_end_ = text_.size();
+    return false;
+  }
+  pos_ = next_line_begin_;
+  size_t e = pos_;
+  while (e < text_.size() && text_[e] != '\n' && text_[e] != '\r') ++e;
+  line_end_ = e;
+  if (e < text_.size() && text_[e] == '\r' && e + 1 < text_.size() && text_[e + 1] == '\n') ++e;
+  next_line_begin_ = e < text_.size() ? e + 1 : e;
+  ++line_;
+  return true;
+}
+
+bool TextScanner::next_token(std::string_view& out) {
+  while (pos_ < line_end_ && blank(text_[pos_])) ++pos_;
+  if (pos_ >= line_end_) return false;
+  const size_t b = pos_;
+  while (pos_ < line_end_ && !blank(text_[pos_])) ++pos_;
+  out = text_.substr(b, pos_ - b);
+  return true;
+}
+
+bool TextScanner::next_token_any_line(std::string_view& out) {
+  while (!next_token(out))
+    if (!next_line()) return false;
+  return true;
+}
+
+std::string_view TextScanner::rest_of_line() {
+  size_t b = pos_, e = line_end_;
+  while (b < e && blank(text_[b])) ++b;
+  while (e > b && blank(text_[e - 1])) --e;
+  pos_ = line_end_;
+  return text_.substr(b, e - b);
+}
+
+bool parse_finite(std::string_view token, double& out) {
+  char buf[64];
+  if (token.empty() || token.size() >= sizeof(buf)) return false;
+  token.copy(buf, token.size());
+  buf[token.size()] = '\0';
+  char* end = nullptr;
+  const double v = std::strtod(buf, &end);
+  if (end != buf + token.size() || !std::isfinite(v) || std::fabs(v) > FLT_MAX) return false;
+  out = v;
+  return true;
+}
+
+std::string quoted(std::string_view token) {
+  if (token.size() > 40) return "'" + std::string(token.substr(0, 37)) + "...'";
+  return "'" + std::string(token) + "'";
+}
+
+}  // namespace rigless
