@@ -25,6 +25,12 @@ async function waitFor(url, ms) {
 }
 
 export default async function setup({ provide }) {
+  // RIGLESS_E2E_URL tests a page that is already served (e.g. `npm start`) instead of building one.
+  if (process.env.RIGLESS_E2E_URL) {
+    await waitFor(process.env.RIGLESS_E2E_URL, 30_000);
+    provide('baseUrl', process.env.RIGLESS_E2E_URL);
+    return;
+  }
   execFileSync('npx', ['vite', 'build', '--logLevel', 'warn'], { stdio: 'inherit' });
   const port = await freePort();
   const server = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort'], {

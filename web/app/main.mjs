@@ -239,7 +239,9 @@ async function start() {
   let previous = performance.now();
   let drawn = false;
   function tick(now) {
-    const dt = Math.min(0.1, (now - previous) / 1000); // a hidden tab must not jump far ahead
+    // rAF times can precede the performance.now() taken before the first frame; a hidden tab must
+    // not jump far ahead.
+    const dt = Math.min(0.1, Math.max(0, (now - previous) / 1000));
     previous = now;
     const s = store.get();
     const clip = clipOf();

@@ -1,5 +1,5 @@
 // Readable messages in #notice: errors stay until dismissed, infos fade after a while.
-const MAX_LINES = 6;
+const MAX_LINES = 8;
 const INFO_MS = 6000;
 
 /** el: the #notice element. Returns { error(text), info(text), clear() }. */
@@ -18,7 +18,7 @@ export function createNotice(el) {
     li.className = level;
     li.textContent = text;
     list.append(li);
-    while (list.children.length > MAX_LINES) list.firstChild.remove();
+    while (list.children.length > MAX_LINES) (list.querySelector('li.info') ?? list.firstChild).remove(); // errors outlive infos
     el.hidden = false;
     if (level === 'info') setTimeout(() => remove(li), INFO_MS);
   }

@@ -45,6 +45,7 @@ export function createTimeline(root, store, clipOf) {
   scrub.addEventListener('input', () => store.set({ frame: Number(scrub.value), playing: false }));
   loop.addEventListener('change', () => store.set({ loop: loop.checked }));
 
+  // Capture phase: lil-gui stops key events inside its controls; shortcuts yield only to typing.
   window.addEventListener('keydown', (e) => {
     if (isTextInput(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
     if (e.code === 'Space') {
@@ -54,8 +55,8 @@ export function createTimeline(root, store, clipOf) {
       e.preventDefault();
       step(e.code === 'ArrowLeft' ? -1 : 1);
     }
-  });
-  window.addEventListener('keyup', (e) => e.code === 'Space' && !isTextInput(e.target) && e.preventDefault());
+  }, true);
+  window.addEventListener('keyup', (e) => e.code === 'Space' && !isTextInput(e.target) && e.preventDefault(), true);
 
   return {
     /** Shows state (frame, playing, loop) for the shown clip. */
@@ -68,8 +69,8 @@ export function createTimeline(root, store, clipOf) {
       scrub.value = String(Math.round(state.frame));
       counter.textContent = clip ? `${Math.floor(state.frame)} / ${last}` : 'no clip';
       fps.textContent = clip ? `${+clip.fps.toFixed(3)} fps` : '';
-      play.textContent = state.playing ? '❚❚' : '▶';
-      play.setAttribute('aria-pressed', String(state.playing));
+      play.textContent = state.playing && clip ? '❚❚' : '▶';
+      play.setAttribute('aria-pressed', String(state.playing && !!clip));
       loop.checked = state.loop;
     },
   };
