@@ -369,6 +369,15 @@ describe('broken glTF files are error values that say where, never aborts', () =
     expectError(d.glb(), 'nan.glb', /POSITION: accessor \d+: element 0 is not finite/);
   });
 
+  it('compressed geometry it cannot decode, and hostile counts', () => {
+    let d = meshDoc();
+    d.json.extensionsUsed = d.json.extensionsRequired = ['KHR_draco_mesh_compression'];
+    expectError(d.glb(), 'draco.glb', /requires KHR_draco_mesh_compression/);
+    d = meshDoc();
+    d.json.accessors[d.json.meshes[0].primitives[0].targets[0].POSITION].count = 2 ** 30;
+    expectError(d.glb(), 'huge.glb', /accessor \d+: (count \d+ is too large|sparse)/);
+  });
+
   it('out-of-range vertex and joint indices, bad skins and node cycles', () => {
     let d = meshDoc();
     d.json.meshes[0].primitives[0].indices = d.accessor(new Uint16Array([0, 1, 9]), 'SCALAR');

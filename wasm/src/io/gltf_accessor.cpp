@@ -101,19 +101,19 @@ Status read_accessor(const tinygltf::Model& model, int index, int& components, s
   if (components != 0 && components != nc)
     return fail(index, "has " + std::to_string(nc) + " components per element, expected " + std::to_string(components));
   components = nc;
-  // Bound the count by the largest buffer before allocating, so a hostile count cannot exhaust memory.
-  size_t total_bytes = 0;
-  for (const tinygltf::Buffer& b : model.buffers) total_bytes += b.data.size();
-  if (a.count > total_bytes + 1 && a.bufferView >= 0)
-    return fail(index, "count " + std::to_string(a.count) + " exceeds the file's data");
-  if (a.count > (size_t(1) << 26)) return fail(index, "count " + std::to_string(a.count) + " is too large");
   const size_t element_size = static_cast<size_t>(nc) * cs;
-  out.assign(a.count * nc, 0.0);  // no bufferView: zeros (then sparse values)
+  // Bounds are checked before allocating, so a hostile count cannot exhaust memory: with a
+  // bufferView the data must exist; without one (zeros plus sparse values) the size is capped.
+  const unsigned char* p = nullptr;
+  size_t stride = 0;
   if (a.bufferView >= 0) {
-    const unsigned char* p = nullptr;
-    size_t stride = 0;
     Status s = locate(model, index, a.bufferView, a.byteOffset, a.count, element_size, cs, p, stride);
     if (!s) return s;
+  } else if (a.count > (size_t(1) << 24) / nc) {
+    return fail(index, "count " + std::to_string(a.count) + " is too large for an accessor without a bufferView");
+  }
+  out.assign(a.count * nc, 0.0);
+  if (a.bufferView >= 0) {
     for (size_t i = 0; i < a.count; ++i, p += stride)
       for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(p + c * cs, a.componentType, a.normalized);
   }

@@ -46,6 +46,11 @@ Status parse(const std::vector<uint8_t>& bytes, tinygltf::Model& model, std::vec
   }
   if (!ok) return Status::error(trim(err.empty() ? "tinygltf could not parse the file" : err));
   if (!warn.empty()) notes.push_back("glTF reader: " + trim(warn));
+  // Compressed geometry would read as zeros: refuse it. Quantized accessors are plain normalized
+  // integers; material and texture extensions do not matter here.
+  for (const std::string& ext : model.extensionsRequired)
+    if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
+      return Status::error("the file requires " + ext + ", which Rigless cannot decode");
   return Status::success();
 }
 

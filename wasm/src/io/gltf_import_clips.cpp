@@ -169,7 +169,7 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
     if (!channels.empty() && t1 > t0) {
       rate = frame_rate(channels, t0, t1, how);
       const double count = std::round((t1 - t0) * rate) + 1;
-      if (count * nj > 5e7 || count > 1e6)
+      if (count * nj > 1e7 || count > 1e6)  // 400 MB of transforms
         return Status::error(where + ": " + std::to_string(t1 - t0) + " s at " + std::to_string(rate) +
                              " fps is too long to sample");
       frames = static_cast<int>(count);
