@@ -408,6 +408,20 @@ describe('BVH export', () => {
 });
 
 describe('BVH export of glTF skeletons (rest rotations and scale baked in)', () => {
+  for (const name of ['walk']) {
+    it(`the built-in '${name}' sample re-imports in metres with the same world positions`, () => {
+      const r = core.sample(name);
+      expect(r.ok, r.error).toBe(true);
+      const out = r.asset.export('bvh');
+      expect(out.ok, out.error).toBe(true);
+      const b = loadOk(out.bytes, `${name}.bvh`); // units detected, not given
+      expect(b.info.unitScale).toBe(1);
+      expectSameMotion(r.asset, b, 1e-5);
+      r.asset.dispose();
+      b.dispose();
+    });
+  }
+
   for (const file of gltfFiles) {
     it.skipIf(!hasData)(`${file}: every clip keeps its world joint positions through BVH`, () => {
       const a = loadOk(readData(file), file);

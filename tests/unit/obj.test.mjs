@@ -308,7 +308,7 @@ describe('OBJ bad input: clear errors with line numbers, no abort', () => {
     expect(loadError(tri + 'f a b c\n')).toMatch(/line 4: face: 'a' is not a valid vertex index/);
     expect(loadError(tri + 'f 1.5 2 3\n')).toMatch(/line 4: face: '1.5' is not a valid vertex index/);
     expect(loadError(tri + 'vn 1 2 3 4\n')).toMatch(/line 4: normal has more than 3 numbers/);
-    expect(loadError('\u0000\u0001garbage\n')).toMatch(/line 1: not an OBJ statement/);
+    expect(loadError('\u0000\u0001garbage\n')).toMatch(/line 1: not an OBJ statement: '\\x00\\x01garbage'/);
   });
 
   it('empty files and files without vertices', () => {

@@ -2,6 +2,7 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace rigless {
@@ -63,8 +64,18 @@ bool parse_finite(std::string_view token, double& out) {
 }
 
 std::string quoted(std::string_view token) {
-  if (token.size() > 40) return "'" + std::string(token.substr(0, 37)) + "...'";
-  return "'" + std::string(token) + "'";
+  std::string out = "'";
+  for (size_t i = 0; i < token.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c < 0x20 || c == 0x7f) {  // control bytes would vanish or garble the message
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + (token.size() > 40 ? "...'" : "'");
 }
 
 }  // namespace rigless

@@ -34,7 +34,7 @@ class TextScanner {
 // "1.2.3", "12abc").
 bool parse_finite(std::string_view token, double& out);
 
-// The token quoted for an error message, shortened if long.
+// The token quoted for an error message: shortened if long, control bytes as \xNN.
 std::string quoted(std::string_view token);
 
 }  // namespace rigless
