@@ -203,6 +203,7 @@ class AssetHandle {
   }
 
   const Asset& asset() const { return asset_; }
+  void set_asset(Asset a) { asset_ = std::move(a); }  // for jobs that make a new asset (terrain)
 
  private:
   static val result(const Status& s) {
@@ -454,3 +455,399 @@ EMSCRIPTEN_BINDINGS(rigless_ik) {
       .function("solveMany", &IkHandle::solveMany);
 }
 // ---- end IK ----------------------------------------------------------------------------------
+
+// ---- terrain adaptation (issue 4): ground, capture floor, contacts, root spring, adapt -------
+// Grounds live in a GroundHandle; clips come from AssetHandles. Parameters cross as one object
+// keyed by the names of wasm/js/params/terrain.mjs; results are JS-owned copies.
+#include "../src/ground/ground.h"
+#include "../src/ground/presets.h"
+#include "../src/terrain/adapt.h"
+#include "../src/terrain/hip_target.h"
+#include "../src/terrain/motion.h"
+#include "../src/terrain/placement.h"
+#include "../src/terrain/root_projection.h"
+#include "../src/terrain/spring.h"
+
+namespace {
+
+float num(const val& o, const char* key, float fallback) {
+  if (o.isUndefined() || o.isNull()) return fallback;
+  const val v = o[key];
+  return v.isNumber() ? v.as<float>() : fallback;
+}
+int integer(const val& o, const char* key, int fallback) { return static_cast<int>(std::lround(num(o, key, fallback))); }
+std::string text(const val& o, const char* key, const std::string& fallback) {
+  if (o.isUndefined() || o.isNull()) return fallback;
+  const val v = o[key];
+  return v.isString() ? v.as<std::string>() : fallback;
+}
+std::vector<float> float_array(const val& v) {
+  return v.isUndefined() || v.isNull() ? std::vector<float>{} : emscripten::convertJSArrayToNumberVector<float>(v);
+}
+val vec3_js(const Vec3& v) {
+  val out = val::array();
+  for (int a = 0; a < 3; ++a) out.call<void>("push", v[a]);
+  return out;
+}
+val vec3s_js(const std::vector<Vec3>& v) { return to_js("Float32Array", v.empty() ? nullptr : v[0].data(), v.size() * 3); }
+
+TerrainParams terrain_params(const val& o) {
+  TerrainParams p;
+  p.speed_threshold = num(o, "speedThreshold", p.speed_threshold);
+  p.height_threshold = num(o, "heightThreshold", p.height_threshold);
+  p.median_window = integer(o, "medianWindow", p.median_window);
+  p.root_halflife = num(o, "rootHalflife", p.root_halflife);
+  p.hip_halflife = num(o, "hipHalflife", p.hip_halflife);
+  p.blend_in = integer(o, "blendIn", p.blend_in);
+  p.blend_out = integer(o, "blendOut", p.blend_out);
+  p.clearance = num(o, "clearance", p.clearance);
+  p.stretch_min = num(o, "stretchMin", p.stretch_min);
+  p.stretch_max = num(o, "stretchMax", p.stretch_max);
+  if (!(o.isUndefined() || o.isNull()) && o["balance"].isTrue()) p.balance = true;
+  if (!(o.isUndefined() || o.isNull()) && o["balance"].isFalse()) p.balance = false;
+  p.balance_gain = num(o, "balanceGain", p.balance_gain);
+  p.forward_speed = num(o, "forwardSpeed", p.forward_speed);
+  p.ray_window_above = num(o, "rayWindowAbove", p.ray_window_above);
+  p.ray_window_below = num(o, "rayWindowBelow", p.ray_window_below);
+  p.ray_direction = Vec3(num(o, "rayDirectionX", 0), num(o, "rayDirectionY", -1), num(o, "rayDirectionZ", 0));
+  p.ik_tolerance = num(o, "ikTolerance", p.ik_tolerance);
+  p.ik_iterations = integer(o, "ikIterations", p.ik_iterations);
+  p.ik_deadlock_step = num(o, "ikDeadlockStep", p.ik_deadlock_step);
+  return p;
+}
+
+val terrain_params_js(const TerrainParams& p) {
+  val o = val::object();
+  o.set("speedThreshold", p.speed_threshold);
+  o.set("heightThreshold", p.height_threshold);
+  o.set("medianWindow", p.median_window);
+  o.set("rootHalflife", p.root_halflife);
+  o.set("hipHalflife", p.hip_halflife);
+  o.set("blendIn", p.blend_in);
+  o.set("blendOut", p.blend_out);
+  o.set("clearance", p.clearance);
+  o.set("stretchMin", p.stretch_min);
+  o.set("stretchMax", p.stretch_max);
+  o.set("balance", p.balance);
+  o.set("balanceGain", p.balance_gain);
+  o.set("forwardSpeed", p.forward_speed);
+  o.set("rayWindowAbove", p.ray_window_above);
+  o.set("rayWindowBelow", p.ray_window_below);
+  o.set("rayDirectionX", p.ray_direction.x());
+  o.set("rayDirectionY", p.ray_direction.y());
+  o.set("rayDirectionZ", p.ray_direction.z());
+  o.set("ikTolerance", p.ik_tolerance);
+  o.set("ikIterations", p.ik_iterations);
+  o.set("ikDeadlockStep", p.ik_deadlock_step);
+  return o;
+}
+
+std::vector<FootSpec> foot_specs(const val& a) {
+  std::vector<FootSpec> out;
+  if (a.isUndefined() || a.isNull()) return out;
+  for (int i = 0; i < a["length"].as<int>(); ++i)
+    out.push_back({text(a[i], "ankle", ""), text(a[i], "heel", ""), text(a[i], "ball", ""), text(a[i], "toe", "")});
+  return out;
+}
+
+std::vector<ContactTag> contact_tags(const val& a) {
+  std::vector<ContactTag> out;
+  if (a.isUndefined() || a.isNull()) return out;
+  for (int i = 0; i < a["length"].as<int>(); ++i) {
+    ContactTag t;
+    t.point = integer(a[i], "point", -1);
+    t.first = integer(a[i], "first", 0);
+    t.last = integer(a[i], "last", -1);
+    t.down = !a[i]["down"].isFalse();
+    out.push_back(t);
+  }
+  return out;
+}
+
+GroundPreset ground_preset(const val& o) {
+  GroundPreset p;
+  p.kind = text(o, "kind", p.kind);
+  const std::vector<float> origin = o["origin"].isUndefined() ? std::vector<float>{} : float_array(o["origin"]);
+  if (origin.size() == 3) p.origin = Vec3(origin[0], origin[1], origin[2]);
+  p.heading = num(o, "heading", p.heading);
+  p.extent = num(o, "extent", p.extent);
+  p.riser = num(o, "riser", p.riser);
+  p.tread = num(o, "tread", p.tread);
+  p.count = integer(o, "count", p.count);
+  p.slope_degrees = num(o, "slopeDegrees", p.slope_degrees);
+  p.slope_length = num(o, "slopeLength", p.slope_length);
+  p.amplitude = num(o, "amplitude", p.amplitude);
+  p.wavelength = num(o, "wavelength", p.wavelength);
+  p.spacing = num(o, "spacing", p.spacing);
+  return p;
+}
+
+// A ground to adapt to, with its bounding-volume tree; JS must call delete().
+class GroundHandle {
+ public:
+  val fromAsset(const AssetHandle& asset, const std::string& what) {
+    return status_result(make_ground(asset.asset().meshes, what, ground_));
+  }
+  val fromPreset(const val& preset) {
+    Mesh m;
+    Status s = make_preset_ground(ground_preset(preset), m);
+    if (s) s = make_ground({m}, "ground preset " + m.name, ground_);
+    return status_result(s);
+  }
+  // heights: Float32Array #nx*#nz, row-major along x.
+  val fromHeightField(const val& heights, int nx, int nz, float x0, float z0, float dx, float dz) {
+    return status_result(make_height_field_ground(float_array(heights), nx, nz, x0, z0, dx, dz, ground_));
+  }
+  int triangleCount() const { return static_cast<int>(ground_.triangles.size()); }
+  int nodeCount() const { return static_cast<int>(ground_.tree.nodes.size()); }
+  // points: Float32Array #N*3 → { hit: Uint8Array #N, points, normals: Float32Array #N*3, nodesVisited: Int32Array #N }
+  val project(const val& points_js, const val& options) const {
+    const std::vector<float> pts = float_array(points_js);
+    ProjectOptions o;
+    o.direction = Vec3(num(options, "x", 0), num(options, "y", -1), num(options, "z", 0));
+    o.window_above = num(options, "above", o.window_above);
+    o.window_below = num(options, "below", o.window_below);
+    const size_t n = pts.size() / 3;
+    std::vector<uint8_t> hit(n);
+    std::vector<float> out_p(n * 3), out_n(n * 3);
+    std::vector<int> visited(n);
+    for (size_t i = 0; i < n; ++i) {
+      const GroundHit h = project_to_ground(ground_, Vec3(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]), o);
+      hit[i] = h.hit;
+      visited[i] = h.nodes_visited;
+      for (int a = 0; a < 3; ++a) out_p[3 * i + a] = h.point[a], out_n[3 * i + a] = h.normal[a];
+    }
+    val out = val::object();
+    out.set("hit", to_js("Uint8Array", hit.data(), n));
+    out.set("points", floats(out_p));
+    out.set("normals", floats(out_n));
+    out.set("nodesVisited", to_js("Int32Array", visited.data(), n));
+    return out;
+  }
+  // { positions: Float32Array #V*3, indices: Uint32Array #F*3 } for drawing.
+  val mesh() const {
+    val out = val::object();
+    out.set("positions", vec3s_js(ground_.positions));
+    out.set("indices", to_js("Uint32Array", ground_.triangles.empty() ? nullptr : ground_.triangles[0].data(),
+                             ground_.triangles.size() * 3));
+    return out;
+  }
+  const Ground& ground() const { return ground_; }
+
+ private:
+  static val status_result(const Status& s) {
+    if (!s) return error_value(s.message);
+    val out = val::object();
+    out.set("ok", true);
+    return out;
+  }
+  Ground ground_;
+};
+
+const char* role_name(FootRole r) { return r == FootRole::heel ? "heel" : r == FootRole::ball ? "ball" : "toe"; }
+
+val analysis_js(const Skeleton& sk, const TerrainAnalysis& an) {
+  val out = val::object();
+  out.set("ok", true);
+  out.set("firstFrame", an.first_frame);
+  val floor = val::object();
+  floor.set("slopeX", an.floor.slope_x);
+  floor.set("slopeZ", an.floor.slope_z);
+  floor.set("offset", an.floor.offset);
+  out.set("floor", floor);
+  out.set("hip", sk.names[an.feet.hip]);
+  val legs = val::array();
+  for (const Leg& l : an.feet.legs) {
+    val o = val::object();
+    o.set("upper", sk.names[l.upper]);
+    o.set("knee", sk.names[l.knee]);
+    o.set("ankle", sk.names[l.ankle]);
+    o.set("length", l.length);
+    legs.call<void>("push", o);
+  }
+  out.set("legs", legs);
+  val points = val::array();
+  for (int k = 0; k < an.point_count(); ++k) {
+    const FootPoint& p = an.point(k);
+    val o = val::object();
+    o.set("name", p.name);
+    o.set("role", std::string(role_name(p.role)));
+    o.set("leg", an.point_leg[k]);
+    o.set("joint", sk.names[p.joint]);
+    o.set("derived", p.derived);
+    o.set("offset", vec3_js(p.offset_local));
+    o.set("clearance", an.clearance[k]);
+    val ranges = val::array();
+    for (const ContactRange& r : contact_ranges(an.down[k])) {
+      val pair = val::array();
+      pair.call<void>("push", r.first);
+      pair.call<void>("push", r.last);
+      ranges.call<void>("push", pair);
+    }
+    o.set("ranges", ranges);
+    points.call<void>("push", o);
+  }
+  out.set("points", points);
+  val notes = val::array();
+  for (const std::string& n : an.feet.notes) notes.call<void>("push", n);
+  out.set("notes", notes);
+  return out;
+}
+
+const Clip* clip_of(const AssetHandle& asset, int clip) {
+  const Asset& a = asset.asset();
+  return clip >= 0 && clip < static_cast<int>(a.clips.size()) ? &a.clips[clip] : nullptr;
+}
+
+val terrainDefaults() { return terrain_params_js(TerrainParams{}); }
+
+val terrainSpring(const val& values, float halflife, float fps) {
+  std::vector<float> out;
+  spring_filter(float_array(values), halflife, 1.0f / fps, out);
+  return floats(out);
+}
+
+val terrainAnalyse(const AssetHandle& asset, int clip, const val& params, const val& feet, const val& tags) {
+  const Clip* c = clip_of(asset, clip);
+  if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
+  TerrainAnalysis an;
+  const Status s = analyse_clip(asset.asset().skeleton, *c, terrain_params(params), foot_specs(feet), contact_tags(tags), an);
+  if (!s) return error_value(s.message);
+  return analysis_js(asset.asset().skeleton, an);
+}
+
+// Stage 3 alone: #frames vertical root offsets over a ground.
+val terrainRootOffsets(const AssetHandle& asset, int clip, const GroundHandle& ground, const val& params) {
+  const Clip* c = clip_of(asset, clip);
+  if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
+  const TerrainParams p = terrain_params(params);
+  TerrainAnalysis an;
+  Status s = analyse_clip(asset.asset().skeleton, *c, p, {}, {}, an);
+  if (!s) return error_value(s.message);
+  ClipMotion m;
+  evaluate_motion(asset.asset().skeleton, *c, m);
+  std::vector<Vec3> hip(m.frames);
+  for (int f = 0; f < m.frames; ++f) hip[f] = m.position(f, an.feet.hip);
+  ProjectOptions o;
+  o.direction = p.ray_direction;
+  o.window_above = p.ray_window_above;
+  o.window_below = p.ray_window_below;
+  std::vector<float> offsets;
+  root_offsets(hip, an.floor, ground.ground(), o, p.root_halflife, c->fps, offsets);
+  val out = val::object();
+  out.set("ok", true);
+  out.set("offsets", floats(offsets));
+  out.set("hip", vec3s_js(hip));
+  return out;
+}
+
+// Stage 6 alone. sockets, targets: Float32Array #L*#frames*3; radius: #L.
+val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& radius_js, float halflife, float fps) {
+  const std::vector<float> s = float_array(sockets_js), t = float_array(targets_js), radius = float_array(radius_js);
+  const size_t L = radius.size();
+  if (!L || s.size() != t.size() || s.size() % (3 * L)) return error_value("hip offsets: expected #L*#frames*3 sockets and targets");
+  const size_t n = s.size() / (3 * L);
+  std::vector<std::vector<Vec3>> sockets(L, std::vector<Vec3>(n)), targets(L, std::vector<Vec3>(n));
+  for (size_t l = 0; l < L; ++l)
+    for (size_t f = 0; f < n; ++f) {
+      const size_t i = 3 * (l * n + f);
+      sockets[l][f] = Vec3(s[i], s[i + 1], s[i + 2]);
+      targets[l][f] = Vec3(t[i], t[i + 1], t[i + 2]);
+    }
+  std::vector<Vec3> out;
+  hip_offsets(sockets, targets, radius, radius, halflife, fps, out);
+  val r = val::object();
+  r.set("ok", true);
+  r.set("offsets", vec3s_js(out));
+  return r;
+}
+
+// Lays a preset along the clip's walk: returns the preset with origin and heading set.
+val terrainPlacePreset(const AssetHandle& asset, int clip, const val& preset, float ahead) {
+  const Clip* c = clip_of(asset, clip);
+  if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
+  TerrainAnalysis an;
+  const Status s = analyse_clip(asset.asset().skeleton, *c, TerrainParams{}, {}, {}, an);
+  if (!s) return error_value(s.message);
+  ClipMotion m;
+  evaluate_motion(asset.asset().skeleton, *c, m);
+  std::vector<Vec3> hip(m.frames);
+  for (int f = 0; f < m.frames; ++f) hip[f] = m.position(f, an.feet.hip);
+  GroundPreset p = ground_preset(preset);
+  place_preset_along_walk(hip, an.first_frame, an.floor, ahead, p);
+  val out = val::object();
+  out.set("ok", true);
+  out.set("origin", vec3_js(p.origin));
+  out.set("heading", p.heading);
+  return out;
+}
+
+// The whole pipeline: fills `out` with the input's skeleton and meshes and the adapted clip.
+val terrainAdapt(AssetHandle& out, const AssetHandle& input, int clip, const GroundHandle& ground, const val& params,
+                 const val& feet, const val& tags) {
+  TerrainAdaptJob job;
+  job.input = &input.asset();
+  job.clip_index = clip;
+  job.ground = &ground.ground();
+  job.params = terrain_params(params);
+  job.feet = foot_specs(feet);
+  job.tags = contact_tags(tags);
+  TerrainAdaptResult r;
+  const Status s = job.run(r);
+  if (!s) return error_value(s.message);
+  Asset adapted = input.asset();
+  adapted.clips = {r.clip};
+  adapted.notes.push_back("terrain adaptation of clip '" + r.clip.name + "'");
+  out.set_asset(std::move(adapted));
+  val o = analysis_js(input.asset().skeleton, r.analysis);
+  o.set("params", terrain_params_js(job.params));
+  o.set("rootOffset", floats(r.root_offset));
+  o.set("hipOffset", vec3s_js(r.hip_offset));
+  val targets = val::array(), pivots = val::array();
+  for (size_t l = 0; l < r.ankle_target.size(); ++l) {
+    targets.call<void>("push", vec3s_js(r.ankle_target[l]));
+    pivots.call<void>("push", to_js("Int32Array", r.pivot[l].data(), r.pivot[l].size()));
+  }
+  o.set("ankleTargets", targets);
+  o.set("pivots", pivots);
+  const TerrainMetrics& m = r.metrics;
+  val q = val::object();
+  q.set("maxSink", m.max_sink);
+  q.set("maxContactError", m.max_contact_error);
+  q.set("maxDrift", m.max_drift);
+  q.set("rootAccelInput", m.root_accel_input);
+  q.set("rootAccelOutput", m.root_accel_output);
+  q.set("boneScaleMin", m.bone_scale_min);
+  q.set("boneScaleMax", m.bone_scale_max);
+  q.set("minKneeAgreement", m.min_knee_agreement);
+  q.set("ikUnconvergedFrames", r.ik_unconverged_frames);
+  o.set("metrics", q);
+  val t = val::object();
+  t.set("analysisMs", r.ms_analysis);
+  t.set("targetsMs", r.ms_targets);
+  t.set("ikMs", r.ms_ik);
+  o.set("timings", t);
+  return o;
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_terrain) {
+  emscripten::class_<GroundHandle>("GroundHandle")
+      .constructor<>()
+      .function("fromAsset", &GroundHandle::fromAsset)
+      .function("fromPreset", &GroundHandle::fromPreset)
+      .function("fromHeightField", &GroundHandle::fromHeightField)
+      .function("triangleCount", &GroundHandle::triangleCount)
+      .function("nodeCount", &GroundHandle::nodeCount)
+      .function("project", &GroundHandle::project)
+      .function("mesh", &GroundHandle::mesh);
+  emscripten::function("terrainDefaults", &terrainDefaults);
+  emscripten::function("terrainSpring", &terrainSpring);
+  emscripten::function("terrainAnalyse", &terrainAnalyse);
+  emscripten::function("terrainRootOffsets", &terrainRootOffsets);
+  emscripten::function("terrainHipOffsets", &terrainHipOffsets);
+  emscripten::function("terrainPlacePreset", &terrainPlacePreset);
+  emscripten::function("terrainAdapt", &terrainAdapt);
+}
+// ---- end of terrain adaptation ----------------------------------------------------------

@@ -71,6 +71,10 @@ export class Asset {
     this.#handle?.delete();
     this.#handle = null;
   }
+  /** The core-side AssetHandle, for job modules (terrain) that pass an asset back into the core. */
+  get handle() {
+    return this.#handle;
+  }
 }
 
 export class Core {

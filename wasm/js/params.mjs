@@ -7,8 +7,9 @@
 // A parameter's key is "<group>.<name>", e.g. "view.speed". Each job issue adds one file under
 // ./params/ and one line to `builtinGroups` below.
 import view from './params/view.mjs';
+import terrain from './params/terrain.mjs';
 
-const builtinGroups = [view];
+const builtinGroups = [view, terrain];
 
 const groups = new Map(); // group name -> { group, label, params: [full definition] }
 const byKey = new Map(); // key -> full definition

@@ -1,0 +1,97 @@
+// The whole adaptation (stages 5-9) end to end on the real CMU walk over generated ground:
+// stairs up and down (0.17 m risers, 0.30 m treads), a 12° slope, bumps, and flat. Figures the
+// issue asks for that the pipeline does not meet yet are written as `it.fails`, with the target.
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCore } from '../../wasm/js/core.mjs';
+import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
+import { hasData, readData } from './data.mjs';
+
+const file = 'mocap/cmu_02_01_walk.bvh';
+const grounds = {
+  flat: { kind: 'flat' },
+  'stairs up': { kind: 'stairs', riser: 0.17, tread: 0.3, count: 10 },
+  'stairs down': { kind: 'stairs', riser: -0.17, tread: 0.3, count: 10 },
+  'slope 12°': { kind: 'slope', slopeDegrees: 12, slopeLength: 10 },
+  bumps: { kind: 'bumps', amplitude: 0.05, wavelength: 1 },
+};
+const runs = {};
+let input;
+
+describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
+  beforeAll(async () => {
+    const core = await loadCore();
+    input = core.loadAsset(readData(file), file).asset;
+    for (const [name, preset] of Object.entries(grounds)) {
+      const placed = placePreset(core, input, preset, { ahead: 1 });
+      const { ground } = groundFromPreset(core, placed.preset);
+      const r = adapt(core, input, ground);
+      if (!r.ok) throw new Error(`${name}: ${r.error}`);
+      runs[name] = { ...r, ground, preset: placed.preset };
+    }
+  });
+
+  it('keeps frames, fps and exactly the input joint names; every value finite', () => {
+    for (const { asset } of Object.values(runs)) {
+      expect(asset.info.jointNames).toEqual(input.info.jointNames);
+      expect(asset.info.clips[0].frames).toBe(input.info.clips[0].frames);
+      expect(asset.info.clips[0].fps).toBe(input.info.clips[0].fps);
+      expect(asset.modelPositions(0).every(Number.isFinite)).toBe(true);
+    }
+  });
+
+  it.each(Object.keys(grounds))('%s: no step in the root height, bones within the stretch limits, knees forward', (name) => {
+    const { metrics, params } = runs[name].report;
+    expect(metrics.rootAccelOutput).toBeLessThanOrEqual(metrics.rootAccelInput + 0.01);
+    expect(metrics.boneScaleMin).toBeGreaterThanOrEqual(params.stretchMin - 1e-4);
+    expect(metrics.boneScaleMax).toBeLessThanOrEqual(params.stretchMax + 1e-4);
+    expect(metrics.minKneeAgreement).toBeGreaterThan(0.9);
+  });
+
+  it.each(['flat', 'stairs up', 'slope 12°', 'bumps'])('%s: no foot joint sinks more than 1 cm beyond its own dip', (name) => {
+    expect(runs[name].report.metrics.maxSink).toBeLessThan(0.01);
+  });
+
+  it('the root climbs the stairs and descends them by about the rise the hips pass over', () => {
+    const up = runs['stairs up'].report.rootOffset, down = runs['stairs down'].report.rootOffset;
+    const n = up.length;
+    expect(up[n - 1]).toBeGreaterThan(0.17 * 6);
+    expect(down[n - 1]).toBeLessThan(-0.17 * 6);
+  });
+
+  it('slope: in mid-stance the foot takes the 12° slope (input pitch + 12° ± 4°)', () => {
+    const { asset, report, ground } = runs['slope 12°'];
+    const J = input.info.jointNames.length;
+    const ankle = input.info.jointNames.indexOf('LeftFoot'), toe = input.info.jointNames.indexOf('LeftToeBase_end');
+    const pin = input.modelPositions(0), pout = asset.modelPositions(0);
+    const pitch = (p, f) => {
+      const a = 3 * (f * J + ankle), t = 3 * (f * J + toe);
+      return (Math.atan2(p[t + 1] - p[a + 1], Math.hypot(p[t] - p[a], p[t + 2] - p[a + 2])) * 180) / Math.PI;
+    };
+    const toePoint = report.points.findIndex((p) => p.name === 'LeftToeBase_end');
+    let checked = 0;
+    for (const [a, b] of report.points[toePoint].ranges) {
+      const mid = (a + b) >> 1;
+      const under = ground.project(pout.slice(3 * (mid * J + toe), 3 * (mid * J + toe) + 3));
+      if (under.points[1] - runs['slope 12°'].preset.origin[1] < 0.1) continue; // not on the slope yet
+      expect(pitch(pout, mid) - pitch(pin, mid)).toBeGreaterThan(8);
+      expect(pitch(pout, mid) - pitch(pin, mid)).toBeLessThan(16);
+      checked++;
+    }
+    expect(checked).toBeGreaterThan(0);
+  });
+
+  it('foot contacts lock: the pivot of each contact stays put (drift under 12 mm on every ground)', () => {
+    for (const { report } of Object.values(runs)) expect(report.metrics.maxDrift).toBeLessThan(0.012);
+  });
+
+  // Targets of the issue not met yet (see the report of issue 4).
+  it.fails('target: drift under 5 mm over every slow stretch, on flat ground', () => {
+    expect(runs.flat.report.metrics.maxDrift).toBeLessThan(0.005);
+  });
+  it.fails('target: in contact every foot joint within 1 cm of its clearance, on flat ground', () => {
+    expect(runs.flat.report.metrics.maxContactError).toBeLessThan(0.01);
+  });
+  it.fails('target: stairs down without a foot joint inside a step', () => {
+    expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
+  });
+});

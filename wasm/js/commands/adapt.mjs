@@ -1,0 +1,162 @@
+// rigless adapt CLIP --terrain GROUND --out OUT.glb: terrain adaptation and footstep cleanup.
+import { parseArgs } from '../cli-context.mjs';
+import { describeParams, paramList, parseSetting } from '../params.mjs';
+import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset } from '../terrain.mjs';
+
+export const summary = 'adapt a walk to a ground (stairs, slopes, meshes) and clean up its footsteps';
+export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [--bvh OUT.bvh] [--report REPORT.json]
+                    [--set name=value ...] [--tags TAGS.json] [--clip N] [--unit-scale M]
+
+  CLIP            BVH, GLB or glTF with a walking clip, used where it stands (metres as rigless info says)
+  --terrain G     an OBJ, GLB or glTF ground mesh, or a preset laid along the walk 1 m ahead of its start:
+                  flat, stairs, stairs-down, slope, slope-down, bumps; options after a colon, e.g.
+                  stairs:riser=0.17,tread=0.3,count=10  slope:slopeDegrees=12  bumps:amplitude=0.05,wavelength=1
+                  (also ahead=M, extent=M)
+  --out OUT.glb   the adapted clip on the input's skeleton (and skinned mesh when it had one)
+  --bvh OUT.bvh   also write the adapted clip as BVH
+  --report R.json contact ranges per foot joint, every parameter, timings and the quality figures
+  --set k=v       a parameter (terrain.speedThreshold=0.4 or speedThreshold=0.4); see below
+  --tags T.json   manual contacts: [{ "point": "LeftToeBase" or index, "first": 10, "last": 40, "down": true }]
+  --clip N        clip of CLIP to adapt (default 0)
+
+parameters:
+${paramList()
+  .filter((d) => d.group === 'terrain')
+  .map((d) => `  ${describeParams().find((l) => l.startsWith(d.key + ' '))}`)
+  .join('\n')}`;
+
+const presetKinds = { flat: {}, stairs: {}, 'stairs-down': { riser: -0.17 }, slope: {}, 'slope-down': { slopeDegrees: -12 }, bumps: {} };
+
+function parsePreset(text, fail) {
+  const [name, options = ''] = text.split(':');
+  if (!(name in presetKinds)) return null;
+  const preset = { kind: name.split('-')[0], ...presetKinds[name] };
+  let ahead = 1;
+  for (const pair of options.split(',').filter(Boolean)) {
+    const [k, v] = pair.split('=');
+    const n = Number(v);
+    if (!k || !Number.isFinite(n)) fail(`--terrain ${text}: expected name=number options, got '${pair}'`);
+    if (k === 'ahead') ahead = n;
+    else preset[k] = n;
+  }
+  return { preset, ahead };
+}
+
+function loadTags(ctx, path, points) {
+  let tags;
+  try {
+    tags = JSON.parse(new TextDecoder().decode(ctx.readInput(path)));
+  } catch (e) {
+    if (e?.constructor?.name === 'CliError') throw e;
+    ctx.fail(`${path}: not JSON (${e.message})`);
+  }
+  if (!Array.isArray(tags)) ctx.fail(`${path}: expected an array of { point, first, last, down }`);
+  return tags.map((t, i) => {
+    const point = typeof t?.point === 'string' ? points.findIndex((p) => p.name === t.point) : t?.point;
+    if (!Number.isInteger(point) || point < 0 || point >= points.length)
+      ctx.fail(`${path}: tag ${i}: unknown foot point ${JSON.stringify(t?.point)} (known: ${points.map((p) => p.name).join(', ')})`);
+    if (!Number.isInteger(t.first) || !Number.isInteger(t.last) || t.last < t.first)
+      ctx.fail(`${path}: tag ${i}: needs integer frames first <= last`);
+    return { point, first: t.first, last: t.last, down: t.down !== false };
+  });
+}
+
+export async function run(argv, ctx) {
+  const { positional, flags } = parseArgs(argv, {
+    terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
+  });
+  if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
+  if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
+  if (!flags.out) ctx.fail('adapt needs --out OUT.glb');
+  if (!flags.out.toLowerCase().endsWith('.glb')) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb`);
+  if (flags.bvh && !flags.bvh.toLowerCase().endsWith('.bvh')) ctx.fail(`--bvh ${flags.bvh}: expected a .bvh path`);
+  const clip = flags.clip === undefined ? 0 : Number(flags.clip);
+  if (!Number.isInteger(clip) || clip < 0) ctx.fail(`--clip must be a clip index, got '${flags.clip}'`);
+  const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
+  if (!(unitScale >= 0)) ctx.fail(`--unit-scale must be a positive number, got '${flags['unit-scale']}'`);
+  const params = {};
+  for (const s of flags.set ?? []) {
+    const key = s.split('=')[0];
+    const text = key.includes('.') || !s.includes('=') ? s : `terrain.${s}`;
+    const r = parseSetting(text);
+    if (!r.ok) ctx.fail(r.error);
+    if (!r.key.startsWith('terrain.')) ctx.fail(`--set ${s}: '${r.key}' is not a terrain parameter`);
+    params[r.key] = r.value;
+  }
+
+  const { core } = ctx;
+  const [clipPath] = positional;
+  const input = ctx.loadAsset(clipPath, { unitScale });
+  let ground = null;
+  let result = null;
+  try {
+    const clips = input.info.clips;
+    if (clips.length === 0) ctx.fail(`${clipPath}: has no animation to adapt`);
+    if (clip >= clips.length) ctx.fail(`${clipPath} has ${clips.length} clip(s); --clip ${clip} does not exist`);
+    const t0 = performance.now();
+    const an = analyse(core, input, { clip, params });
+    if (!an.ok) ctx.fail(`${clipPath}: ${an.error}`);
+    const preset = parsePreset(flags.terrain, ctx.fail);
+    let g;
+    if (preset) {
+      const placed = placePreset(core, input, preset.preset, { clip, ahead: preset.ahead });
+      if (!placed.ok) ctx.fail(`--terrain ${flags.terrain}: ${placed.error}`);
+      g = groundFromPreset(core, placed.preset);
+    } else {
+      const mesh = ctx.loadAsset(flags.terrain);
+      try {
+        g = groundFromAsset(core, mesh, flags.terrain);
+      } finally {
+        mesh.dispose();
+      }
+    }
+    if (!g.ok) ctx.fail(g.error);
+    ground = g.ground;
+    const tags = flags.tags ? loadTags(ctx, flags.tags, an.points) : [];
+    result = adapt(core, input, ground, { clip, params, tags });
+    if (!result.ok) ctx.fail(`${clipPath}: ${result.error}`);
+    const glb = result.asset.export('glb', 0);
+    if (!glb.ok) ctx.fail(`${flags.out}: ${glb.error}`);
+    ctx.writeOutput(flags.out, glb.bytes);
+    ctx.log(`wrote ${flags.out} (${glb.bytes.length} bytes)`);
+    if (flags.bvh) {
+      const bvh = result.asset.export('bvh', 0);
+      if (!bvh.ok) ctx.fail(`${flags.bvh}: ${bvh.error}`);
+      ctx.writeOutput(flags.bvh, bvh.bytes);
+      ctx.log(`wrote ${flags.bvh} (${bvh.bytes.length} bytes)`);
+    }
+    const r = result.report;
+    for (const p of r.problems) ctx.log(`note: ${p}`);
+    const m = r.metrics;
+    ctx.log(
+      `adapted ${clips[clip].frames} frames over ${flags.terrain} (${ground.triangleCount} triangles): ` +
+        `sink ${(m.maxSink * 100).toFixed(2)} cm, contact error ${(m.maxContactError * 100).toFixed(2)} cm, ` +
+        `drift ${(m.maxDrift * 1000).toFixed(1)} mm, root accel ${(m.rootAccelOutput * 100).toFixed(2)} cm/frame² ` +
+        `(input ${(m.rootAccelInput * 100).toFixed(2)})`,
+    );
+    if (flags.report) {
+      const report = {
+        clip: clipPath,
+        terrain: flags.terrain,
+        frames: clips[clip].frames,
+        fps: clips[clip].fps,
+        firstFrame: r.firstFrame,
+        captureFloor: r.floor,
+        hip: r.hip,
+        legs: r.legs,
+        contacts: r.points.map((p) => ({ joint: p.name, role: p.role, derived: p.derived, clearance: p.clearance, ranges: p.ranges })),
+        params: Object.fromEntries(Object.entries(r.params).map(([k, v]) => [`terrain.${k}`, v])),
+        timingsMs: { ...r.timings, totalMs: performance.now() - t0 },
+        quality: m,
+        notes: [...r.notes, ...r.problems],
+      };
+      ctx.writeOutput(flags.report, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'));
+      ctx.log(`wrote ${flags.report}`);
+    }
+  } finally {
+    result?.asset?.dispose();
+    ground?.dispose();
+    input.dispose();
+  }
+  return 0;
+}

@@ -1,0 +1,142 @@
+#include "aabb_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rigless {
+namespace {
+
+constexpr int kLeafSize = 4;
+
+struct Builder {
+  const std::vector<Vec3>& V;
+  const std::vector<std::array<uint32_t, 3>>& F;
+  std::vector<Vec3> centroid;
+  AabbTree& tree;
+
+  int build(int first, int count) {
+    const int index = static_cast<int>(tree.nodes.size());
+    tree.nodes.emplace_back();
+    Vec3 lo = Vec3::Constant(std::numeric_limits<float>::max()), hi = -lo;
+    Vec3 clo = lo, chi = hi;
+    for (int i = first; i < first + count; ++i) {
+      const auto& f = F[tree.order[i]];
+      for (uint32_t v : f) {
+        lo = lo.cwiseMin(V[v]);
+        hi = hi.cwiseMax(V[v]);
+      }
+      clo = clo.cwiseMin(centroid[tree.order[i]]);
+      chi = chi.cwiseMax(centroid[tree.order[i]]);
+    }
+    tree.nodes[index].lo = lo;
+    tree.nodes[index].hi = hi;
+    if (count <= kLeafSize) {
+      tree.nodes[index].first = first;
+      tree.nodes[index].count = count;
+      return index;
+    }
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const int half = count / 2;
+    std::nth_element(tree.order.begin() + first, tree.order.begin() + first + half, tree.order.begin() + first + count,
+                     [&](int a, int b) { return centroid[a][axis] < centroid[b][axis]; });
+    const int left = build(first, half);
+    const int right = build(first + half, count - half);
+    tree.nodes[index].left = left;
+    tree.nodes[index].right = right;
+    return index;
+  }
+};
+
+// Slab test; returns the entry distance or +inf when the ray misses the box within t_max.
+float box_entry(const AabbNode& n, const Vec3& origin, const Vec3& inv_dir, float t_max) {
+  float t0 = 0.0f, t1 = t_max;
+  for (int a = 0; a < 3; ++a) {
+    float near = (n.lo[a] - origin[a]) * inv_dir[a];
+    float far = (n.hi[a] - origin[a]) * inv_dir[a];
+    if (near > far) std::swap(near, far);
+    if (std::isnan(near) || std::isnan(far)) {  // 0 * inf: ray parallel to the slab
+      if (origin[a] < n.lo[a] || origin[a] > n.hi[a]) return std::numeric_limits<float>::infinity();
+      continue;
+    }
+    t0 = std::max(t0, near);
+    t1 = std::min(t1, far);
+    if (t0 > t1) return std::numeric_limits<float>::infinity();
+  }
+  return t0;
+}
+
+// Moller-Trumbore; two-sided.
+bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, float& t) {
+  const Vec3 e1 = b - a, e2 = c - a;
+  const Vec3 p = d.cross(e2);
+  const float det = e1.dot(p);
+  if (std::fabs(det) < 1e-12f) return false;
+  const float inv = 1.0f / det;
+  const Vec3 s = o - a;
+  const float u = s.dot(p) * inv;
+  if (u < -1e-6f || u > 1.0f + 1e-6f) return false;
+  const Vec3 q = s.cross(e1);
+  const float v = d.dot(q) * inv;
+  if (v < -1e-6f || u + v > 1.0f + 1e-6f) return false;
+  t = e2.dot(q) * inv;
+  return true;
+}
+
+}  // namespace
+
+void build_aabb_tree(const std::vector<Vec3>& V, const std::vector<std::array<uint32_t, 3>>& F, AabbTree& out) {
+  out.nodes.clear();
+  out.order.resize(F.size());
+  for (size_t i = 0; i < F.size(); ++i) out.order[i] = static_cast<int>(i);
+  if (F.empty()) return;
+  Builder b{V, F, {}, out};
+  b.centroid.resize(F.size());
+  for (size_t i = 0; i < F.size(); ++i) b.centroid[i] = (V[F[i][0]] + V[F[i][1]] + V[F[i][2]]) / 3.0f;
+  out.nodes.reserve(2 * F.size() / kLeafSize + 2);
+  b.build(0, static_cast<int>(F.size()));
+}
+
+RayHit ray_cast(const AabbTree& tree, const std::vector<Vec3>& V, const std::vector<std::array<uint32_t, 3>>& F,
+                const Vec3& origin, const Vec3& direction, float t_max) {
+  RayHit best;
+  if (tree.nodes.empty()) return best;
+  const Vec3 inv_dir = direction.cwiseInverse();
+  float best_t = t_max;
+  int stack[64];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const AabbNode& n = tree.nodes[stack[--top]];
+    ++best.nodes_visited;
+    if (box_entry(n, origin, inv_dir, best_t) > best_t) continue;
+    if (n.left < 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const auto& f = F[tree.order[i]];
+        float t;
+        if (ray_triangle(origin, direction, V[f[0]], V[f[1]], V[f[2]], t) && t >= 0.0f && t <= best_t) {
+          best_t = t;
+          best.hit = true;
+          best.t = t;
+          best.triangle = tree.order[i];
+        }
+      }
+      continue;
+    }
+    // Visit the nearer child first so far boxes are culled by the shrinking best_t.
+    const float tl = box_entry(tree.nodes[n.left], origin, inv_dir, best_t);
+    const float tr = box_entry(tree.nodes[n.right], origin, inv_dir, best_t);
+    if (top + 2 > 64) continue;  // depth is ~log2(#F / 4): never reached below 2^60 triangles
+    if (tl <= tr) {
+      if (tr <= best_t) stack[top++] = n.right;
+      if (tl <= best_t) stack[top++] = n.left;
+    } else {
+      if (tl <= best_t) stack[top++] = n.left;
+      if (tr <= best_t) stack[top++] = n.right;
+    }
+  }
+  return best;
+}
+
+}  // namespace rigless

@@ -1,0 +1,298 @@
+#include "adapt.h"
+
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+
+#include "../core/fk.h"
+#include "../ik/fabrik_solver.h"
+#include "ankle_targets.h"
+#include "balance.h"
+#include "hip_target.h"
+#include "motion.h"
+#include "root_projection.h"
+
+namespace rigless {
+namespace {
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+ProjectOptions project_options(const TerrainParams& p) {
+  ProjectOptions o;
+  o.direction = p.ray_direction;
+  o.window_above = p.ray_window_above;
+  o.window_below = p.ray_window_below;
+  return o;
+}
+
+// Adds a model-space translation to a joint by changing its local translation.
+void translate_model(const Skeleton& sk, const std::vector<Mat4>& model, int joint, const Vec3& delta_model,
+                     std::vector<Transform>& local) {
+  const int p = sk.parents[joint];
+  const Vec3 d = p < 0 ? delta_model : Vec3(model[p].block<3, 3>(0, 0).inverse() * delta_model);
+  local[joint].translation += d;
+}
+
+// Knees bend forward only: FABRIK may fold a knee to any side of the hip-ankle line, so the leg
+// is turned about that line (which keeps the ankle where it is) until the knee points where the
+// input's knee pointed; the ankle then gets its target rotation back.
+void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& leg, const Quat& ankle_model_rot,
+                 std::vector<Transform>& local, std::vector<Mat4>& model) {
+  local_to_model(sk, local, model);
+  auto pos = [&](int j) { return Vec3(model[j].block<3, 1>(0, 3)); };
+  auto rot = [&](int j) { return Quat(model[j].block<3, 3>(0, 0).colwise().normalized().eval()).normalized(); };
+  const Vec3 u = pos(leg.upper), k = pos(leg.knee), a = pos(leg.ankle);
+  const Vec3 axis = (a - u).normalized();
+  // The input's bend axis, carried over to the output's hip-ankle line: pole = axis x bend axis.
+  const Vec3 iu = input.position(f, leg.upper), ik = input.position(f, leg.knee), ia = input.position(f, leg.ankle);
+  const Vec3 bend_in = (ik - iu).cross(ia - ik);
+  const Vec3 have = (k - u) - axis * (k - u).dot(axis);
+  if (bend_in.norm() < 1e-3f * leg.length * leg.length || have.norm() < 1e-3f * leg.length) return;  // straight
+  const Vec3 want = axis.cross(bend_in.normalized());
+  const float angle = std::atan2(axis.dot(have.cross(want)), have.dot(want));
+  const Quat turn(Eigen::AngleAxisf(angle, axis));
+  const int p = sk.parents[leg.upper];
+  const Quat parent = p < 0 ? Quat::Identity() : rot(p);
+  local[leg.upper].rotation = (parent.inverse() * turn * rot(leg.upper)).normalized();
+  local_to_model(sk, local, model);
+  local[leg.ankle].rotation = (rot(leg.knee).inverse() * ankle_model_rot).normalized();
+}
+
+bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }
+
+}  // namespace
+
+Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& params, const std::vector<FootSpec>& feet,
+                    const std::vector<ContactTag>& tags, TerrainAnalysis& out) {
+  out = TerrainAnalysis{};
+  Status s = map_feet(sk, feet, out.feet);
+  if (!s) return s;
+  ClipMotion motion;
+  evaluate_motion(sk, clip, motion);
+  out.first_frame = first_analysed_frame(motion, out.feet.hip);
+  if (out.first_frame > 0) out.feet.notes.push_back("frame 0 is an added T-pose: left out of the analysis");
+  std::vector<std::vector<Vec3>> tracks;
+  for (int l = 0; l < static_cast<int>(out.feet.legs.size()); ++l)
+    for (int i = 0; i < static_cast<int>(out.feet.legs[l].points.size()); ++i) {
+      out.point_leg.push_back(l);
+      out.point_slot.push_back(i);
+      tracks.push_back(point_track(motion, out.feet.legs[l].points[i]));
+    }
+  s = fit_capture_floor(tracks, out.first_frame, clip.fps, params.speed_threshold, out.floor, out.clearance);
+  if (!s) return s;
+  std::vector<std::vector<float>> heights(tracks.size());
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    heights[k].resize(tracks[k].size());
+    for (size_t f = 0; f < tracks[k].size(); ++f)
+      heights[k][f] = tracks[k][f].y() - out.floor.height(tracks[k][f]) - out.clearance[k];
+  }
+  ContactOptions co;
+  co.speed_threshold = params.speed_threshold;
+  co.height_threshold = params.height_threshold;
+  co.median_window = params.median_window;
+  detect_contacts(tracks, heights, out.first_frame, clip.fps, co, tags, out.down);
+  return Status::success();
+}
+
+Status TerrainAdaptJob::validate() const {
+  if (!input) return Status::error("adapt: no input clip");
+  if (!ground || ground->triangles.empty()) return Status::error("adapt: the ground has no triangles");
+  if (clip_index < 0 || clip_index >= static_cast<int>(input->clips.size()))
+    return Status::error("adapt: the input has no clip " + std::to_string(clip_index));
+  const Clip& c = input->clips[clip_index];
+  if (c.frame_count < 3) return Status::error("adapt: clip '" + c.name + "' has fewer than 3 frames");
+  const TerrainParams& p = params;
+  struct Check {
+    const char* name;
+    bool ok;
+  } checks[] = {
+      {"speedThreshold", in_range(p.speed_threshold, 0.01f, 10.0f)},
+      {"heightThreshold", in_range(p.height_threshold, 0.001f, 1.0f)},
+      {"medianWindow", p.median_window >= 1 && p.median_window <= 61},
+      {"rootHalflife", in_range(p.root_halflife, 0.0f, 2.0f)},
+      {"hipHalflife", in_range(p.hip_halflife, 0.0f, 2.0f)},
+      {"blendIn", p.blend_in >= 0 && p.blend_in <= 120},
+      {"blendOut", p.blend_out >= 0 && p.blend_out <= 120},
+      {"clearance", in_range(p.clearance, 0.0f, 0.5f)},
+      {"stretchMin", in_range(p.stretch_min, 0.5f, 1.0f)},
+      {"stretchMax", in_range(p.stretch_max, 1.0f, 2.0f)},
+      {"balanceGain", in_range(p.balance_gain, 0.0f, 2.0f)},
+      {"forwardSpeed", in_range(p.forward_speed, -10.0f, 10.0f)},
+      {"rayWindowAbove", in_range(p.ray_window_above, 0.0f, 10.0f)},
+      {"rayWindowBelow", in_range(p.ray_window_below, 0.01f, 100.0f)},
+      {"rayDirection", p.ray_direction.allFinite() && p.ray_direction.norm() > 1e-6f},
+      {"ikTolerance", in_range(p.ik_tolerance, 1e-5f, 0.1f)},
+      {"ikIterations", p.ik_iterations >= 1 && p.ik_iterations <= 1000},
+      {"ikDeadlockStep", p.ik_deadlock_step > 0.0f && p.ik_deadlock_step <= 6.2831853f},
+  };
+  for (const Check& ch : checks)
+    if (!ch.ok) return Status::error(std::string("adapt: parameter ") + ch.name + " is out of range");
+  return Status::success();
+}
+
+Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
+  Status s = validate();
+  if (!s) return s;
+  out = TerrainAdaptResult{};
+  const Skeleton& sk = input->skeleton;
+  Clip clip = input->clips[clip_index];
+  const int n = clip.frame_count;
+  const float fps = clip.fps;
+  const ProjectOptions project = project_options(params);
+  const double t0 = now_ms();
+
+  // In-place cycles walk forward so their feet plant instead of sliding back.
+  if (params.forward_speed != 0.0f) {
+    const int root = 0;
+    for (int f = 0; f < n; ++f) clip.at(f, root).translation += Vec3(0, 0, params.forward_speed * f / fps);
+  }
+
+  // 2, 4. Capture floor, clearances and contacts of the input.
+  TerrainAnalysis& an = out.analysis;
+  s = analyse_clip(sk, clip, params, feet, tags, an);
+  if (!s) return s;
+  const FootMap& fm = an.feet;
+  ClipMotion motion;
+  evaluate_motion(sk, clip, motion);
+  out.ms_analysis = static_cast<float>(now_ms() - t0);
+
+  // 3. Root projection.
+  const double t1 = now_ms();
+  std::vector<Vec3> hip(n);
+  for (int f = 0; f < n; ++f) hip[f] = motion.position(f, fm.hip);
+  root_offsets(hip, an.floor, *ground, project, params.root_halflife, fps, out.root_offset);
+  const Vec3 up = Vec3::UnitY();
+
+  // 5. Ankle targets per leg.
+  const int L = static_cast<int>(fm.legs.size());
+  std::vector<AnkleTargets> targets(L);
+  AnkleTargetOptions ao;
+  ao.blend_in = params.blend_in;
+  ao.blend_out = params.blend_out;
+  ao.clearance = params.clearance;
+  ao.project = project;
+  int k0 = 0;
+  for (int l = 0; l < L; ++l) {
+    const Leg& leg = fm.legs[l];
+    const int P = static_cast<int>(leg.points.size());
+    LegMotion lm;
+    lm.ankle_position.resize(n);
+    lm.ankle_rotation.resize(n);
+    lm.point_offset.assign(P, std::vector<Vec3>(n));
+    lm.input_height.assign(P, std::vector<float>(n));
+    for (int i = 0; i < P; ++i) {
+      lm.down.push_back(an.down[k0 + i]);
+      lm.clearance.push_back(an.clearance[k0 + i]);
+    }
+    for (int f = 0; f < n; ++f) {
+      const Vec3 a = motion.position(f, leg.ankle);
+      const Quat q = motion.rotation(f, leg.ankle);
+      lm.ankle_position[f] = a + up * out.root_offset[f];
+      lm.ankle_rotation[f] = q;
+      for (int i = 0; i < P; ++i) {
+        const Vec3 p = motion.point(f, leg.points[i]);
+        lm.point_offset[i][f] = q.inverse() * (p - a);
+        lm.input_height[i][f] = p.y() - an.floor.height(p);
+      }
+    }
+    ankle_targets(lm, *ground, an.floor, ao, targets[l]);
+    k0 += P;
+  }
+
+  // 6, 7. Hip target within the legs' stretch limits; 8a. counter-balancing shifts it further.
+  std::vector<std::vector<Vec3>> sockets(L, std::vector<Vec3>(n)), ankle(L);
+  std::vector<float> radius(L), max_radius(L);
+  for (int l = 0; l < L; ++l) {
+    for (int f = 0; f < n; ++f) sockets[l][f] = motion.position(f, fm.legs[l].upper) + up * out.root_offset[f];
+    ankle[l] = targets[l].position;
+    radius[l] = fm.legs[l].length;
+    max_radius[l] = fm.legs[l].length * params.stretch_max;
+  }
+  std::vector<Vec3> balance_shift(n, Vec3::Zero());
+  if (params.balance) {
+    std::vector<std::vector<int>> pivots(L);
+    for (int l = 0; l < L; ++l) pivots[l] = targets[l].pivot;
+    balance_offsets(hip, out.root_offset, an.floor, *ground, project, ankle, pivots, params.balance_gain,
+                    params.hip_halflife, fps, balance_shift);
+    for (int l = 0; l < L; ++l)
+      for (int f = 0; f < n; ++f) sockets[l][f] += balance_shift[f];
+  }
+  hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
+  for (int f = 0; f < n; ++f) out.hip_offset[f] += balance_shift[f];
+  out.ms_targets = static_cast<float>(now_ms() - t1);
+  for (const AnkleTargets& t : targets) {
+    out.ankle_target.push_back(t.position);
+    out.pivot.push_back(t.pivot);
+  }
+
+  // 8b. FABRIK places the ankles; the rest of the body keeps the input pose.
+  const double t2 = now_ms();
+  std::vector<JointLimits> limits(sk.joint_count());
+  FabrikSolver ik;
+  ik.skeleton = &sk;
+  ik.limits = &limits;
+  ik.tolerance = params.ik_tolerance;
+  ik.max_iterations = params.ik_iterations;
+  ik.deadlock_step = params.ik_deadlock_step;
+  for (const Leg& leg : fm.legs) {
+    IkEffector e;
+    e.joint = leg.ankle;
+    e.has_orientation = true;
+    e.chain_root = leg.upper;
+    ik.effectors.push_back(e);
+  }
+  FabrikContext ctx;
+  FabrikResult r;
+  std::vector<Transform> local(sk.joint_count());
+  std::vector<Mat4> model;
+  out.clip = clip;
+  for (int f = 0; f < n; ++f) {
+    std::copy(clip.local.begin() + static_cast<size_t>(f) * clip.joint_count,
+              clip.local.begin() + static_cast<size_t>(f + 1) * clip.joint_count, local.begin());
+    local_to_model(sk, local, model);
+    translate_model(sk, model, fm.hip, up * out.root_offset[f] + out.hip_offset[f], local);
+    for (int l = 0; l < L; ++l) {
+      ik.effectors[l].target_model = targets[l].position[f];
+      ik.effectors[l].orientation_model = targets[l].rotation[f];
+      // Stretch only as far as this frame needs (FABRIK alone would use any length in range).
+      const Leg& leg = fm.legs[l];
+      const float need = (sockets[l][f] + out.hip_offset[f] - balance_shift[f] - targets[l].position[f]).norm() / leg.length;
+      for (int j : {leg.knee, leg.ankle}) {
+        limits[j].length_min = 1.0f;
+        limits[j].length_max = std::clamp(need * 1.001f, 1.0f, params.stretch_max);
+      }
+    }
+    ik.pose_local = &local;
+    s = ik.run(r, ctx);
+    if (!s) return Status::error("adapt: frame " + std::to_string(f) + ": " + s.message);
+    if (!r.converged) ++out.ik_unconverged_frames;
+    for (const Leg& leg : fm.legs) swivel_knee(sk, motion, f, leg, targets[&leg - fm.legs.data()].rotation[f], r.local, model);
+    for (int j = 0; j < sk.joint_count(); ++j) {
+      const Transform& t = r.local[j];
+      if (!t.translation.allFinite() || !t.rotation.coeffs().allFinite())
+        return Status::error("adapt: frame " + std::to_string(f) + ": the IK produced a non-finite pose");
+      out.clip.at(f, j) = t;
+    }
+  }
+  out.ms_ik = static_cast<float>(now_ms() - t2);
+
+  // Quality figures of the result.
+  ClipMotion adapted;
+  evaluate_motion(sk, out.clip, adapted);
+  MetricsInput mi;
+  mi.input = &motion;
+  mi.output = &adapted;
+  mi.feet = &fm;
+  mi.ground = ground;
+  mi.floor = an.floor;
+  mi.clearance = an.clearance;
+  mi.down = an.down;
+  mi.first = an.first_frame;
+  mi.project = project;
+  out.metrics = terrain_metrics(mi);
+  return Status::success();
+}
+
+}  // namespace rigless

@@ -1,0 +1,41 @@
+// Ankle targets by foot-step phase (§4.1.3): foot up keeps every foot point at least its
+// clearance over the ground under it; into and out of foot down blend the displacement to the
+// contact target over a number of frames [Kovar et al. 2002]; foot down locks the joint in
+// contact (no sliding) and rolls the foot about it, heel -> ball -> toe, by the foot's own
+// rotation since the contact started. At contact the foot takes the ground's slope.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "../ground/ground.h"
+#include "capture_floor.h"
+
+namespace rigless {
+
+struct AnkleTargetOptions {
+  int blend_in = 8;        // frames to blend into a contact, >= 0
+  int blend_out = 8;       // frames to blend out of a contact, >= 0
+  float clearance = 0.0f;  // metres kept over each point's own clearance while the foot is up
+  ProjectOptions project;  // ray casts to the ground
+};
+
+// One leg of the clip, already moved by the root projection. All model space.
+struct LegMotion {
+  std::vector<Vec3> ankle_position;               // #frames
+  std::vector<Quat> ankle_rotation;               // #frames
+  std::vector<std::vector<Vec3>> point_offset;    // #P x #frames foot point in the ankle's frame
+  std::vector<std::vector<uint8_t>> down;         // #P x #frames contacts
+  std::vector<float> clearance;                   // #P height of each point over the floor in contact
+  std::vector<std::vector<float>> input_height;   // #P x #frames height over the capture floor (input)
+};
+
+struct AnkleTargets {
+  std::vector<Vec3> position;    // #frames ankle target, model space
+  std::vector<Quat> rotation;    // #frames
+  std::vector<int> pivot;        // #frames foot point locked on that frame, -1 while the foot is up
+};
+
+void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor,
+                   const AnkleTargetOptions& options, AnkleTargets& out);
+
+}  // namespace rigless

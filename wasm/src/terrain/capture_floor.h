@@ -1,0 +1,32 @@
+// The floor the clip was captured on (§4.1, "Capture floor"): real mocap floors are neither at
+// y = 0 nor level, so the clip's own floor is fitted as a plane through the contact samples of
+// the foot points, and each point's clearance over it is what the adaptation keeps.
+#pragma once
+#include <vector>
+
+#include "../core/clip.h"
+#include "../core/skeleton.h"
+#include "../core/status.h"
+#include "motion.h"
+
+namespace rigless {
+
+// The first frame to analyse: 1 when frame 0 is an added T-pose (CMU MotionBuilder releases),
+// detected as a pose jump from frame 0 to 1 far above the clip's usual per-frame change.
+int first_analysed_frame(const ClipMotion& motion, int root_joint);
+
+struct CaptureFloor {
+  float slope_x = 0.0f, slope_z = 0.0f, offset = 0.0f;  // y = slope_x * x + slope_z * z + offset (model space)
+  float height(const Vec3& p) const { return slope_x * p.x() + slope_z * p.z() + offset; }
+  Vec3 normal() const { return Vec3(-slope_x, 1.0f, -slope_z).normalized(); }
+};
+
+// tracks  #P foot point tracks (#frames positions each); frames before `first` are ignored.
+// Samples slower than speed_threshold (m/s) are the candidates; a robust least-squares fit of
+// one plane with a height per point (the clearance) keeps, over 4 rounds, the samples within
+// `band` metres above the current fit. The floor passes through the lowest point's contacts,
+// so the lowest clearance is 0. Fails when a point has no slow sample.
+Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first, float fps, float speed_threshold,
+                         CaptureFloor& out_floor, std::vector<float>& out_clearance);
+
+}  // namespace rigless

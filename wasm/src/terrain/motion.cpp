@@ -1,0 +1,43 @@
+#include "motion.h"
+
+#include <algorithm>
+
+#include "../core/fk.h"
+
+namespace rigless {
+
+void evaluate_motion(const Skeleton& skeleton, const Clip& clip, ClipMotion& out) {
+  out.frames = clip.frame_count;
+  out.joints = skeleton.joint_count();
+  out.fps = clip.fps;
+  out.model.resize(static_cast<size_t>(out.frames) * out.joints);
+  std::vector<Transform> local;
+  std::vector<Mat4> model;
+  for (int f = 0; f < out.frames; ++f) {
+    local.assign(clip.local.begin() + static_cast<size_t>(f) * clip.joint_count,
+                 clip.local.begin() + static_cast<size_t>(f + 1) * clip.joint_count);
+    local_to_model(skeleton, local, model);
+    std::copy(model.begin(), model.end(), out.model.begin() + static_cast<size_t>(f) * out.joints);
+  }
+}
+
+std::vector<Vec3> point_track(const ClipMotion& motion, const FootPoint& point) {
+  std::vector<Vec3> out(motion.frames);
+  for (int f = 0; f < motion.frames; ++f) out[f] = motion.point(f, point);
+  return out;
+}
+
+std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int first, bool horizontal_only) {
+  const int n = static_cast<int>(track.size());
+  std::vector<float> out(n, 0.0f);
+  for (int f = first; f < n; ++f) {
+    const int a = std::max(first, f - 1), b = std::min(n - 1, f + 1);
+    if (b <= a) continue;
+    Vec3 d = track[b] - track[a];
+    if (horizontal_only) d.y() = 0.0f;
+    out[f] = d.norm() * fps / static_cast<float>(b - a);
+  }
+  return out;
+}
+
+}  // namespace rigless

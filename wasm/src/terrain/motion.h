@@ -1,0 +1,33 @@
+// A clip evaluated once: model-space matrices of every joint on every frame, and the tracks of
+// foot points the terrain stages read.
+#pragma once
+#include <vector>
+
+#include "../core/clip.h"
+#include "../core/skeleton.h"
+#include "feet.h"
+
+namespace rigless {
+
+struct ClipMotion {
+  int frames = 0, joints = 0;
+  float fps = 30.0f;
+  std::vector<Mat4> model;  // #frames*#J, index frame * joints + joint
+
+  const Mat4& at(int frame, int joint) const { return model[static_cast<size_t>(frame) * joints + joint]; }
+  Vec3 position(int frame, int joint) const { return at(frame, joint).block<3, 1>(0, 3); }
+  Quat rotation(int frame, int joint) const {
+    return Quat(at(frame, joint).block<3, 3>(0, 0).colwise().normalized().eval()).normalized();
+  }
+  Vec3 point(int frame, const FootPoint& p) const { return (at(frame, p.joint) * p.offset_local.homogeneous()).head<3>(); }
+};
+
+void evaluate_motion(const Skeleton& skeleton, const Clip& clip, ClipMotion& out);
+
+// #frames positions of one foot point.
+std::vector<Vec3> point_track(const ClipMotion& motion, const FootPoint& point);
+
+// #frames speeds (m/s) by central differences (one-sided at the ends of [first, #frames)).
+std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int first, bool horizontal_only);
+
+}  // namespace rigless
