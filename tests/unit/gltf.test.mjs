@@ -331,6 +331,28 @@ describe('GLB export of the features above', () => {
   });
 });
 
+describe('a static mesh without skin or animation', () => {
+  it('imports as a baked mesh with no joints and exports a valid GLB', async () => {
+    const d = new GltfDoc();
+    d.node({ name: 'base', scale: [2, 2, 2], children: [1] });
+    d.node({ name: 'tri', translation: [1, 0, 0], mesh: 0 });
+    d.json.scenes[0].nodes = [0];
+    const pos = d.accessor(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]), 'VEC3', { min: [0, 0, 0], max: [1, 1, 0] });
+    d.json.meshes = [{ primitives: [{ attributes: { POSITION: pos } }] }];
+    const asset = load(d.glb(), 'static.glb');
+    expect(asset.info.jointNames).toEqual([]);
+    expect(Array.from(asset.mesh(0).positions)).toEqual([2, 0, 0, 4, 0, 0, 2, 2, 0]); // base * tri
+    expect(asset.mesh(0).skinJoints).toBeUndefined();
+    const r = asset.export('glb');
+    expect(r.ok).toBe(true);
+    expect((await validateBytes(r.bytes)).issues.numErrors).toBe(0);
+    const again = load(r.bytes, 'again.glb');
+    expect(Array.from(again.mesh(0).positions)).toEqual(Array.from(asset.mesh(0).positions));
+    asset.dispose();
+    again.dispose();
+  });
+});
+
 describe('broken glTF files are error values that say where, never aborts', () => {
   const expectError = (bytes, name, pattern) => {
     const r = core.loadAsset(bytes, name);

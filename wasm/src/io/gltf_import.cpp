@@ -2,6 +2,7 @@
 // joints plus their ancestors, so world transforms stay exact), then clips and meshes.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 
@@ -227,9 +228,11 @@ Status import_gltf(const std::vector<uint8_t>& bytes, Asset& out) {
   } else if (out.skeleton.joint_count() > 0) {
     height = rest_height(out.skeleton);
   }
-  if (height > 5.0f || (height > 0 && height < 0.05f))
-    out.notes.push_back("figure is " + std::to_string(height) +
-                        " units tall: the file is probably not in metres (glTF says metres, so nothing was rescaled)");
+  if (height > 5.0f || (height > 0 && height < 0.05f)) {
+    char text[128];
+    std::snprintf(text, sizeof text, "figure is %.3g units tall: the file is probably not in metres", height);
+    out.notes.push_back(std::string(text) + " (glTF says metres, so nothing was rescaled)");
+  }
   return Status::success();
 }
 

@@ -2,6 +2,7 @@
 // (LINEAR lerp/slerp, STEP, CUBICSPLINE Hermite) on one fixed frame grid per animation.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
