@@ -25,6 +25,7 @@ export function createPanel(store, samples, actions) {
   const controllers = [];
   for (const g of paramGroups()) {
     const folder = gui.addFolder(g.label);
+    if (g.group !== 'view') folder.close(); // the jobs' groups open on demand
     for (const def of g.params) {
       values[def.key] = def.default;
       let c;

@@ -136,6 +136,13 @@ export class Character {
     return box;
   }
 
+  /** Height of the figure in its units: the core's rest-pose figure height, else the meshes' extent. */
+  height() {
+    if (this.info.figureHeight > 0) return this.info.figureHeight;
+    const size = new THREE.Box3().setFromObject(this.meshes).getSize(new THREE.Vector3());
+    return Math.max(size.x, size.y, size.z) || 1;
+  }
+
   setVisible({ mesh, skeleton }) {
     this.meshes.visible = mesh;
     if (this.skeleton) this.skeleton.visible = skeleton;

@@ -74,7 +74,12 @@ export class WalkScene {
       this.character.dispose();
     }
     this.character = character;
-    if (character) this.scene.add(character.group);
+    if (character) {
+      this.scene.add(character.group);
+      // 1 m cells for a human; a figure in other units (cm, 79-unit fox) gets cells of its scale.
+      const cell = 10 ** Math.floor(Math.log10(character.height() / 1.8) + 0.5);
+      this.grid.scale.setScalar(Number.isFinite(cell) ? cell : 1);
+    }
     this.needsRender = true;
   }
 
