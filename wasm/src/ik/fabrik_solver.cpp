@@ -477,30 +477,30 @@ Status FabrikSolver::validate() const {
   if (deadlock_window < 1) return Status::error("IK: deadlock_window must be >= 1");
   if (!(deadlock_step > 0 && deadlock_step <= kTwoPi))
     return Status::error("IK: deadlock_step must lie in (0, 2pi] radians");
-  std::vector<char> used(n, 0);
   for (size_t e = 0; e < effectors.size(); ++e) {
     const IkEffector& eff = effectors[e];
-    const std::string who = "IK effector " + std::to_string(e);
+    // Messages are built only on failure: validation runs on every solve.
+    const auto who = [&] { return "IK effector " + std::to_string(e); };
     if (eff.joint < 0 || eff.joint >= n)
-      return Status::error(who + ": joint index " + std::to_string(eff.joint) + " is not in the skeleton");
-    const std::string name = who + " ('" + sk.names[eff.joint] + "')";
-    if (used[eff.joint]) return Status::error(name + ": the joint is already an effector");
-    used[eff.joint] = 1;
-    if (!eff.target_model.allFinite()) return Status::error(name + ": target is not a finite position");
+      return Status::error(who() + ": joint index " + std::to_string(eff.joint) + " is not in the skeleton");
+    const auto name = [&] { return who() + " ('" + sk.names[eff.joint] + "')"; };
+    for (size_t other = 0; other < e; ++other)
+      if (effectors[other].joint == eff.joint) return Status::error(name() + ": the joint is already an effector");
+    if (!eff.target_model.allFinite()) return Status::error(name() + ": target is not a finite position");
     if (eff.has_orientation && (!eff.orientation_model.coeffs().allFinite() || eff.orientation_model.norm() < 1e-6f))
-      return Status::error(name + ": target orientation is not a finite rotation");
+      return Status::error(name() + ": target orientation is not a finite rotation");
     if (eff.chain_root >= n || eff.chain_root < -1)
-      return Status::error(name + ": chain root " + std::to_string(eff.chain_root) + " is not in the skeleton");
+      return Status::error(name() + ": chain root " + std::to_string(eff.chain_root) + " is not in the skeleton");
     bool found = eff.chain_root < 0;
     for (int j = eff.joint; j >= 0 && !found; j = sk.parents[j]) found = j == eff.chain_root;
     if (!found)
-      return Status::error(name + ": chain root '" + sk.names[eff.chain_root] + "' is not one of its ancestors");
+      return Status::error(name() + ": chain root '" + sk.names[eff.chain_root] + "' is not one of its ancestors");
     // Every bone the chain moves needs a direction.
     for (int j = eff.joint; j != eff.chain_root && sk.parents[j] >= 0; j = sk.parents[j]) {
       const Vec3& rest = sk.rest_local[j].translation;
       const Vec3& now = pose_local ? (*pose_local)[j].translation : rest;
       if (rest.norm() < 1e-6f || now.norm() < 1e-6f)
-        return Status::error(name + ": zero-length bone: joint '" + sk.names[j] + "' sits on its parent '" +
+        return Status::error(name() + ": zero-length bone: joint '" + sk.names[j] + "' sits on its parent '" +
                              sk.names[sk.parents[j]] + "' (choose a chain root below it)");
     }
   }
