@@ -1,6 +1,7 @@
 // BVH import: a recursive-descent parser of the HIERARCHY, then one motion line per frame.
 #include "bvh.h"
 
+#include <cctype>
 #include <cmath>
 #include <unordered_map>
 
@@ -188,7 +189,7 @@ Status motion_header(TextScanner& s, int& frames, double& frame_time) {
   frames = static_cast<int>(n);
   if (!s.next_token_any_line(tok) || tok != "Frame" || !s.next_token_any_line(tok) || !colon("Time", value))
     return err("expected 'Frame Time: <seconds>' after Frames");
-  if (!parse_finite(value, frame_time) || !(frame_time > 0.0))
+  if (!parse_finite(value, frame_time) || !(frame_time >= 1e-6))  // below a microsecond fps overflows
     return err("Frame Time: " + quoted(value) + " is not a positive number of seconds");
   if (s.next_token(tok)) return err("unexpected " + quoted(tok) + " after Frame Time");
   return Status::success();

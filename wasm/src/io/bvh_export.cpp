@@ -1,11 +1,11 @@
 // BVH export: world transforms in double precision are re-expressed as unscaled local offsets and
 // rotations, then as Z-X-Y Euler angles, so the written file reproduces the world joint positions
 // even when the source had rest rotations or joint scale.
+#include "bvh.h"
+
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
-
-#include "bvh.h"
 
 namespace rigless {
 namespace {

@@ -8,7 +8,6 @@
 #include <map>
 #include <set>
 
-#include "../core/fk.h"
 #include "obj_triangulate.h"
 #include "text_scan.h"
 #include "units.h"
@@ -200,6 +199,68 @@ struct Dropped {
   std::string first;
 };
 
+// What the meshes of a file had converted or dropped, for the notes.
+struct Tally {
+  size_t ear_clipped = 0, non_convex_quads = 0;
+  bool flipped_uvs = false;
+  Dropped uvs{"UVs"}, normals{"normals"};
+};
+
+// The mesh of one group: the vertices its faces use, in file order, triangulated faces, and UVs
+// and normals when they map one to one. local: #V scratch, file vertex -> mesh vertex.
+Mesh group_mesh(const ObjFile& f, const std::string& name, const std::vector<size_t>& faces, float scale,
+                std::vector<int>& local, Tally& tally) {
+  Mesh m;
+  m.name = name;
+  std::vector<int> used;
+  for (size_t fi : faces)
+    for (size_t k = 0; k < f.faces[fi].count; ++k) used.push_back(f.corners[f.faces[fi].first + k].v);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  for (size_t i = 0; i < used.size(); ++i) {
+    local[used[i]] = static_cast<int>(i);
+    m.positions.push_back(f.positions[used[i]]);
+  }
+  std::vector<std::pair<int, int>> uv_corners, normal_corners;  // (mesh vertex, file attribute index)
+  std::vector<uint32_t> polygon;
+  for (size_t fi : faces) {
+    polygon.clear();
+    for (size_t k = 0; k < f.faces[fi].count; ++k) {
+      const Corner& c = f.corners[f.faces[fi].first + k];
+      polygon.push_back(static_cast<uint32_t>(local[c.v]));
+      uv_corners.emplace_back(local[c.v], c.vt);
+      normal_corners.emplace_back(local[c.v], c.vn);
+    }
+    const PolygonKind kind = triangulate_polygon(m.positions, polygon, m.triangles);
+    tally.ear_clipped += kind == PolygonKind::kEarClipped;
+    tally.non_convex_quads += kind == PolygonKind::kNonConvexQuad;
+  }
+  std::vector<Eigen::Vector2d> uvs;
+  std::string why;
+  if (!f.uvs.empty() && !per_vertex(f.uvs, uv_corners, used.size(), uvs, why)) tally.uvs.add(name, why);
+  for (const Eigen::Vector2d& t : uvs) m.uvs.emplace_back(static_cast<float>(t.x()), static_cast<float>(1.0 - t.y()));
+  tally.flipped_uvs = tally.flipped_uvs || !m.uvs.empty();
+  if (!f.normals.empty() && !per_vertex(f.normals, normal_corners, used.size(), m.normals, why))
+    tally.normals.add(name, why);
+  for (Vec3& p : m.positions) p *= scale;
+  return m;
+}
+
+// OBJ has no units: the numbers are metres unless the caller gives a scale; say which unit the
+// height suggests otherwise.
+std::string unit_note(const std::vector<Vec3>& positions, const ObjImportOptions& options) {
+  if (options.unit_scale > 0.0f) return "units: " + format_number(options.unit_scale, 6) + " m/unit as given";
+  float lo = INFINITY, hi = -INFINITY;
+  for (const Vec3& p : positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+  const float height = hi - lo;
+  std::string note = "units: OBJ has none, the file's numbers are kept as metres (height " + format_number(height) + ")";
+  const LengthUnit unit = guess_length_unit(height);
+  if (unit.metres_per_unit != 1.0f)
+    note += "; the height suggests " + describe(unit) + ": give a unit scale of " + format_number(unit.metres_per_unit, 6) +
+            " to convert";
+  return note;
+}
+
 }  // namespace
 
 Status import_obj(const std::string& text, const ObjImportOptions& options, Asset& out) {
@@ -223,53 +284,18 @@ Status import_obj(const std::string& text, const ObjImportOptions& options, Asse
   }
   std::vector<std::vector<size_t>> faces_of(f.groups.size());
   for (size_t i = 0; i < f.faces.size(); ++i) faces_of[f.faces[i].group].push_back(i);
-  size_t ear_clipped = 0, non_convex_quads = 0;
-  bool flipped_uvs = false;
-  Dropped uv_drops("UVs"), normal_drops("normals");
+  Tally tally;
   std::vector<int> local(f.positions.size(), -1);
-  for (size_t g = 0; g < f.groups.size(); ++g) {
-    Mesh m;
-    m.name = f.groups[g];
-    // The group's vertices in file order.
-    std::vector<int> used;
-    for (size_t fi : faces_of[g])
-      for (size_t k = 0; k < f.faces[fi].count; ++k) used.push_back(f.corners[f.faces[fi].first + k].v);
-    std::sort(used.begin(), used.end());
-    used.erase(std::unique(used.begin(), used.end()), used.end());
-    for (size_t i = 0; i < used.size(); ++i) {
-      local[used[i]] = static_cast<int>(i);
-      m.positions.push_back(f.positions[used[i]]);
-    }
-    std::vector<std::pair<int, int>> uv_corners, normal_corners;
-    std::vector<uint32_t> polygon;
-    for (size_t fi : faces_of[g]) {
-      polygon.clear();
-      for (size_t k = 0; k < f.faces[fi].count; ++k) {
-        const Corner& c = f.corners[f.faces[fi].first + k];
-        polygon.push_back(static_cast<uint32_t>(local[c.v]));
-        uv_corners.emplace_back(local[c.v], c.vt);
-        normal_corners.emplace_back(local[c.v], c.vn);
-      }
-      const PolygonKind kind = triangulate_polygon(m.positions, polygon, m.triangles);
-      ear_clipped += kind == PolygonKind::kEarClipped;
-      non_convex_quads += kind == PolygonKind::kNonConvexQuad;
-    }
-    std::vector<Eigen::Vector2d> uvs;
-    std::string why;
-    if (!f.uvs.empty() && !per_vertex(f.uvs, uv_corners, used.size(), uvs, why)) uv_drops.add(m.name, why);
-    for (const Eigen::Vector2d& t : uvs) m.uvs.emplace_back(static_cast<float>(t.x()), static_cast<float>(1.0 - t.y()));
-    if (!m.uvs.empty()) flipped_uvs = true;
-    if (!f.normals.empty() && !per_vertex(f.normals, normal_corners, used.size(), m.normals, why))
-      normal_drops.add(m.name, why);
-    for (Vec3& p : m.positions) p *= scale;
-    out.meshes.push_back(std::move(m));
-  }
-  for (const Dropped* d : {&uv_drops, &normal_drops})
+  for (size_t g = 0; g < f.groups.size(); ++g)
+    out.meshes.push_back(group_mesh(f, f.groups[g], faces_of[g], scale, local, tally));
+
+  for (const Dropped* d : {&tally.uvs, &tally.normals})
     if (d->count) out.notes.push_back(d->note(f.groups.size()));
-  if (flipped_uvs) out.notes.push_back("UVs: v flipped (1 - v) from OBJ's bottom-left origin to glTF's top-left");
-  if (ear_clipped) out.notes.push_back(std::to_string(ear_clipped) + " non-convex polygons triangulated by ear clipping");
-  if (non_convex_quads)
-    out.notes.push_back(std::to_string(non_convex_quads) +
+  if (tally.flipped_uvs) out.notes.push_back("UVs: v flipped (1 - v) from OBJ's bottom-left origin to glTF's top-left");
+  if (tally.ear_clipped)
+    out.notes.push_back(std::to_string(tally.ear_clipped) + " non-convex polygons triangulated by ear clipping");
+  if (tally.non_convex_quads)
+    out.notes.push_back(std::to_string(tally.non_convex_quads) +
                         " non-convex quads split from their first vertex like the others, so that shapes of one "
                         "topology triangulate alike");
   if (!f.ignored.empty()) {
@@ -277,21 +303,7 @@ Status import_obj(const std::string& text, const ObjImportOptions& options, Asse
     for (const std::string& k : f.ignored) list += (list.empty() ? "" : ", ") + k;
     out.notes.push_back("ignored OBJ statements: " + list);
   }
-
-  // Units: OBJ has none, so the numbers are metres unless the caller says otherwise.
-  float lo = INFINITY, hi = -INFINITY;
-  for (const Vec3& p : f.positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
-  const float height = hi - lo;
-  if (options.unit_scale > 0.0f) {
-    out.notes.push_back("units: " + format_number(scale, 6) + " m/unit as given");
-  } else {
-    const LengthUnit unit = guess_length_unit(height);
-    std::string note = "units: OBJ has none, the file's numbers are kept as metres (height " + format_number(height) + ")";
-    if (unit.metres_per_unit != 1.0f)
-      note += "; the height suggests " + describe(unit) + ": give a unit scale of " +
-              format_number(unit.metres_per_unit, 6) + " to convert";
-    out.notes.push_back(note);
-  }
+  out.notes.push_back(unit_note(f.positions, options));
   return Status::success();
 }
 

@@ -1,8 +1,9 @@
+// OBJ export: every mesh as an object, numbers with enough digits to re-import the same floats.
+#include "obj.h"
+
 #include <cctype>
 #include <cstdio>
 #include <set>
-
-#include "obj.h"
 
 namespace rigless {
 namespace {
