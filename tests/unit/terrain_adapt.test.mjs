@@ -95,3 +95,37 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
   });
 });
+
+describe('adapt: the built-in walk (heel, ball and toe joints) and a skinned glTF', () => {
+  it('sample walk on flat ground meets every figure of the issue', async () => {
+    const core = await loadCore();
+    const asset = core.sample('walk').asset;
+    const { ground } = groundFromPreset(core, { kind: 'flat' });
+    const r = adapt(core, asset, ground);
+    expect(r.ok).toBe(true);
+    const m = r.report.metrics;
+    expect(r.report.points.map((p) => p.derived)).toEqual([false, false, false, false, false, false]);
+    expect(m.maxSink).toBeLessThan(0.01);
+    expect(m.maxContactError).toBeLessThan(0.01);
+    expect(m.maxDrift).toBeLessThan(0.005);
+    expect(m.rootAccelOutput).toBeLessThanOrEqual(m.rootAccelInput + 0.01);
+    expect(m.minKneeAgreement).toBeGreaterThan(0.9);
+    r.asset.dispose();
+    ground.dispose();
+    asset.dispose();
+  });
+
+  it.skipIf(!hasData)('CesiumMan keeps its skinned mesh in the adapted GLB', async () => {
+    const core = await loadCore();
+    const input = core.loadAsset(readData('gltf/CesiumMan.glb'), 'CesiumMan.glb').asset;
+    const { ground } = groundFromPreset(core, { kind: 'flat' });
+    const r = adapt(core, input, ground);
+    expect(r.ok).toBe(true);
+    const glb = r.asset.export('glb', 0);
+    expect(glb.ok).toBe(true);
+    const back = core.loadAsset(glb.bytes, 'adapted.glb').asset;
+    expect(back.info.jointNames).toEqual(input.info.jointNames);
+    expect(back.info.meshes.some((mesh) => mesh.skinned)).toBe(true);
+    for (const a of [back, r.asset, input, ground]) a.dispose();
+  });
+});
