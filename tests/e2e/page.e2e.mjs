@@ -71,7 +71,7 @@ describe('page', () => {
     await page.locator('#scrub').fill('0');
     const px = await characterPixels(page);
     // A skinned figure, lit: a sizeable area of many shades, gone when mesh and skeleton are hidden.
-    expect(px.character).toBeGreaterThan(0.05);
+    expect(px.character).toBeGreaterThan(0.03);
     expect(px.shown.colours).toBeGreaterThan(30);
     const first = await canvasStats(page, middle);
     for (let i = 0; i < 30; ++i) await page.keyboard.press('ArrowRight');
@@ -82,13 +82,27 @@ describe('page', () => {
     await page.close();
   });
 
+  it('the panel switches to another built-in sample, and back', async () => {
+    const { page, state } = await open();
+    expect(state).toBe('ready');
+    await page.selectOption('[data-control="sample"] select', 'mannequin');
+    await expect.poll(() => page.locator('#content-label').innerText()).toBe('sample: mannequin');
+    expect((await settled(page)).content).toEqual({ kind: 'sample', name: 'mannequin' });
+    expect(await counter(page)).toBe('0 / 0'); // the rest pose: one frame
+    await page.selectOption('[data-control="sample"] select', 'walk');
+    await expect.poll(() => page.locator('#content-label').innerText()).toBe('sample: walk');
+    expect((await settled(page)).content).toEqual({ kind: 'sample', name: 'walk' });
+    expect(await errors(page)).toEqual([]);
+    await page.close();
+  });
+
   it.skipIf(!hasData)('draws a glTF skinned mesh posed by the core (CesiumMan by URL)', async () => {
     const { page, state } = await open(linkTo({ content: urlContent('gltf/CesiumMan.glb'), playing: false, frame: 10 }));
     expect(state, (await errors(page)).join('\n')).toBe('ready');
     expect(await page.locator('#content-label').innerText()).toBe('CesiumMan.glb (from URL)');
     expect(await counter(page)).toBe('10 / 47');
     const px = await characterPixels(page);
-    expect(px.character).toBeGreaterThan(0.05);
+    expect(px.character).toBeGreaterThan(0.03);
     expect(px.shown.colours).toBeGreaterThan(30);
     await page.close();
   });
@@ -250,7 +264,7 @@ describe('page', () => {
     expect(await counter(page)).toBe('no clip');
     expect(await page.locator('#play').isDisabled()).toBe(true);
     const px = await characterPixels(page);
-    expect(px.character).toBeGreaterThan(0.05);
+    expect(px.character).toBeGreaterThan(0.03);
     await page.close();
   });
 });

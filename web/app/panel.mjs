@@ -16,6 +16,7 @@ export function createPanel(store, samples, actions) {
   const content = { sample: '', clip: 0, openFile: actions.openFile, frameCharacter: actions.frameCharacter };
   const contentFolder = gui.addFolder('Content');
   const sampleCtl = contentFolder.add(content, 'sample', ['', ...samples]).name('sample');
+  sampleCtl.domElement.dataset.control = 'sample';
   sampleCtl.onChange((name) => name && store.set({ content: { kind: 'sample', name } }));
   let clipCtl = contentFolder.add(content, 'clip', { '-': 0 }).name('clip');
   contentFolder.add(content, 'openFile').name('Open file…');
