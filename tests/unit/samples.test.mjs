@@ -108,12 +108,13 @@ describe('mannequin mesh', () => {
     expect(volume).toBeGreaterThan(0.04); // a 1.75 m person is ~0.07 m^3; a slim mannequin a bit less
     expect(volume).toBeLessThan(0.1);
     expect(agree / nf).toBeGreaterThan(0.99); // vertex normals point the way the faces do
-    let lo = Infinity, hi = -Infinity;
+    let lo = Infinity, hi = -Infinity, worstNormal = 0;
     for (let v = 0; v < nv; ++v) {
       lo = Math.min(lo, P[3 * v + 1]);
       hi = Math.max(hi, P[3 * v + 1]);
-      expect(Math.abs(norm(vec(m.normals, v)) - 1)).toBeLessThan(1e-4);
+      worstNormal = Math.max(worstNormal, Math.abs(norm(vec(m.normals, v)) - 1));
     }
+    expect(worstNormal).toBeLessThan(1e-4);
     expect(hi - lo).toBeGreaterThan(1.6);
     expect(hi - lo).toBeLessThan(1.9);
     expect(lo).toBeGreaterThan(-0.01); // standing on the ground
@@ -125,17 +126,21 @@ describe('mannequin mesh', () => {
     const nv = m.positions.length / 3;
     expect(m.skinJoints.length).toBe(4 * nv);
     const used = new Set();
+    let worstSum = 0, negative = 0, badJoint = 0;
     for (let v = 0; v < nv; ++v) {
       let sum = 0;
       for (let k = 0; k < 4; ++k) {
         const w = m.skinWeights[4 * v + k];
-        expect(w).toBeGreaterThanOrEqual(0);
-        expect(m.skinJoints[4 * v + k]).toBeLessThan(J);
+        if (w < 0) ++negative;
+        if (m.skinJoints[4 * v + k] >= J) ++badJoint;
         if (w > 0) used.add(m.skinJoints[4 * v + k]);
         sum += w;
       }
-      expect(Math.abs(sum - 1)).toBeLessThan(1e-5);
+      worstSum = Math.max(worstSum, Math.abs(sum - 1));
     }
+    expect(worstSum).toBeLessThan(1e-5);
+    expect(negative).toBe(0);
+    expect(badJoint).toBe(0);
     const names = mannequin.asset.info.jointNames;
     for (const n of ['Head', 'Spine1', 'LeftForeArm', 'RightHand', 'LeftLeg', 'RightFoot', 'LeftToeBase'])
       expect(used.has(names.indexOf(n)), n).toBe(true);
@@ -153,13 +158,15 @@ describe('mannequin mesh', () => {
     expect(blended).toBeGreaterThan(20);
     // rest model matrix * inverse bind = identity for every joint
     const model = mannequin.asset.modelMatrices(0, 0);
+    let worst = 0;
     for (let j = 0; j < J; ++j)
       for (let r = 0; r < 4; ++r)
         for (let c = 0; c < 4; ++c) {
           let s = 0;
           for (let k = 0; k < 4; ++k) s += model[16 * j + 4 * k + r] * m.inverseBind[16 * j + 4 * c + k];
-          expect(Math.abs(s - (r === c ? 1 : 0))).toBeLessThan(1e-5);
+          worst = Math.max(worst, Math.abs(s - (r === c ? 1 : 0)));
         }
+    expect(worst).toBeLessThan(1e-5);
   });
 
   it('"mannequin" holds one rest frame; "walk" has the same skeleton and mesh', () => {
