@@ -2,6 +2,7 @@
 // a humanoid with four effectors, deadlock recovery, determinism and bad input.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
+import { hasData, readData } from './data.mjs';
 import { createIk, createIkFromAsset } from '../../wasm/js/ik.mjs';
 import {
   chain, dot, fk, norm, normalize, qaxis, qconj, qmul, qrot, random, randomInShell, sub, transformAt, twistAngle,
@@ -312,6 +313,43 @@ describe('FABRIK on a humanoid', () => {
       iterations += r.iterations;
     }
     expect(iterations / 20).toBeLessThan(200);
+    ik.dispose();
+    asset.dispose();
+  });
+});
+
+describe('FABRIK on real rigs', () => {
+  // A BVH (bones along +Y offsets, a zero-length LHipJoint above the legs) and a glTF rig under a
+  // Z-up root: feet lifted from the clip's first frame, legs as chains from the upper legs.
+  const rigs = [
+    { file: 'mocap/cmu_02_01_walk.bvh', legs: [['LeftFoot', 'LeftUpLeg'], ['RightFoot', 'RightUpLeg']] },
+    { file: 'gltf/CesiumMan.glb', legs: [['leg_joint_L_3', 'leg_joint_L_1'], ['leg_joint_R_3', 'leg_joint_R_1']] },
+  ];
+  it.skipIf(!hasData).each(rigs)('$file: lifted feet are reached and nothing above the legs moves', ({ file, legs }) => {
+    const loaded = core.loadAsset(readData(file), file);
+    expect(loaded.error).toBeUndefined();
+    const { asset } = loaded;
+    const { ik } = createIkFromAsset(core, asset);
+    const J = asset.info.jointNames.length;
+    const pose = asset.clipLocal(0).slice(0, J * 10);
+    const start = asset.modelPositions(0);
+    const lift = 0.03 * asset.info.figureHeight;
+    const effectors = legs.map(([foot, root]) => {
+      const j = ik.jointIndex(foot);
+      return { joint: foot, chainRoot: root, target: [start[j * 3], start[j * 3 + 1] + lift, start[j * 3 + 2] + lift / 2] };
+    });
+    const r = ik.solve({ effectors, pose, maxIterations: 64 });
+    expect(r.error).toBeUndefined();
+    expect(r.converged).toBe(true);
+    const moved = new Set(legs.flatMap(([foot, root]) => {
+      const out = [];
+      for (let j = ik.jointIndex(foot); j !== ik.jointIndex(root); j = asset.info.parents[j]) out.push(j);
+      return [...out, ik.jointIndex(root)];
+    }));
+    for (let j = 0; j < J; j++) {
+      if (moved.has(j)) continue;
+      for (let k = 0; k < 10; k++) expect(r.local[j * 10 + k]).toBeCloseTo(pose[j * 10 + k], 6);
+    }
     ik.dispose();
     asset.dispose();
   });

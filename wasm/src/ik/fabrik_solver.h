@@ -11,6 +11,14 @@
 //   ik.effectors = {{foot_l, target_l}, {foot_r, target_r}};
 //   FabrikResult r;
 //   Status s = ik.run(r);                    // r.local is the new frame, r.residuals per effector
+//
+// What moves: the joints on the paths from each effector up to its chain root. The top joint of
+// those paths (a base) keeps its position, its rotation is free; everything else follows by FK.
+// A joint with several moving children (a sub-base) takes the mean of their proposed positions
+// and the rotation that best fits all its child directions (their mean direction alone can be ~0,
+// e.g. a pelvis with the spine up and both legs down). Bone lengths are kept within
+// [length_min, length_max] × the rest length (exactly the rest length by default).
+// Deterministic: the same inputs give bit-identical outputs.
 #pragma once
 #include <vector>
 
