@@ -126,6 +126,16 @@ describe('adapt: the built-in walk (heel, ball and toe joints) and a skinned glT
     const back = core.loadAsset(glb.bytes, 'adapted.glb').asset;
     expect(back.info.jointNames).toEqual(input.info.jointNames);
     expect(back.info.meshes.some((mesh) => mesh.skinned)).toBe(true);
+    // An in-place cycle: it walks forward at the speed its supporting foot slid back, so its feet
+    // plant (contacts appear, and they hold).
+    const speed = Math.hypot(...r.report.forwardVelocity);
+    expect(speed).toBeGreaterThan(0.3);
+    expect(speed).toBeLessThan(3);
+    expect(r.report.points.every((p) => p.ranges.length >= 1)).toBe(true);
+    expect(r.report.metrics.maxDrift).toBeLessThan(0.005);
+    const still = adapt(core, input, ground, { params: { autoForward: false } });
+    expect(still.report.forwardVelocity).toEqual([0, 0, 0]);
+    still.asset.dispose();
     for (const a of [back, r.asset, input, ground]) a.dispose();
   });
 });

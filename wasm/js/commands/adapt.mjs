@@ -143,6 +143,7 @@ export async function run(argv, ctx) {
         firstFrame: r.firstFrame,
         captureFloor: r.floor,
         hip: r.hip,
+        forwardVelocity: r.forwardVelocity,
         legs: r.legs,
         contacts: r.points.map((p) => ({ joint: p.name, role: p.role, derived: p.derived, clearance: p.clearance, ranges: p.ranges })),
         params: Object.fromEntries(Object.entries(r.params).map(([k, v]) => [`terrain.${k}`, v])),

@@ -9,6 +9,7 @@
 #include "ankle_targets.h"
 #include "balance.h"
 #include "hip_target.h"
+#include "in_place.h"
 #include "motion.h"
 #include "root_projection.h"
 
@@ -143,11 +144,26 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   const ProjectOptions project = project_options(params);
   const double t0 = now_ms();
 
-  // In-place cycles walk forward so their feet plant instead of sliding back.
-  if (params.forward_speed != 0.0f) {
-    const int root = 0;
-    for (int f = 0; f < n; ++f) clip.at(f, root).translation += Vec3(0, 0, params.forward_speed * f / fps);
+  // In-place cycles walk forward so their feet plant instead of sliding back: at the speed
+  // given, or at the speed their supporting foot slides back.
+  Vec3 velocity = Vec3(0, 0, params.forward_speed);
+  if (params.forward_speed == 0.0f && params.auto_forward) {
+    TerrainAnalysis probe;
+    s = map_feet(sk, feet, probe.feet);
+    if (!s) return s;
+    ClipMotion m;
+    evaluate_motion(sk, clip, m);
+    const int first = first_analysed_frame(m, probe.feet.hip);
+    std::vector<std::vector<Vec3>> tracks;
+    for (const Leg& leg : probe.feet.legs)
+      for (const FootPoint& p : leg.points) tracks.push_back(point_track(m, p));
+    std::vector<Vec3> hip_track(n);
+    for (int f = 0; f < n; ++f) hip_track[f] = m.position(f, probe.feet.hip);
+    velocity = in_place_velocity(tracks, hip_track, first, fps, probe.feet.legs[0].length);
   }
+  out.forward_velocity = velocity;
+  if (velocity != Vec3::Zero())
+    for (int f = 0; f < n; ++f) clip.at(f, 0).translation += velocity * (f / fps);
 
   // 2, 4. Capture floor, clearances and contacts of the input.
   TerrainAnalysis& an = out.analysis;

@@ -34,6 +34,7 @@ struct TerrainAnalysis {
 struct TerrainAdaptResult {
   TerrainAnalysis analysis;
   Clip clip;                              // adapted: same name, frames, fps and joints as the input
+  Vec3 forward_velocity = Vec3::Zero();   // m/s added to the root (in-place cycles), model space
   std::vector<float> root_offset;         // #frames vertical root projection offset (m)
   std::vector<Vec3> hip_offset;           // #frames hip correction (reach + balance), model space
   std::vector<std::vector<Vec3>> ankle_target;  // #L x #frames ankle targets, model space

@@ -20,7 +20,8 @@ struct TerrainParams {
   float stretch_max = 1.03f;        // ...and stretch to this
   bool balance = true;              // counter-balancing: lean into steps up, back on steps down
   float balance_gain = 0.5f;        // m of hip shift per m of height between support and root ground
-  float forward_speed = 0.0f;       // m/s along +Z added to in-place cycles
+  float forward_speed = 0.0f;       // m/s along +Z added to in-place cycles; 0 = see auto_forward
+  bool auto_forward = true;         // in-place cycles walk at the speed their supporting foot slides back
   float ray_window_above = 0.5f;    // m: ground casts start this far above a joint...
   float ray_window_below = 3.0f;    // m: ...and end this far below it
   Vec3 ray_direction = Vec3(0, -1, 0);
