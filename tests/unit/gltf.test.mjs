@@ -376,6 +376,7 @@ describe('broken glTF files are error values that say where, never aborts', () =
     const d = meshDoc();
     const doc = { ...d.json, buffers: [{ byteLength: 400, uri: 'missing.bin' }] };
     expectError(json(doc), 'nobuf.gltf', /missing\.bin/);
+    expectError(packGlb({ ...d.json, buffers: [{ byteLength: 400 }] }, null), 'nobin.glb', /nobin\.glb: .*buffer/i);
   });
 
   it('bad accessors: no such bufferView, reading past the view, NaN', () => {
