@@ -855,3 +855,302 @@ EMSCRIPTEN_BINDINGS(rigless_terrain) {
   emscripten::function("terrainAdapt", &terrainAdapt);
 }
 // ---- end of terrain adaptation ----------------------------------------------------------
+
+// ---- auto-rig (issue 6): Skeleton Rest / Pose, pose tools, bone heat, skinning -------------
+#include "../src/autorig/bone_heat.h"
+#include "../src/autorig/pose_tools.h"
+#include "../src/autorig/skeleton_pose.h"
+#include "../src/autorig/skeleton_rest.h"
+#include "../src/autorig/skinning.h"
+
+namespace {
+
+namespace ar = rigless::autorig;
+
+std::vector<Vec3> autorig_vec3(const val& array) {
+  const std::vector<float> f = emscripten::convertJSArrayToNumberVector<float>(array);
+  std::vector<Vec3> out(f.size() / 3);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = Vec3(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+  return out;
+}
+val autorig_floats(const std::vector<Vec3>& v) { return to_js("Float32Array", v.empty() ? nullptr : v[0].data(), v.size() * 3); }
+val autorig_pose_js(const std::vector<Transform>& local) {
+  std::vector<float> out;
+  for (const Transform& t : local) push_transform(out, t);
+  return floats(out);
+}
+// #J*10 floats (as restLocal) -> transforms; false on a wrong size or non-finite value.
+bool autorig_pose_cpp(const std::vector<float>& f, size_t offset, int joints, std::vector<Transform>& out) {
+  if (f.size() < offset + static_cast<size_t>(joints) * 10) return false;
+  out.resize(joints);
+  for (int j = 0; j < joints; ++j) {
+    const float* p = f.data() + offset + 10 * j;
+    for (int k = 0; k < 10; ++k)
+      if (!std::isfinite(p[k])) return false;
+    out[j].translation = Vec3(p[0], p[1], p[2]);
+    out[j].rotation = Quat(p[6], p[3], p[4], p[5]).normalized();
+    out[j].scale = Vec3(p[7], p[8], p[9]);
+  }
+  return true;
+}
+
+// A rig built from one rest mesh; every later call (pose, weights, deform, export) uses it.
+class AutoRigHandle {
+ public:
+  // positions  #V*3 model space; indices  #F*3.
+  val build(const val& positions, const val& indices) {
+    rest_ = autorig_vec3(positions);
+    const std::vector<uint32_t> idx = emscripten::convertJSArrayToNumberVector<uint32_t>(indices);
+    triangles_.resize(idx.size() / 3);
+    for (size_t f = 0; f < triangles_.size(); ++f) triangles_[f] = {idx[3 * f], idx[3 * f + 1], idx[3 * f + 2]};
+    ar::SkeletonRestJob job;
+    job.positions = rest_;
+    job.triangles = triangles_;
+    weights_ = {};
+    const Status s = job.run(rig_);
+    built_ = s.ok;
+    return s ? val_ok() : error_value(s.message);
+  }
+
+  // { names, parents, positions #J*3, tips #J*3, restLocal #J*10, up, facing, left, height, notes }
+  val skeleton() const {
+    val out = val_ok();
+    val names = val::array(), parents = val::array(), notes = val::array();
+    for (int j = 0; j < rig_.skeleton.joint_count(); ++j) {
+      names.call<void>("push", rig_.skeleton.names[j]);
+      parents.call<void>("push", rig_.skeleton.parents[j]);
+    }
+    for (const std::string& n : rig_.notes) notes.call<void>("push", n);
+    out.set("names", names);
+    out.set("parents", parents);
+    out.set("positions", autorig_floats(rig_.joints_model));
+    out.set("tips", autorig_floats(rig_.tips_model));
+    out.set("restLocal", autorig_pose_js(rig_.skeleton.rest_local));
+    out.set("up", autorig_floats({rig_.frame.up}));
+    out.set("facing", autorig_floats({rig_.frame.facing}));
+    out.set("left", autorig_floats({rig_.frame.left}));
+    out.set("height", rig_.frame.height);
+    out.set("notes", notes);
+    return out;
+  }
+
+  // [{ joint, purpose, faces: Uint32Array (welded triangles cut), points: Float32Array #*3 }]
+  val rings() const {
+    val out = val::array();
+    std::vector<Vec3> pts;
+    for (const ar::RecordedRing& r : rig_.rings) {
+      val o = val::object();
+      o.set("joint", r.joint < 0 ? std::string() : rig_.skeleton.names[r.joint]);
+      o.set("purpose", r.purpose);
+      o.set("closed", r.ring.closed);
+      o.set("faces", to_js("Uint32Array", r.ring.faces.data(), r.ring.faces.size()));
+      ar::ring_points(r.ring, rig_.body.positions, pts);
+      o.set("points", autorig_floats(pts));
+      out.call<void>("push", o);
+    }
+    return out;
+  }
+
+  // Skeleton Pose from a posed mesh of the rest mesh's topology: { ok, local #J*10, positions #J*3 }.
+  val pose(const val& positions) const {
+    if (!built_) return error_value("no rest skeleton yet (build first)");
+    ar::SkeletonPoseJob job;
+    job.rig = &rig_;
+    job.positions = autorig_vec3(positions);
+    ar::PosedSkeleton posed;
+    const Status s = job.run(posed);
+    if (!s) return error_value(s.message);
+    val out = val_ok();
+    out.set("local", autorig_pose_js(posed.local));
+    out.set("positions", autorig_floats(posed.joints_model));
+    return out;
+  }
+
+  // Bone-heat weights: { ok, joints Uint16Array #V*4, weights Float32Array #V*4 }.
+  val weights() {
+    const Status s = ensure_weights();
+    if (!s) return error_value(s.message);
+    val out = val_ok();
+    out.set("joints", to_js("Uint16Array", weights_.joints[0].data(), weights_.joints.size() * 4));
+    out.set("weights", to_js("Float32Array", weights_.weights[0].data(), weights_.weights.size() * 4));
+    return out;
+  }
+
+  // Mesh Deform of one pose (#J*10 local) by "linear" or "dq" skinning: { ok, positions #V*3 }.
+  val deform(const val& local, const std::string& method) {
+    std::vector<Transform> pose;
+    if (!autorig_pose_cpp(emscripten::convertJSArrayToNumberVector<float>(local), 0, rig_.skeleton.joint_count(), pose))
+      return error_value("a pose needs " + std::to_string(rig_.skeleton.joint_count()) + " x 10 finite numbers");
+    if (method != "linear" && method != "dq") return error_value("unknown skinning method '" + method + "' (linear or dq)");
+    const Status s = ensure_weights();
+    if (!s) return error_value(s.message);
+    std::vector<Mat4> skin;
+    std::vector<Vec3> out_positions;
+    ar::skin_matrices(rig_.skeleton, pose, skin);
+    ar::skin_mesh(rest_, weights_, skin, method == "dq" ? ar::SkinMethod::dual_quaternion : ar::SkinMethod::linear,
+                  out_positions);
+    val out = val_ok();
+    out.set("positions", autorig_floats(out_positions));
+    return out;
+  }
+
+  // Pose Interpolate: #count*J*10 local poses from a to b (the key frames are evenly spaced).
+  val interpolate(const val& a, const val& b, int count) const {
+    const int J = rig_.skeleton.joint_count();
+    std::vector<Transform> pa, pb;
+    if (!autorig_pose_cpp(emscripten::convertJSArrayToNumberVector<float>(a), 0, J, pa) ||
+        !autorig_pose_cpp(emscripten::convertJSArrayToNumberVector<float>(b), 0, J, pb))
+      return error_value("a pose needs " + std::to_string(J) + " x 10 finite numbers");
+    std::vector<ar::KeyPose> keys;
+    ar::pose_interpolate(pa, pb, count, 1.0f, keys);
+    std::vector<float> f;
+    for (const ar::KeyPose& k : keys)
+      for (const Transform& t : k.local) push_transform(f, t);
+    val out = val_ok();
+    out.set("poses", floats(f));
+    return out;
+  }
+
+  // The pose at `frame` between key poses (#K frames ascending, #K*J*10 local poses).
+  val sampleKeys(const val& frames, const val& poses, float frame) const {
+    const int J = rig_.skeleton.joint_count();
+    const std::vector<float> fr = emscripten::convertJSArrayToNumberVector<float>(frames);
+    const std::vector<float> ps = emscripten::convertJSArrayToNumberVector<float>(poses);
+    std::vector<ar::KeyPose> keys(fr.size());
+    for (size_t k = 0; k < keys.size(); ++k) {
+      keys[k].frame = fr[k];
+      if (!autorig_pose_cpp(ps, k * J * 10, J, keys[k].local) || (k && !(fr[k] >= fr[k - 1])))
+        return error_value("key pose " + std::to_string(k) + " is malformed or out of frame order");
+    }
+    std::vector<Transform> out_pose;
+    ar::sample_key_poses(keys, frame, out_pose);
+    val out = val_ok();
+    out.set("local", autorig_pose_js(out_pose));
+    return out;
+  }
+
+  // Pose Fix: turns `joint` of a pose by the quaternion (x, y, z, w) in its own frame.
+  val fix(const val& local, const std::string& joint, float x, float y, float z, float w) const {
+    std::vector<Transform> pose;
+    if (!autorig_pose_cpp(emscripten::convertJSArrayToNumberVector<float>(local), 0, rig_.skeleton.joint_count(), pose))
+      return error_value("a pose needs " + std::to_string(rig_.skeleton.joint_count()) + " x 10 finite numbers");
+    const int j = rig_.skeleton.find(joint);
+    if (j < 0) return error_value("no joint named '" + joint + "'");
+    const Quat q = Quat(w, x, y, z);
+    if (!q.coeffs().allFinite() || q.norm() < 1e-6f) return error_value("the rotation is not a quaternion");
+    ar::pose_fix(pose, j, q.normalized());
+    val out = val_ok();
+    out.set("local", autorig_pose_js(pose));
+    return out;
+  }
+
+  // GLB of the rest mesh skinned to the skeleton, with the #F*J*10 frames (may be empty) as a clip.
+  val exportGlb(const val& frames, float fps, const std::string& clip_name) {
+    const Status s = ensure_weights();
+    if (!s) return error_value(s.message);
+    const int J = rig_.skeleton.joint_count();
+    const std::vector<float> f = emscripten::convertJSArrayToNumberVector<float>(frames);
+    if (f.size() % (J * 10)) return error_value("frames must hold whole poses of " + std::to_string(J) + " x 10 numbers");
+    if (!(fps > 0) || !std::isfinite(fps)) return error_value("fps must be positive");
+    Asset asset;
+    asset.source_format = "autorig";
+    asset.skeleton = rig_.skeleton;
+    Mesh mesh;
+    mesh.name = "autorig";
+    mesh.positions = rest_;
+    mesh.triangles = triangles_;
+    mesh.skin_joints = weights_.joints;
+    mesh.skin_weights = weights_.weights;
+    std::vector<Mat4> rest_model;
+    local_to_model(rig_.skeleton, rig_.skeleton.rest_local, rest_model);
+    for (const Mat4& m : rest_model) mesh.inverse_bind.push_back(m.inverse());
+    asset.meshes.push_back(std::move(mesh));
+    const int count = static_cast<int>(f.size() / (J * 10));
+    if (count) {
+      Clip clip;
+      clip.name = clip_name;
+      clip.fps = fps;
+      clip.resize(count, J);
+      std::vector<Transform> pose;
+      for (int k = 0; k < count; ++k) {
+        if (!autorig_pose_cpp(f, static_cast<size_t>(k) * J * 10, J, pose)) return error_value("frame " + std::to_string(k) + " has a non-finite value");
+        for (int j = 0; j < J; ++j) clip.at(k, j) = pose[j];
+      }
+      asset.clips.push_back(std::move(clip));
+    }
+    Status v = asset.validate();
+    std::vector<uint8_t> bytes;
+    if (v) v = export_glb(asset, -1, bytes);
+    if (!v) return error_value(v.message);
+    val out = val_ok();
+    out.set("bytes", to_js("Uint8Array", bytes.data(), bytes.size()));
+    return out;
+  }
+
+ private:
+  static val val_ok() {
+    val out = val::object();
+    out.set("ok", true);
+    return out;
+  }
+  Status ensure_weights() {
+    if (!built_) return Status::error("no rest skeleton yet (build first)");
+    if (!weights_.joints.empty()) return Status::success();
+    ar::BoneHeatJob job;
+    job.rig = &rig_;
+    return job.run(weights_);
+  }
+  std::vector<Vec3> rest_;
+  std::vector<ar::Triangle> triangles_;
+  ar::AutoRig rig_;
+  ar::SkinWeights weights_;
+  bool built_ = false;
+};
+
+// Linear-blend skinning of any skinned mesh (an imported character at a clip frame):
+// positions #V*3, joints #V*4, weights #V*4, skin #J*16 column-major model(pose) * inverse bind.
+val autorigSkin(const val& positions, const val& joints, const val& weights, const val& skin, const std::string& method) {
+  const std::vector<Vec3> rest = autorig_vec3(positions);
+  const std::vector<uint16_t> js = emscripten::convertJSArrayToNumberVector<uint16_t>(joints);
+  const std::vector<float> ws = emscripten::convertJSArrayToNumberVector<float>(weights);
+  const std::vector<float> ms = emscripten::convertJSArrayToNumberVector<float>(skin);
+  if (js.size() != rest.size() * 4 || ws.size() != rest.size() * 4 || ms.size() % 16)
+    return error_value("skinning needs 4 joints and 4 weights per vertex and 16 numbers per matrix");
+  ar::SkinWeights w;
+  w.joints.resize(rest.size());
+  w.weights.resize(rest.size());
+  const size_t nj = ms.size() / 16;
+  for (size_t i = 0; i < rest.size(); ++i)
+    for (int k = 0; k < 4; ++k) {
+      w.joints[i][k] = js[4 * i + k];
+      w.weights[i][k] = ws[4 * i + k];
+      if (w.weights[i][k] != 0 && w.joints[i][k] >= nj) return error_value("vertex " + std::to_string(i) + " uses a missing joint");
+    }
+  std::vector<Mat4> m(nj);
+  for (size_t j = 0; j < nj; ++j) m[j] = Eigen::Map<const Mat4>(ms.data() + 16 * j);
+  std::vector<Vec3> out_positions;
+  ar::skin_mesh(rest, w, m, method == "dq" ? ar::SkinMethod::dual_quaternion : ar::SkinMethod::linear, out_positions);
+  val out = val::object();
+  out.set("ok", true);
+  out.set("positions", autorig_floats(out_positions));
+  return out;
+}
+
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_autorig) {
+  emscripten::class_<AutoRigHandle>("AutoRigHandle")
+      .constructor<>()
+      .function("build", &AutoRigHandle::build)
+      .function("skeleton", &AutoRigHandle::skeleton)
+      .function("rings", &AutoRigHandle::rings)
+      .function("pose", &AutoRigHandle::pose)
+      .function("weights", &AutoRigHandle::weights)
+      .function("deform", &AutoRigHandle::deform)
+      .function("interpolate", &AutoRigHandle::interpolate)
+      .function("sampleKeys", &AutoRigHandle::sampleKeys)
+      .function("fix", &AutoRigHandle::fix)
+      .function("exportGlb", &AutoRigHandle::exportGlb);
+  emscripten::function("autorigSkin", &autorigSkin);
+}
+// ---- end of auto-rig -----------------------------------------------------------------------
