@@ -186,12 +186,14 @@ export async function run({ core, nativeBin, timeIt }) {
     rows.push(row('rigless-wasm (JS API, one call per solve)', measureJs(apiSolve, t, timeIt)));
     ik.dispose();
 
-    const native = JSON.parse(execFileSync(nativeBin('ik_bench'),
-      [String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), '1000'],
-      { input: Array.from(t).join(' '), encoding: 'utf8' }));
-    rows.push(row('rigless-native', {
-      ops_per_s: native.solves_per_s, error: native.mean_error, max_error: native.max_error, iterations: native.iterations,
-    }));
+    if (existsSync(nativeBin('ik_bench'))) {
+      const native = JSON.parse(execFileSync(nativeBin('ik_bench'),
+        [String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), '1000'],
+        { input: Array.from(t).join(' '), encoding: 'utf8' }));
+      rows.push(row('rigless-native', {
+        ops_per_s: native.solves_per_s, error: native.mean_error, max_error: native.max_error, iterations: native.iterations,
+      }));
+    } else console.warn(`*** ${nativeBin('ik_bench')} is missing (make -C wasm native): no native IK row ***`);
     rows.push(row('three-ik 0.1.0 (three 0.112)', measureJs(threeIkSolver(peers, joints, bone), t, timeIt)));
     rows.push(row('@aminere/fullik 1.3.3', measureJs(fullikSolver(peers, joints, bone), t, timeIt)));
     rows.push(row(`three ${THREE.REVISION} CCDIKSolver`, measureJs(ccdSolver(joints, bone), t, timeIt)));
