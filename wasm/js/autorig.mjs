@@ -200,3 +200,52 @@ export function skinAssetMesh(core, asset, meshIndex, clip, frame) {
   }
   return guarded(core, () => core.module.autorigSkin(mesh.positions, mesh.skinJoints, mesh.skinWeights, skin, 'linear'));
 }
+
+/**
+ * The rig route of the pre-roll (seed section 5.2.3): Skeleton Rest on the neutral, Skeleton Pose
+ * on the target, `keys` key poses by Pose Interpolate over frames hold..frames (frames 0..hold
+ * stay in the rest pose), Mesh Deform per frame.
+ * → { ok, rig, keys, poses: [#J*10 per frame 0..frames], meshes: [#V*3 per frame], targetError }
+ * (targetError: mean distance of the last frame to the target over its bbox diagonal). The
+ * caller disposes rig.
+ */
+export function rigPreroll(core, { neutral, triangles, target, frames, hold = 0, keys = 2, method = 'dq' }) {
+  if (!(Number.isInteger(frames) && frames >= 1)) return failure(`frames must be a whole number >= 1, got ${frames}`);
+  if (!(Number.isInteger(hold) && hold >= 0 && hold < frames)) return failure(`hold must be in 0..${frames - 1}, got ${hold}`);
+  if (target.length !== neutral.length) return failure(`the target has ${target.length / 3} vertices, the neutral ${neutral.length / 3}: same topology needed`);
+  const built = AutoRig.build(core, { positions: neutral, indices: triangles });
+  if (!built.ok) return failure(`neutral: ${built.error}`);
+  const { rig } = built;
+  const fail = (e) => {
+    rig.dispose();
+    return failure(e);
+  };
+  const posed = rig.pose(target);
+  if (!posed.ok) return fail(`target: ${posed.error}`);
+  const inter = rig.interpolate(rig.restPose(), posed.local, keys, frames - hold);
+  if (!inter.ok) return fail(inter.error);
+  const shifted = inter.keys.map((k) => ({ frame: k.frame + hold, local: k.local }));
+  const poses = [];
+  const meshes = [];
+  for (let f = 0; f <= frames; f++) {
+    const p = rig.sampleKeys(shifted, f);
+    if (!p.ok) return fail(p.error);
+    const m = rig.deform(p.local, method);
+    if (!m.ok) return fail(m.error);
+    poses.push(p.local);
+    meshes.push(m.positions);
+  }
+  const last = meshes[frames];
+  let sum = 0;
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < last.length; i += 3) {
+    sum += Math.hypot(last[i] - target[i], last[i + 1] - target[i + 1], last[i + 2] - target[i + 2]);
+    for (let k = 0; k < 3; k++) {
+      lo[k] = Math.min(lo[k], target[i + k]);
+      hi[k] = Math.max(hi[k], target[i + k]);
+    }
+  }
+  const diagonal = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  return { ok: true, rig, keys: shifted, poses, meshes, targetError: sum / (last.length / 3) / diagonal };
+}
