@@ -1,0 +1,215 @@
+// rigless preroll: a CFX pre-roll from the neutral shape into the shot's first frame by Poisson
+// shape interpolation (seed section 5.3), written as an OBJ sequence or one GLB.
+import { parseArgs } from '../cli-context.mjs';
+import { createPreroll, shapeOfAsset } from '../preroll.mjs';
+import { rigPreroll } from '../autorig.mjs';
+
+export const summary = 'pre-roll from a neutral shape into a target by Poisson shape interpolation';
+export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames N --out OUT [options]
+
+  --from NEUTRAL     the neutral (rest) shape: OBJ, GLB or glTF
+  --to TARGET        the shot's first frame, same topology
+  --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
+  --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
+  --out OUT          OUT.glb (frame 0 + one morph target per frame) or DIR/name.%04d.obj
+  --method M         poisson (default), linear (blendshape baseline) or rig (auto-rig: skeleton
+                     from the neutral, posed by the target, interpolated, skinned; GLB only)
+  --keys K           rig: key poses from neutral to target (default 2)
+  --align A          auto (rigid Procrustes, default), similarity (with uniform scale), none,
+                     or 16 comma-separated numbers: a column-major 4x4 matrix for the neutral
+  --path P           consistent (default: rotation paths agree across neighbouring faces)
+                     or shortest (each face its own shortest arc, as in the paper)
+  --ease E           linear (default) or smooth (ease in and out)
+  --hold H           frames held on the neutral at the start (default 0)
+  --mesh NAME        the mesh to use in each file (default: the first)
+  --unit-scale M     metres per file unit for OBJ (default: keep)
+  --propose FILE     write a proposed intermediate shape (OBJ) for the first segment with
+                     faces rotating near pi
+  --report FILE      JSON: per-frame area and volume deviation, the linear baseline, timings`;
+
+const spec = {
+  from: 'string',
+  to: 'string',
+  via: 'list',
+  frames: 'string',
+  out: 'string',
+  method: 'string',
+  align: 'string',
+  path: 'string',
+  ease: 'string',
+  hold: 'string',
+  mesh: 'string',
+  'unit-scale': 'string',
+  propose: 'string',
+  report: 'string',
+  keys: 'string',
+};
+
+function wholeNumber(ctx, flag, text) {
+  const n = Number(text);
+  if (text === undefined || text === '' || !Number.isInteger(n)) ctx.fail(`--${flag} must be a whole number, got '${text}'`);
+  return n;
+}
+
+// The positions and triangles of one mesh of a file, picked by --mesh name or the first.
+function loadShape(ctx, path, meshName, unitScale) {
+  const asset = ctx.loadAsset(path, { unitScale });
+  try {
+    const meshes = asset.info.meshes;
+    if (meshes.length === 0) ctx.fail(`${path}: the file has no mesh`);
+    const index = meshName === undefined ? 0 : meshes.findIndex((m) => m.name === meshName);
+    if (index < 0) ctx.fail(`${path}: no mesh named '${meshName}' (has ${meshes.map((m) => `'${m.name}'`).join(', ')})`);
+    const s = shapeOfAsset(asset, path, index);
+    if (!s.ok) ctx.fail(s.error);
+    return s;
+  } finally {
+    asset.dispose();
+  }
+}
+
+function parseAlign(ctx, text) {
+  if (text === undefined || text === 'auto') return { align: 'auto' };
+  if (text === 'none' || text === 'similarity') return { align: text };
+  const m = text.split(',').map(Number);
+  if (m.length !== 16 || !m.every(Number.isFinite))
+    ctx.fail(`--align must be auto, similarity, none or 16 comma-separated numbers, got '${text}'`);
+  return { align: 'matrix', matrix: m };
+}
+
+// DIR/name.%04d.obj → frame → path.
+function framePattern(ctx, out) {
+  const m = /%0?(\d*)d/.exec(out);
+  if (!m) ctx.fail(`--out ${out}: an OBJ sequence needs a frame pattern such as name.%04d.obj`);
+  const width = Number(m[1] || 1);
+  return (f) => out.replace(m[0], String(f).padStart(width, '0'));
+}
+
+export async function run(argv, ctx) {
+  const { positional, flags } = parseArgs(argv, spec);
+  if (positional.length) ctx.fail(`unexpected argument '${positional[0]}' (rigless preroll --help)`);
+  for (const need of ['from', 'to', 'frames', 'out']) if (flags[need] === undefined) ctx.fail(`preroll needs --${need} (rigless preroll --help)`);
+  const frames = wholeNumber(ctx, 'frames', flags.frames);
+  const hold = flags.hold === undefined ? 0 : wholeNumber(ctx, 'hold', flags.hold);
+  const method = flags.method ?? 'poisson';
+  if (method !== 'poisson' && method !== 'linear' && method !== 'rig') ctx.fail(`--method must be poisson, linear or rig, got '${method}'`);
+  const out = flags.out;
+  const lower = out.toLowerCase();
+  if (!lower.endsWith('.glb') && !lower.endsWith('.obj')) ctx.fail(`--out ${out}: write .glb or DIR/name.%04d.obj`);
+  const objFrame = lower.endsWith('.obj') ? framePattern(ctx, out) : null;
+  const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
+  if (!(unitScale >= 0)) ctx.fail(`--unit-scale must be a positive number, got '${flags['unit-scale']}'`);
+
+  const neutral = loadShape(ctx, flags.from, flags.mesh, unitScale);
+  const target = loadShape(ctx, flags.to, flags.mesh, unitScale);
+  if (method === 'rig') return runRig(ctx, flags, neutral, target, frames, hold);
+  const via = (flags.via ?? []).map((v) => {
+    const at = v.lastIndexOf('@');
+    if (at <= 0) ctx.fail(`--via ${v}: expected SHAPE@FRAME`);
+    const frame = wholeNumber(ctx, 'via frame', v.slice(at + 1));
+    const s = loadShape(ctx, v.slice(0, at), flags.mesh, unitScale);
+    return { name: v.slice(0, at), positions: s.positions, triangles: s.triangles, frame };
+  });
+
+  const r = createPreroll(ctx.core, {
+    neutral: neutral.positions,
+    triangles: neutral.triangles,
+    target: target.positions,
+    targetTriangles: target.triangles,
+    via,
+    frames,
+    hold,
+    ease: flags.ease ?? 'linear',
+    path: flags.path ?? 'consistent',
+    ...parseAlign(ctx, flags.align),
+  });
+  if (!r.ok) ctx.fail(r.error);
+  const { preroll } = r;
+  try {
+    const { info } = preroll;
+    ctx.log(`${info.vertices} vertices, ${info.triangles} triangles; factorised in ${(info.factorSeconds * 1000).toFixed(1)} ms`);
+    for (const n of info.nearPi) {
+      const where = Array.from(n.centre, (x) => x.toFixed(3)).join(', ');
+      ctx.log(
+        `warning: frames ${n.fromFrame}..${n.toFrame}: ${n.nearPiFaces} faces rotate near pi (up to ${n.maxAngleDegrees.toFixed(1)}°)` +
+          `${n.longWayFaces ? `, ${n.longWayFaces} carried past pi` : ''} around (${where}); pre-align (--align) or add an ` +
+          `intermediate shape (--via SHAPE@FRAME${flags.propose ? '' : ', --propose FILE makes one'})`,
+      );
+    }
+    if (flags.propose) {
+      if (info.nearPi.length === 0) ctx.log('no faces rotate near pi: no intermediate shape proposed');
+      else {
+        const segment = info.nearPi[0].segment;
+        const p = preroll.propose(segment);
+        if (!p.ok) ctx.fail(p.error);
+        const bytes = preroll.shapeObj(p.positions, 'proposed');
+        if (!bytes.ok) ctx.fail(bytes.error);
+        ctx.writeOutput(flags.propose, bytes.bytes);
+        ctx.log(`wrote ${flags.propose}: a proposed intermediate shape for frame ${p.frame} (use --via ${flags.propose}@${p.frame})`);
+      }
+    }
+
+    const seq = preroll.sequence(method);
+    if (!seq.ok) ctx.fail(seq.error);
+    if (objFrame) {
+      for (let f = 0; f <= frames; f++) {
+        const o = preroll.exportObj(f, method, 'preroll');
+        if (!o.ok) ctx.fail(`${objFrame(f)}: ${o.error}`);
+        ctx.writeOutput(objFrame(f), o.bytes);
+      }
+      ctx.log(`wrote ${frames + 1} frames ${objFrame(0)} .. ${objFrame(frames)}`);
+    } else {
+      const g = preroll.exportGlb(method, 'preroll');
+      if (!g.ok) ctx.fail(`${out}: ${g.error}`);
+      ctx.writeOutput(out, g.bytes);
+      ctx.log(`wrote ${out} (${g.bytes.length} bytes, ${frames} morph targets)`);
+    }
+    ctx.log(
+      `${method}: area deviation p95 ${seq.areaP95.toFixed(3)}, volume deviation max ${(seq.volumeDeviationMax * 100).toFixed(1)}%` +
+        `, ${(seq.secondsPerFrame * 1000).toFixed(2)} ms per frame`,
+    );
+
+    if (flags.report) {
+      const baseline = method === 'linear' ? seq : preroll.sequence('linear');
+      const summaryOf = (s) => ({ areaP95: s.areaP95, volumeDeviationMax: s.volumeDeviationMax, stepRatio: s.stepRatio });
+      const report = {
+        method,
+        frames,
+        hold,
+        keyFrames: info.keyFrames,
+        alignment: Array.from(info.alignment),
+        closed: info.closed,
+        timings: { factorSeconds: info.factorSeconds, secondsPerFrame: seq.secondsPerFrame },
+        summary: summaryOf(seq),
+        linearBaseline: summaryOf(baseline),
+        perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
+        nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
+      };
+      ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify(report, null, 2)}\n`));
+      ctx.log(`wrote ${flags.report}`);
+    }
+  } finally {
+    preroll.dispose();
+  }
+  return 0;
+}
+
+// --method rig: the auto-rig route, written as a skinned GLB with the pre-roll as its clip.
+function runRig(ctx, flags, neutral, target, frames, hold) {
+  if (!flags.out.toLowerCase().endsWith('.glb')) ctx.fail(`--out ${flags.out}: --method rig writes a .glb`);
+  if (flags.via) ctx.fail('--via is for the Poisson route; the rig route interpolates key poses (--keys)');
+  const keys = flags.keys === undefined ? 2 : wholeNumber(ctx, 'keys', flags.keys);
+  const r = rigPreroll(ctx.core, { neutral: neutral.positions, triangles: neutral.triangles, target: target.positions, frames, hold, keys });
+  if (!r.ok) ctx.fail(r.error);
+  try {
+    const glb = r.rig.exportGlb(r.poses, { clipName: 'preroll' });
+    if (!glb.ok) ctx.fail(`${flags.out}: ${glb.error}`);
+    ctx.writeOutput(flags.out, glb.bytes);
+    ctx.log(`rig: ${r.rig.jointCount} joints, ${keys} key poses; last frame within ${(r.targetError * 100).toFixed(2)}% of the target's bbox diagonal`);
+    ctx.log(`wrote ${flags.out} (${glb.bytes.length} bytes, ${frames + 1} frames)`);
+    if (flags.report)
+      ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify({ method: 'rig', frames, hold, keys, targetError: r.targetError, skeleton: r.rig.toJSON() }, null, 2)}\n`));
+  } finally {
+    r.rig.dispose();
+  }
+  return 0;
+}

@@ -1,0 +1,111 @@
+// Pre-roll by Poisson shape interpolation (Xu et al. 2006; seed section 5.3) over the core.
+// Shapes are flat arrays: positions Float32Array #V*3 (metres, model space), triangles
+// Uint32Array #F*3 shared by every shape. Every fallible call returns { ok: true, ... } or
+// { ok: false, error }; arrays returned are copies owned by JS.
+import { failure } from './core.mjs';
+
+function guarded(core, fn) {
+  try {
+    return fn();
+  } catch (e) {
+    core.broken = true; // an aborted module cannot be trusted again
+    return failure(`internal error in the core: ${e?.message ?? e}`);
+  }
+}
+
+/** A prepared pre-roll: the neutral's Laplacian is factorised once, frames are back-substitutions. */
+export class Preroll {
+  #core;
+  #handle;
+  #info;
+  constructor(core, handle) {
+    this.#core = core;
+    this.#handle = handle;
+    this.#info = handle.info();
+  }
+  /**
+   * { alignment: Float32Array 16 (column-major matrix applied to the neutral), factorSeconds,
+   *   keyFrames: [frame of each key: neutral (= hold), intermediates, target (= N)], closed,
+   *   vertices, triangles, nearPi: [{ segment, fromFrame, toFrame, nearPiFaces, longWayFaces,
+   *   maxAngleDegrees, centre: Float32Array 3, faces: Uint32Array }] }
+   */
+  get info() {
+    return this.#info;
+  }
+  /**
+   * One frame (0..N) → { ok, positions: Float32Array #V*3, faceDeviation: Float32Array #F (relative
+   * area deviation against the linear interpolation of each face's area between the keys),
+   * measures: { segment, t, areaP95, areaMax, area, volume, volumeDeviation } }.
+   */
+  frame(f, method = 'poisson') {
+    return guarded(this.#core, () => this.#handle.frame(f, method));
+  }
+  /**
+   * All frames → { ok, positions: Float32Array (N+1)*#V*3, measures: [per frame as in frame()],
+   * areaP95 (pooled over in-between frames), volumeDeviationMax, stepRatio (largest / median
+   * per-frame max vertex step), secondsPerFrame }.
+   */
+  sequence(method = 'poisson') {
+    return guarded(this.#core, () => this.#handle.sequence(method));
+  }
+  /** A proposed intermediate shape for key segment s (sign-consistent path) → { ok, frame, positions }. */
+  propose(segment) {
+    return guarded(this.#core, () => this.#handle.propose(segment));
+  }
+  /** Frame f as OBJ bytes (the core's exporter) → { ok, bytes: Uint8Array }. */
+  exportObj(f, method = 'poisson', name = 'preroll') {
+    return guarded(this.#core, () => this.#handle.exportObj(f, method, name));
+  }
+  /** Any shape of this topology (Float32Array #V*3, e.g. a proposal) as OBJ bytes → { ok, bytes }. */
+  shapeObj(positions, name = 'shape') {
+    return guarded(this.#core, () => this.#handle.shapeObj(positions, name));
+  }
+  /** The sequence as GLB bytes: frame 0 as the mesh, frames 1..N as morph targets → { ok, bytes }. */
+  exportGlb(method = 'poisson', name = 'preroll') {
+    return guarded(this.#core, () => this.#handle.exportGlb(method, name));
+  }
+  /** Evaluates all frames `repeats` times inside the core; returns the frame count (benchmark). */
+  throughput(method, repeats) {
+    return this.#handle.throughput(method, repeats);
+  }
+  dispose() {
+    this.#handle?.delete();
+    this.#handle = null;
+  }
+}
+
+/**
+ * Prepares a pre-roll.
+ * options: { neutral, triangles, target, targetTriangles?, via?: [{ name, positions, triangles?, frame }],
+ *   frames (N), hold = 0, ease = 'linear' | 'smooth', align = 'auto' | 'similarity' | 'none' | 'matrix',
+ *   matrix?: 16 numbers column-major, path = 'consistent' | 'shortest', nearPiDegrees = 165 }
+ * → { ok, preroll: Preroll } or { ok: false, error } (mismatched topology, degenerate triangles,
+ *   bad frame numbers are errors naming the shape).
+ */
+export function createPreroll(core, options) {
+  return guarded(core, () => {
+    const handle = new core.module.PrerollHandle();
+    const r = handle.setup(options);
+    if (!r.ok) {
+      handle.delete();
+      return failure(r.error);
+    }
+    return { ok: true, preroll: new Preroll(core, handle) };
+  });
+}
+
+/**
+ * The generated test tube (closed, along +Y from 0): options { radius = 1, length = 10,
+ * segments = 32, rings = 48, bend = 0, twist = 0 } (degrees; bend about a point at 30% of the
+ * length, bend and twist blended in between 30% and 70%) → { ok, positions, triangles, target }.
+ */
+export function makeTube(core, options = {}) {
+  return guarded(core, () => core.module.prerollTube(options));
+}
+
+/** The first mesh of an imported asset as a pre-roll shape: { positions, triangles } or an error value. */
+export function shapeOfAsset(asset, what, meshIndex = 0) {
+  const m = asset.mesh(meshIndex);
+  if (!m) return failure(`${what}: no mesh ${meshIndex} in the file`);
+  return { ok: true, positions: m.positions, triangles: m.indices, name: m.name };
+}

@@ -1,0 +1,272 @@
+#include "poisson_interpolator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <queue>
+#include <utility>
+
+#include "deformation_gradients.h"
+#include "linear_blend.h"
+#include "polar_decompose.h"
+
+namespace rigless::preroll {
+
+namespace {
+
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[v] != v) v = parent[v] = parent[parent[v]];
+  return v;
+}
+
+// Faces sharing an undirected edge (every pair, so non-manifold edges link all their faces).
+std::vector<std::vector<int>> edge_neighbours(const Faces& F) {
+  std::vector<std::pair<uint64_t, int>> edges;
+  edges.reserve(static_cast<size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = static_cast<uint32_t>(F(f, k)), b = static_cast<uint32_t>(F(f, (k + 1) % 3));
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), static_cast<int>(f));
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::vector<int>> out(static_cast<size_t>(F.rows()));
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    for (size_t a = i; a < j; ++a)
+      for (size_t b = i; b < j; ++b)
+        if (a != b && edges[a].second != edges[b].second) out[edges[a].second].push_back(edges[b].second);
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace
+
+Status PoissonInterpolator::validate() const {
+  if (keys.size() < 2) return Status::error("Poisson interpolation needs at least two key shapes");
+  if (key_times.size() != keys.size())
+    return Status::error("Poisson interpolation: " + std::to_string(key_times.size()) + " key times for " +
+                         std::to_string(keys.size()) + " keys");
+  if (F.rows() == 0) return Status::error("Poisson interpolation: no triangles");
+  for (size_t k = 0; k < keys.size(); ++k) {
+    if (keys[k].rows() != keys[0].rows())
+      return Status::error("Poisson interpolation: key " + std::to_string(k) + " has " +
+                           std::to_string(keys[k].rows()) + " vertices, key 0 has " + std::to_string(keys[0].rows()));
+    if (!keys[k].allFinite()) return Status::error("Poisson interpolation: key " + std::to_string(k) + " is not finite");
+    if (!std::isfinite(key_times[k]) || (k > 0 && !(key_times[k] > key_times[k - 1])))
+      return Status::error("Poisson interpolation: key times must be finite and strictly increasing (key " +
+                           std::to_string(k) + ")");
+  }
+  if (F.minCoeff() < 0 || F.maxCoeff() >= keys[0].rows())
+    return Status::error("Poisson interpolation: a triangle index is out of range");
+  return Status::success();
+}
+
+Status PoissonInterpolator::prepare() {
+  prepared_ = false;
+  if (Status s = validate(); !s) return s;
+  const auto start = std::chrono::steady_clock::now();
+  const Vertices& X0 = keys[0];
+  const Eigen::Index nv = X0.rows(), nf = F.rows();
+
+  // Components and pinned vertices: the first vertex of each component is pinned.
+  std::vector<int> parent(static_cast<size_t>(nv));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> used(static_cast<size_t>(nv), 0);
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      used[F(f, k)] = 1;
+      parent[find_root(parent, F(f, k))] = find_root(parent, F(f, (k + 1) % 3));
+    }
+  component_.assign(static_cast<size_t>(nv), -1);
+  reduced_.assign(static_cast<size_t>(nv), -1);
+  std::vector<int> root_component(static_cast<size_t>(nv), -1);
+  component_count_ = 0;
+  int n_reduced = 0;
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    if (!used[v]) continue;
+    int& c = root_component[find_root(parent, static_cast<int>(v))];
+    if (c < 0) {
+      c = component_count_++;  // first vertex of the component: pinned
+    } else {
+      reduced_[v] = n_reduced++;
+    }
+    component_[v] = c;
+  }
+
+  // Gradients of the hat functions on the reference, weighted by area: grad phi_a = n x (c - b) / 2A.
+  corner_grad_.resize(static_cast<size_t>(nf));
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<size_t>(nf) * 9);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const Eigen::Vector3d p[3] = {X0.row(F(f, 0)), X0.row(F(f, 1)), X0.row(F(f, 2))};
+    const Eigen::Vector3d cr = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double two_area = cr.norm();
+    const Eigen::Vector3d n = cr / two_area;
+    Eigen::Matrix3d g;
+    for (int c = 0; c < 3; ++c) g.col(c) = n.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / two_area;
+    corner_grad_[f] = 0.5 * two_area * g;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        const int ra = reduced_[F(f, a)], rb = reduced_[F(f, b)];
+        if (ra >= 0 && rb >= 0) triplets.emplace_back(ra, rb, corner_grad_[f].col(a).dot(g.col(b)));
+      }
+  }
+  Eigen::SparseMatrix<double> L(n_reduced, n_reduced);
+  L.setFromTriplets(triplets.begin(), triplets.end());
+  if (n_reduced > 0) {
+    solver_.compute(L);
+    if (solver_.info() != Eigen::Success)
+      return Status::error("Poisson interpolation: the Laplacian of the neutral could not be factorised");
+  }
+  factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Per key: per-face rotation and stretch relative to the reference; component centroids.
+  const size_t nk = keys.size();
+  face_keys_.assign(nk, std::vector<FaceKey>(static_cast<size_t>(nf)));
+  key_centroids_.assign(nk, Eigen::MatrixX3d::Zero(component_count_, 3));
+  std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (component_[v] >= 0) count[component_[v]] += 1.0;
+  std::vector<Eigen::Matrix3d> D;
+  for (size_t k = 0; k < nk; ++k) {
+    deformation_gradients(X0, keys[k], F, D);
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      Eigen::Matrix3d R, S;
+      polar_decompose(D[f], R, S);
+      face_keys_[k][f] = {Eigen::Quaterniond(R).normalized(), S};
+    }
+    for (Eigen::Index v = 0; v < nv; ++v)
+      if (component_[v] >= 0) key_centroids_[k].row(component_[v]) += keys[k].row(v) / count[component_[v]];
+  }
+
+  face_neighbours_ = edge_neighbours(F);
+  face_segments_.assign(nk - 1, std::vector<FaceSegment>(static_cast<size_t>(nf)));
+  segment_angles.assign(nk - 1, Eigen::VectorXd(nf));
+  shortest_angles.assign(nk - 1, Eigen::VectorXd(nf));
+  for (size_t s = 0; s + 1 < nk; ++s) choose_paths(static_cast<int>(s));
+  prepared_ = true;
+  return Status::success();
+}
+
+void PoissonInterpolator::choose_paths(int segment) {
+  const size_t nf = static_cast<size_t>(F.rows());
+  std::vector<Eigen::Quaterniond> r(nf);
+  for (size_t f = 0; f < nf; ++f) {
+    r[f] = (face_keys_[segment + 1][f].q * face_keys_[segment][f].q.conjugate()).normalized();
+    if (r[f].w() < 0) r[f].coeffs() = -r[f].coeffs();  // shortest arc
+    shortest_angles[segment][f] = 2.0 * std::acos(std::min(1.0, r[f].w()));
+  }
+  if (path == RotationPath::consistent) {
+    // Grow sign-consistent regions, deciding the least ambiguous faces (|w| near 1, small or
+    // near-2pi turns) first, so each near-pi face takes the sign of its decided neighbours.
+    std::vector<int> order(nf);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return r[a].w() > r[b].w(); });
+    std::vector<char> decided(nf, 0);
+    std::priority_queue<std::pair<double, std::pair<int, int>>> frontier;  // (|w|, (face, from))
+    for (int seed : order) {
+      if (decided[seed]) continue;
+      frontier.push({1.0, {seed, -1}});
+      while (!frontier.empty()) {
+        const auto [f, from] = frontier.top().second;
+        frontier.pop();
+        if (decided[f]) continue;
+        decided[f] = 1;
+        if (from >= 0 && r[f].dot(r[from]) < 0) r[f].coeffs() = -r[f].coeffs();
+        for (int nb : face_neighbours_[f])
+          if (!decided[nb]) frontier.push({std::abs(r[nb].w()), {nb, f}});
+      }
+    }
+  }
+  for (size_t f = 0; f < nf; ++f) {
+    const Eigen::Vector3d v = r[f].vec();
+    const double sin_half = v.norm();
+    FaceSegment& seg = face_segments_[segment][f];
+    seg.half_angle = std::atan2(sin_half, r[f].w());  // in [0, pi]
+    seg.axis = sin_half > 1e-300 ? Eigen::Vector3d(v / sin_half) : Eigen::Vector3d::UnitX();
+    segment_angles[segment][f] = 2.0 * seg.half_angle;
+  }
+}
+
+// solver_.solve(rhs) with the three coordinates interleaved: P^T L^-T D^-1 L^-1 P rhs in one
+// pass over the factor per triangular solve instead of one per column (the solve is memory-bound).
+Eigen::MatrixX3d PoissonInterpolator::solve3(const Eigen::MatrixX3d& rhs) const {
+  const Eigen::Index n = rhs.rows();
+  if (n == 0) return rhs;
+  using RowMajor3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  RowMajor3 x = solver_.permutationP() * rhs;
+  const Eigen::SparseMatrix<double>& L = solver_.matrixL().nestedExpression();  // unit lower, by column
+  const Eigen::VectorXd& D = solver_.vectorD();
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* value = L.valuePtr();
+  double* X = x.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double a = X[3 * j], b = X[3 * j + 1], c = X[3 * j + 2];
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const int i = inner[k];
+      if (i <= j) continue;  // the stored unit diagonal, if any
+      X[3 * i] -= value[k] * a;
+      X[3 * i + 1] -= value[k] * b;
+      X[3 * i + 2] -= value[k] * c;
+    }
+  }
+  for (Eigen::Index j = 0; j < n; ++j) x.row(j) /= D[j];
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
+    double a = X[3 * j], b = X[3 * j + 1], c = X[3 * j + 2];
+    for (int k = outer[j]; k < outer[j + 1]; ++k) {
+      const int i = inner[k];
+      if (i <= j) continue;
+      a -= value[k] * X[3 * i];
+      b -= value[k] * X[3 * i + 1];
+      c -= value[k] * X[3 * i + 2];
+    }
+    X[3 * j] = a, X[3 * j + 1] = b, X[3 * j + 2] = c;
+  }
+  return solver_.permutationPinv() * Eigen::MatrixX3d(x);
+}
+
+void PoissonInterpolator::evaluate(double u, Vertices& X) const {
+  double t = 0.0;
+  const int k = key_segment(key_times, u, t);
+  const Eigen::Index nv = keys[0].rows(), nf = F.rows();
+  const std::vector<FaceKey>& a = face_keys_[k];
+  const std::vector<FaceKey>& b = face_keys_[k + 1];
+  const std::vector<FaceSegment>& seg = face_segments_[k];
+
+  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(solver_.rows(), 3);
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const double h = seg[f].half_angle * t;
+    const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * h, seg[f].axis)) * a[f].q;
+    const Eigen::Matrix3d D = q.toRotationMatrix() * ((1.0 - t) * a[f].S + t * b[f].S);
+    const Eigen::Matrix3d C = D * corner_grad_[f];
+    for (int c = 0; c < 3; ++c)
+      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i) += C.col(c).transpose();
+  }
+  const Eigen::MatrixX3d solved = solve3(rhs);
+
+  X.resize(nv, 3);
+  Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(component_count_, 3);
+  std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    if (component_[v] < 0) {
+      X.row(v) = (1.0 - t) * keys[k].row(v) + t * keys[k + 1].row(v);
+      continue;
+    }
+    X.row(v) = reduced_[v] >= 0 ? Eigen::RowVector3d(solved.row(reduced_[v])) : Eigen::RowVector3d::Zero();
+    mean.row(component_[v]) += X.row(v);
+    count[component_[v]] += 1.0;
+  }
+  for (int c = 0; c < component_count_; ++c) {
+    const Eigen::RowVector3d goal = (1.0 - t) * key_centroids_[k].row(c) + t * key_centroids_[k + 1].row(c);
+    mean.row(c) = goal - mean.row(c) / count[c];
+  }
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (component_[v] >= 0) X.row(v) += mean.row(component_[v]);
+}
+
+}  // namespace rigless::preroll

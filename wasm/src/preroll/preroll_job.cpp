@@ -1,0 +1,161 @@
+#include "preroll_job.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "area_deviation.h"
+#include "check_shapes.h"
+#include "enclosed_volume.h"
+#include "face_areas.h"
+#include "linear_blend.h"
+#include "procrustes_align.h"
+
+namespace rigless::preroll {
+
+Status PrerollJob::validate() const {
+  if (Status s = timing.validate(); !s) return s;
+  if (Status s = check_triangle_mesh(neutral, F, "neutral", false); !s) return s;
+  if (Status s = check_same_topology(neutral, F, target, Faces(), "target"); !s) return s;
+  std::vector<int> frames_seen;
+  for (const PrerollShape& v : via) {
+    const std::string who = "intermediate shape '" + v.name + "'";
+    if (Status s = check_same_topology(neutral, F, v.V, Faces(), who); !s) return s;
+    if (v.frame <= timing.hold || v.frame >= timing.frames)
+      return Status::error(who + " is at frame " + std::to_string(v.frame) + ": intermediate frames must lie in " +
+                           std::to_string(timing.hold + 1) + ".." + std::to_string(timing.frames - 1) +
+                           " (after the hold, before the target at frame " + std::to_string(timing.frames) + ")");
+    if (std::find(frames_seen.begin(), frames_seen.end(), v.frame) != frames_seen.end())
+      return Status::error(who + ": two intermediate shapes at frame " + std::to_string(v.frame));
+    frames_seen.push_back(v.frame);
+  }
+  if (align == AlignMode::matrix) {
+    const Eigen::Matrix3d M = user_alignment.linear();
+    if (!user_alignment.matrix().allFinite() || !(std::abs(M.determinant()) > 1e-12))
+      return Status::error("the alignment matrix must be finite and invertible");
+  }
+  if (!(near_pi_degrees > 0 && near_pi_degrees <= 180))
+    return Status::error("near_pi_degrees must be in (0, 180]");
+  return Status::success();
+}
+
+Status PrerollJob::prepare() {
+  if (Status s = validate(); !s) return s;
+
+  // 2. Pre-transformation of the neutral.
+  alignment = Eigen::Affine3d::Identity();
+  if (align == AlignMode::rigid || align == AlignMode::similarity)
+    procrustes_align(neutral, target, F, align == AlignMode::similarity, alignment);
+  else if (align == AlignMode::matrix)
+    alignment = user_alignment;
+  Vertices aligned;
+  transform_vertices(alignment, neutral, aligned);
+
+  // 3. Keys in frame order.
+  std::vector<const PrerollShape*> order;
+  for (const PrerollShape& v : via) order.push_back(&v);
+  std::sort(order.begin(), order.end(), [](const PrerollShape* a, const PrerollShape* b) { return a->frame < b->frame; });
+  keys = {aligned};
+  key_frames = {timing.hold};
+  for (const PrerollShape* v : order) {
+    keys.push_back(v->V);
+    key_frames.push_back(v->frame);
+  }
+  keys.push_back(target);
+  key_frames.push_back(timing.frames);
+  key_times.clear();
+  for (int f : key_frames) key_times.push_back(timing.parameter(f));
+  for (size_t k = 1; k < key_times.size(); ++k)
+    if (!(key_times[k] > key_times[k - 1]))  // an ease can only tie frames that are equal
+      return Status::error("frames " + std::to_string(key_frames[k - 1]) + " and " + std::to_string(key_frames[k]) +
+                           " map to the same time");
+
+  key_areas_.resize(keys.size());
+  key_volumes_.resize(keys.size());
+  for (size_t k = 0; k < keys.size(); ++k) {
+    face_areas(keys[k], F, key_areas_[k]);
+    key_volumes_[k] = enclosed_volume(keys[k], F);
+  }
+  closed = is_closed(F);
+
+  // 4. Poisson interpolation: decompositions and the one factorisation.
+  poisson.F = F;
+  poisson.keys = keys;
+  poisson.key_times = key_times;
+  poisson.path = path;
+  if (Status s = poisson.prepare(); !s) return s;
+
+  // 5. Faces whose rotation nears pi.
+  near_pi.clear();
+  const double limit = near_pi_degrees * M_PI / 180.0;
+  for (size_t s = 0; s + 1 < keys.size(); ++s) {
+    NearPiReport r;
+    r.segment = static_cast<int>(s);
+    r.from_frame = key_frames[s];
+    r.to_frame = key_frames[s + 1];
+    r.max_angle_degrees = poisson.shortest_angles[s].maxCoeff() * 180.0 / M_PI;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      const bool near = poisson.shortest_angles[s][f] >= limit;
+      const bool long_way = poisson.segment_angles[s][f] > M_PI;
+      r.near_pi_faces += near;
+      r.long_way_faces += long_way;
+      if (near || long_way) {
+        r.faces.push_back(static_cast<int>(f));
+        for (int c = 0; c < 3; ++c) r.centre += keys[s + 1].row(F(f, c)).transpose() / 3.0;
+      }
+    }
+    if (r.faces.empty()) continue;
+    r.centre /= static_cast<double>(r.faces.size());
+    near_pi.push_back(std::move(r));
+  }
+  return Status::success();
+}
+
+void PrerollJob::frame(int f, PrerollMethod method, Vertices& X) const {
+  const double u = timing.parameter(f);
+  if (method == PrerollMethod::linear)
+    linear_blend(keys, key_times, u, X);
+  else
+    poisson.evaluate(u, X);
+}
+
+FrameMeasures PrerollJob::measure(int f, const Vertices& X, Eigen::VectorXd* dev) const {
+  FrameMeasures m;
+  m.segment = key_segment(key_times, timing.parameter(f), m.t);
+  Eigen::VectorXd A, d;
+  face_areas(X, F, A);
+  area_deviation(key_areas_[m.segment], key_areas_[m.segment + 1], m.t, A, d);
+  m.area_p95 = quantile(d, 0.95);
+  m.area_max = d.maxCoeff();
+  m.area_total = A.sum();
+  m.volume = enclosed_volume(X, F);
+  const double ref = (1.0 - m.t) * key_volumes_[m.segment] + m.t * key_volumes_[m.segment + 1];
+  m.volume_deviation = std::abs(ref) > 0 ? std::abs(m.volume - ref) / std::abs(ref) : 0.0;
+  if (dev) *dev = std::move(d);
+  return m;
+}
+
+Status PrerollJob::propose_intermediate(int segment, int& out_frame, Vertices& X) const {
+  if (!poisson.prepared()) return Status::error("propose_intermediate: the job is not prepared");
+  if (segment < 0 || segment + 1 >= static_cast<int>(keys.size()))
+    return Status::error("no key segment " + std::to_string(segment));
+  const int a = key_frames[segment], b = key_frames[segment + 1];
+  if (b - a < 2)
+    return Status::error("frames " + std::to_string(a) + " and " + std::to_string(b) +
+                         " have no frame between them for an intermediate shape: use more frames");
+  out_frame = (a + b) / 2;
+  const double u = timing.parameter(out_frame);
+  if (path == RotationPath::consistent) {
+    poisson.evaluate(u, X);
+    return Status::success();
+  }
+  PoissonInterpolator consistent;  // same keys, sign-consistent paths (factorised again)
+  consistent.F = F;
+  consistent.keys = keys;
+  consistent.key_times = key_times;
+  consistent.path = RotationPath::consistent;
+  if (Status s = consistent.prepare(); !s) return s;
+  consistent.evaluate(u, X);
+  return Status::success();
+}
+
+}  // namespace rigless::preroll

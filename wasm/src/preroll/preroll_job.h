@@ -1,0 +1,89 @@
+// The pre-roll of seed section 5.3.4, step by step:
+//   1. check the shapes (one topology, no degenerate neutral triangle, frames in order);
+//   2. pre-transform: align the neutral to the target (Procrustes, section 5.3.4.1) or apply
+//      the user's matrix; the sequence starts at the aligned neutral;
+//   3. keys: aligned neutral at u = 0, the intermediate shapes at the parameters of their frames
+//      (section 5.3.4.2), the target at u = 1; timing maps frames to u (hold, ease);
+//   4. Poisson interpolation through the keys (factorised once), or the linear baseline;
+//   5. diagnostics: faces whose rotation nears pi per segment, with a proposed intermediate shape.
+#pragma once
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "../core/status.h"
+#include "poisson_interpolator.h"
+#include "preroll_timing.h"
+#include "types.h"
+
+namespace rigless::preroll {
+
+enum class PrerollMethod { poisson, linear };
+enum class AlignMode { none, rigid, similarity, matrix };
+
+struct PrerollShape {
+  std::string name;  // for messages ("via 'arm_up.obj'")
+  Vertices V;        // #V by 3, same topology as the neutral
+  int frame = 0;     // hold < frame < frames
+};
+
+// Faces whose rotation from one key to the next nears pi, where adjacent faces may take
+// diverging paths (seed figure 5.14).
+struct NearPiReport {
+  int segment = 0;              // keys segment .. segment + 1
+  int from_frame = 0, to_frame = 0;
+  int near_pi_faces = 0;        // shortest-arc angle >= near_pi_degrees
+  int long_way_faces = 0;       // faces the consistent path carries beyond pi
+  double max_angle_degrees = 0.0;  // largest shortest-arc angle in the segment
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // mean of the flagged faces' centroids on the later key
+  std::vector<int> faces;       // indices of the flagged faces (near pi or long way)
+};
+
+struct FrameMeasures {
+  int segment = 0;
+  double t = 0.0;             // position within the segment
+  double area_p95 = 0.0;      // 95th percentile of the per-face relative area deviation
+  double area_max = 0.0;
+  double area_total = 0.0;
+  double volume = 0.0;
+  double volume_deviation = 0.0;  // |volume - lerp of the keys' volumes| / |that lerp|
+};
+
+struct PrerollJob {
+  // --- inputs ---
+  Vertices neutral;                 // #V by 3, the character's neutral (rest) shape
+  Faces F;                          // #F by 3, shared by every shape
+  Vertices target;                  // #V by 3, the shot's first frame
+  std::vector<PrerollShape> via;    // intermediate shapes, any order (sorted by frame)
+  PrerollTiming timing;             // frames N, hold, ease
+  AlignMode align = AlignMode::rigid;
+  Eigen::Affine3d user_alignment = Eigen::Affine3d::Identity();  // model space, for AlignMode::matrix
+  RotationPath path = RotationPath::consistent;
+  double near_pi_degrees = 165.0;   // rotation above which a face is reported
+
+  Status validate() const;
+  Status prepare();  // steps 1-5 up to the factorisation; frames are then evaluated on demand
+
+  // --- after prepare ---
+  Eigen::Affine3d alignment = Eigen::Affine3d::Identity();  // applied to the neutral
+  std::vector<Vertices> keys;       // aligned neutral, via shapes by frame, target
+  std::vector<int> key_frames;      // #K frame numbers (the neutral's is 0)
+  std::vector<double> key_times;    // #K parameters
+  PoissonInterpolator poisson;
+  std::vector<NearPiReport> near_pi;  // one per segment with flagged faces
+  bool closed = false;              // the neutral is a closed manifold (volume is meaningful)
+
+  // f in 0..N; X  #V by 3 (output).
+  void frame(int f, PrerollMethod method, Vertices& X) const;
+  // Measures of X as frame f; dev  #F per-face relative area deviation (output, may be null).
+  FrameMeasures measure(int f, const Vertices& X, Eigen::VectorXd* dev) const;
+  // A shape for the middle of `segment`, from the sign-consistent Poisson path: a starting point
+  // the user can accept, move or edit. out_frame  its frame (between the segment's keys).
+  Status propose_intermediate(int segment, int& out_frame, Vertices& X) const;
+
+ private:
+  std::vector<Eigen::VectorXd> key_areas_;
+  std::vector<double> key_volumes_;
+};
+
+}  // namespace rigless::preroll

@@ -1,0 +1,24 @@
+// A whole pre-roll evaluated frame by frame, with the sequence-level quality numbers of issue 5.
+#pragma once
+#include <vector>
+
+#include "preroll_job.h"
+
+namespace rigless::preroll {
+
+struct PrerollSequence {
+  std::vector<Vertices> frames;          // N + 1 shapes #V by 3, frame 0 = aligned neutral, N = target
+  std::vector<FrameMeasures> measures;   // N + 1
+  // Over the in-between frames (neither a key nor held): all faces of all those frames pooled.
+  double area_p95 = 0.0;
+  double volume_deviation_max = 0.0;
+  // Continuity: per frame the largest vertex step to the next frame; largest over median of
+  // those steps on the moving frames (1 for uniform motion).
+  double step_ratio = 0.0;
+  double seconds_per_frame = 0.0;        // evaluation only, measures excluded
+};
+
+// job  prepared; method  Poisson or the linear baseline; out  (output).
+void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSequence& out);
+
+}  // namespace rigless::preroll
