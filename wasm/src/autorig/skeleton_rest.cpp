@@ -37,7 +37,7 @@ Vec3 project_on_line(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 class Builder {
  public:
-  Builder(const AutoRig& rig) : rig_(rig) {
+  explicit Builder(const AutoRig& rig) {
     canon_.triangles = rig.body.triangles;
     canon_.positions.reserve(rig.body.positions.size());
     for (const Vec3& p : rig.body.positions) canon_.positions.push_back(rig.frame.to_body(p) / rig.frame.height);
@@ -71,7 +71,6 @@ class Builder {
   }
 
  private:
-  const AutoRig& rig_;
   BodyMesh canon_;
   std::vector<Ring> cuts_;
   std::vector<Vec3> pts_;
