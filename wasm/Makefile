@@ -13,7 +13,9 @@ CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -isystem /usr/
 
 EMXX ?= em++
 export NODE_PATH := /usr/share/nodejs
-WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -msimd128 -fno-exceptions
+# No -msimd128: clang 14 miscompiled an in-place row update with it at -O3 (found in preroll),
+# and Eigen 3.4 gets no WASM SIMD from it anyway (TOOLCHAIN.md, pitfall 7).
+WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -fno-exceptions
 WASM_LINK := -O3 -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 \
              -sEXPORT_NAME=createRiglessCore -sINITIAL_MEMORY=33554432 -sTOTAL_STACK=1048576
 WASM_OUT := js/generated/rigless_core.mjs
