@@ -46,13 +46,17 @@ int main(int argc, char** argv) {
   ik.effectors[0].joint = joints - 1;
   FabrikResult result;
   FabrikContext context;
+  if (Status s = ik.prepare(context); !s) {  // the structure is checked and set up once
+    std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
+    return 1;
+  }
 
   double iterations = 0, error_sum = 0, error_max = 0, solves = 0, elapsed_ms = 0;
   const auto start = std::chrono::steady_clock::now();
   while (elapsed_ms < min_ms || solves == 0) {
     for (const Vec3& t : targets) {
       ik.effectors[0].target_model = t;
-      if (Status s = ik.run(result, context); !s) {
+      if (Status s = ik.solve_prepared(result, context); !s) {
         std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
         return 1;
       }

@@ -409,6 +409,29 @@ describe('FABRIK determinism and bad input', () => {
     }
   });
 
+  it('the prepared loop in the core (solveMany) gives the residuals and iterations of one solve() per target', () => {
+    const sk = chain(5, 0.3);
+    const ik = make(sk);
+    const rand = random(7);
+    const targets = new Float32Array(60);
+    for (let i = 0; i < 20; i++) targets.set(randomInShell(rand, 0.2, 1.4), 3 * i); // some out of reach
+    const options = { tolerance: 1e-3, maxIterations: 64 };
+    const many = ik.solveMany(4, targets, options);
+    expect(many.ok).toBe(true);
+    let sum = 0, worst = 0, iterations = 0;
+    for (let i = 0; i < 20; i++) {
+      const r = ik.solve({ effectors: [{ joint: 4, target: Array.from(targets.subarray(3 * i, 3 * i + 3)) }], ...options });
+      sum += r.residuals[0];
+      worst = Math.max(worst, r.residuals[0]);
+      iterations += r.iterations;
+    }
+    expect(many.solves).toBe(20);
+    expect(many.meanResidual).toBe(sum / 20);
+    expect(many.maxResidual).toBe(worst);
+    expect(many.iterations).toBe(iterations / 20);
+    expect(worst).toBeGreaterThan(0.1); // the unreachable ones are in the set
+  });
+
   it('NaN target, unknown effector, zero-length bone and cyclic parents are clear errors', () => {
     const ik = make(chain(4, 0.5));
     const nan = ik.solve({ effectors: [{ joint: 3, target: [0, NaN, 0] }] });

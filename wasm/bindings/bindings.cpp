@@ -358,9 +358,11 @@ class IkHandle {
     job.effectors[0].chain_root = chain_root;
     double iterations = 0, sum = 0, worst = 0;
     const size_t count = t.size() / 3;
+    if (count > 0) job.effectors[0].target_model = Vec3(t[0], t[1], t[2]);
+    if (Status s = job.prepare(context_); !s) return error_value(s.message);  // structure checked once
     for (size_t i = 0; i < count; ++i) {
       job.effectors[0].target_model = Vec3(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
-      if (Status r = job.run(result_, context_); !r) return error_value(r.message);
+      if (Status r = job.solve_prepared(result_, context_); !r) return error_value(r.message);
       iterations += result_.iterations;
       sum += result_.residuals[0];
       worst = std::max(worst, static_cast<double>(result_.residuals[0]));

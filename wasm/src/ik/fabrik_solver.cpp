@@ -56,21 +56,33 @@ Quat fit_rotation(const Vec3* from, const Vec3* to, int count) {
   return q;
 }
 
+}  // namespace
+
+namespace detail {
+
 // The solver's working state over one skeleton, kept in the caller's FabrikContext.
 class Solve {
  public:
   Solve(const FabrikSolver& job, FabrikContext& c) : job_(job), sk_(*job.skeleton), c_(c), n_(sk_.joint_count()) {}
 
-  void setup();
+  void setup_topology();
+  void setup_pose();
   void start_attempt(int attempt);
   void forward();
   void straighten_unreachable();
-  void backward();
+  void backward();            // positions and rotations, for rotation limits and orientation targets
+  void backward_positions();  // positions only; a joint with several children keeps a rigid rotation
   float measure();  // fills c_.residuals; returns their sum
   bool all_within() const;
   bool any_reachable_unsolved() const;
   void keep_best(float total, float& best_total);
   void finish(FabrikResult& out);
+  FabrikContext& context() { return c_; }
+  void pass() {
+    forward();
+    if (c_.positions_only) backward_positions();
+    else backward();
+  }
 
  private:
   int kids_begin(int j) const { return c_.child_start[j]; }
@@ -86,6 +98,7 @@ class Solve {
   }
   Vec3 collinear_turn_axis(int chain_joint, int effector, const Vec3& to_effector) const;
   void fk_active();
+  void recover_local();  // c_.best from c_.best_pos, c_.best_rot (position-only solves)
 
   const FabrikSolver& job_;
   const Skeleton& sk_;
@@ -93,7 +106,9 @@ class Solve {
   const int n_;
 };
 
-void Solve::setup() {
+// What depends only on the structure (skeleton, effector joints and chain roots, limits' kinds):
+// the moving joints, their active children, limit frames, chain joints, scratch sizes.
+void Solve::setup_topology() {
   FabrikContext& c = c_;
   c.active.assign(n_, 0);
   c.effector_of.assign(n_, -1);
@@ -125,6 +140,53 @@ void Solve::setup() {
     if (p >= 0 && c.active[p]) c.children[fill[p]++] = j;
   }
 
+  c.frames.resize(n_);
+  c.rotation_limits = false;
+  for (int j : c.order) {
+    if (const JointLimits* l = limit(j); l && l->limits_rotation()) {
+      c.frames[j] = joint_frame(sk_, j);
+      c.rotation_limits = true;
+    }
+  }
+  // Without rotation limits or target orientations the passes need no joint rotation (but those of
+  // joints with several children, which keep their children rigid); the pose is recovered at the end.
+  c.positions_only = !c.rotation_limits;
+  for (const IkEffector& e : job_.effectors) c.positions_only = c.positions_only && !e.has_orientation;
+
+  // Chain joint of each effector: the top of the single-child path that ends at it, which a
+  // deadlock restart turns.
+  c.chain_joint.assign(job_.effectors.size(), -1);
+  for (size_t e = 0; e < job_.effectors.size(); ++e) {
+    int j = job_.effectors[e].joint;
+    while (!c.is_base[j]) {
+      const int p = sk_.parents[j];
+      if (kids_end(p) - kids_begin(p) > 1 || c.effector_of[p] >= 0) break;
+      j = p;
+    }
+    c.chain_joint[e] = j;
+  }
+  c.reach.assign(job_.effectors.size(), 0.0f);
+  c.straight.assign(n_, 0);
+  c.rot.resize(n_);
+  c.pos.resize(n_);
+  c.fwd_pos.resize(n_);
+  c.fwd_rot.resize(n_);
+  c.has_fwd_rot.assign(n_, 0);
+  c.residuals.assign(job_.effectors.size(), 0.0f);
+  c.history.clear();
+  int most_children = 1;
+  for (int j = 0; j < n_; ++j) most_children = std::max(most_children, kids_end(j) - kids_begin(j));
+  c.fit_from.resize(most_children);
+  c.fit_to.resize(most_children);
+  c.unit_offset.assign(n_, Vec3::Zero());
+  c.model_per_local.assign(n_, 1.0f);
+  c.len_min.assign(n_, 0.0f);
+  c.len_max.assign(n_, 0.0f);
+}
+
+// What depends on the start pose and the length limits: start FK, bone directions, length ranges, reach.
+void Solve::setup_pose() {
+  FabrikContext& c = c_;
   // Start pose FK (TRS composition, as the rest of the core) over every joint.
   c.start.resize(n_);
   c.start_rot.resize(n_);
@@ -147,17 +209,7 @@ void Solve::setup() {
   }
 
   // Bone offsets: direction from the start pose, length range from the rest pose.
-  c.unit_offset.assign(n_, Vec3::Zero());
-  c.model_per_local.assign(n_, 1.0f);
-  c.len_min.assign(n_, 0.0f);
-  c.len_max.assign(n_, 0.0f);
-  c.frames.resize(n_);
-  c.rotation_limits = false;
   for (int j : c.order) {
-    if (const JointLimits* l = limit(j); l && l->limits_rotation()) {
-      c.frames[j] = joint_frame(sk_, j);
-      c.rotation_limits = true;
-    }
     if (c.is_base[j]) continue;
     const int p = sk_.parents[j];
     c.unit_offset[j] = c.start[j].translation.normalized();
@@ -168,33 +220,10 @@ void Solve::setup() {
     c.len_max[j] = rest_len * (l ? l->length_max : 1.0f);
   }
 
-  // Chain joint of each effector: the top of the single-child path that ends at it, which a
-  // deadlock restart turns.
-  c.chain_joint.assign(job_.effectors.size(), -1);
-  c.reach.assign(job_.effectors.size(), 0.0f);
   for (size_t e = 0; e < job_.effectors.size(); ++e) {
-    int j = job_.effectors[e].joint;
-    while (!c.is_base[j]) {
-      const int p = sk_.parents[j];
-      if (kids_end(p) - kids_begin(p) > 1 || c.effector_of[p] >= 0) break;
-      j = p;
-    }
-    c.chain_joint[e] = j;
     c.reach[e] = 0.0f;
-    for (int k = job_.effectors[e].joint; k != j; k = sk_.parents[k]) c.reach[e] += c.len_max[k];
+    for (int k = job_.effectors[e].joint; k != c.chain_joint[e]; k = sk_.parents[k]) c.reach[e] += c.len_max[k];
   }
-  c.straight.assign(n_, 0);
-  c.rot.resize(n_);
-  c.pos.resize(n_);
-  c.fwd_pos.resize(n_);
-  c.fwd_rot.resize(n_);
-  c.has_fwd_rot.assign(n_, 0);
-  c.residuals.assign(job_.effectors.size(), 0.0f);
-  c.history.clear();
-  int most_children = 1;
-  for (int j = 0; j < n_; ++j) most_children = std::max(most_children, kids_end(j) - kids_begin(j));
-  c.fit_from.resize(most_children);
-  c.fit_to.resize(most_children);
 }
 
 void Solve::fk_active() {
@@ -234,14 +263,22 @@ void Solve::start_attempt(int attempt) {
     c_.state[r].rotation = (rp.conjugate() * turn * rp * c_.state[r].rotation).normalized();
   }
   // Start inside the limits, so that even an unsolved result respects them.
+  bool moved = attempt > 0;
   for (int j : c_.order) {
-    c_.state[j].rotation = constrained(j, c_.state[j].rotation);
+    const Quat q = constrained(j, c_.state[j].rotation);
+    if (q.coeffs() != c_.state[j].rotation.coeffs()) {
+      c_.state[j].rotation = q;
+      moved = true;
+    }
     if (c_.is_base[j]) continue;
     const float len = c_.model_per_local[j] * c_.state[j].translation.norm();
     const float ok = std::clamp(len, c_.len_min[j], c_.len_max[j]);
-    if (ok != len) c_.state[j].translation = c_.unit_offset[j] * (ok / c_.model_per_local[j]);
+    if (ok != len) {
+      c_.state[j].translation = c_.unit_offset[j] * (ok / c_.model_per_local[j]);
+      moved = true;
+    }
   }
-  fk_active();
+  if (moved) fk_active();  // else the start FK holds
 }
 
 // Effector on the line to its target: turn in the plane of a hinge on the chain, if there is
@@ -376,6 +413,73 @@ void Solve::backward() {
   }
 }
 
+// Root to the effectors on positions: a joint with one child places it on the line to its
+// proposed position at a clamped bone length; one with several turns rigidly (best fit of its
+// child directions, as backward()) and places them along its turned offsets.
+void Solve::backward_positions() {
+  FabrikContext& c = c_;
+  for (int j : c.order) {
+    if (c.is_base[j] && sk_.parents[j] < 0 && !job_.fixed_root) c.pos[j] = c.fwd_pos[j];
+    const int b = kids_begin(j), end = kids_end(j);
+    if (end - b == 1) {
+      const int ch = c.children[b];
+      Vec3 d = c.fwd_pos[ch] - c.pos[j];
+      float len = d.norm();
+      if (!(len > 1e-9f)) {  // proposal on the joint: keep the child's direction
+        d = c.pos[ch] - c.pos[j];
+        len = d.norm();
+        if (!(len > 1e-9f)) continue;
+      }
+      c.pos[ch] = c.pos[j] + d * (std::clamp(len, c.len_min[ch], c.len_max[ch]) / len);
+    } else if (end > b) {
+      const Quat& r_old = c.rot[j];
+      for (int i = b; i < end; ++i) {
+        const int ch = c.children[i];
+        c.fit_from[i - b] = (r_old * c.model_scale[j].cwiseProduct(c.unit_offset[ch])).normalized();
+        const Vec3 d = c.fwd_pos[ch] - c.pos[j];
+        c.fit_to[i - b] = d.squaredNorm() > kTiny ? Vec3(d.normalized()) : c.fit_from[i - b];
+      }
+      c.rot[j] = (turn_towards(end - b) * r_old).normalized();
+      for (int i = b; i < end; ++i) {
+        const int ch = c.children[i];
+        const float len = std::clamp((c.fwd_pos[ch] - c.pos[j]).norm(), c.len_min[ch], c.len_max[ch]);
+        c.pos[ch] = c.pos[j] + c.rot[j] * (c.model_scale[j].cwiseProduct(c.unit_offset[ch]) * (len / c.model_per_local[ch]));
+      }
+    }
+  }
+}
+
+// Local pose of the best positions: each one-child joint turns from its input model rotation by
+// the smallest rotation from its input to its final bone direction (keeps the input twist), a
+// joint with several children takes its tracked rotation, an effector keeps its local rotation.
+void Solve::recover_local() {
+  FabrikContext& c = c_;
+  c.best = c.start;
+  for (int j : c.order) {
+    const int p = sk_.parents[j];
+    const Quat rp = p < 0 ? Quat::Identity() : (c.active[p] ? c.rot[p] : c.start_rot[p]);
+    Transform& t = c.best[j];
+    if (c.is_base[j] && p < 0 && !job_.fixed_root) t.translation = c.best_pos[j];
+    const int b = kids_begin(j), end = kids_end(j);
+    Quat r;
+    if (end - b == 1) {
+      const int ch = c.children[b];
+      r = rotation_between(c.start_pos[ch] - c.start_pos[j], c.best_pos[ch] - c.best_pos[j]) * c.start_rot[j];
+    } else if (end > b) {
+      r = c.best_rot[j];
+    } else {
+      r = rp * t.rotation;
+    }
+    r.normalize();
+    t.rotation = (rp.conjugate() * r).normalized();
+    c.rot[j] = r;
+    for (int i = b; i < end; ++i) {
+      const int ch = c.children[i];
+      c.best[ch].translation = c.unit_offset[ch] * ((c.best_pos[ch] - c.best_pos[j]).norm() / c.model_per_local[ch]);
+    }
+  }
+}
+
 float Solve::measure() {
   float total = 0.0f;
   for (size_t e = 0; e < job_.effectors.size(); ++e) {
@@ -412,12 +516,18 @@ bool Solve::any_reachable_unsolved() const {
 void Solve::keep_best(float total, float& best_total) {
   if (!(total < best_total)) return;
   best_total = total;
-  c_.best = c_.state;
+  if (c_.positions_only) {
+    c_.best_pos = c_.pos;
+    c_.best_rot = c_.rot;
+  } else {
+    c_.best = c_.state;
+  }
   c_.best_residuals = c_.residuals;
 }
 
 // The output pose and the residuals measured on it (FK by TRS composition, as the core's compose()).
 void Solve::finish(FabrikResult& out) {
+  if (c_.positions_only) recover_local();
   out.local = c_.best;
   out.model_positions.resize(n_);
   for (int j = 0; j < n_; ++j) {
@@ -439,9 +549,9 @@ void Solve::finish(FabrikResult& out) {
   }
 }
 
-}  // namespace
+}  // namespace detail
 
-Status FabrikSolver::validate() const {
+Status FabrikSolver::validate_structure() const {
   if (!skeleton) return Status::error("IK: no skeleton given");
   // The structure the solver relies on (Skeleton::validate also hashes every name, which costs
   // more than a small solve and does not matter here).
@@ -456,14 +566,6 @@ Status FabrikSolver::validate() const {
     if (!finite_transform(sk.rest_local[j]))
       return Status::error("IK skeleton: joint '" + sk.names[j] + "' has a non-finite rest transform");
   }
-  if (pose_local) {
-    if (static_cast<int>(pose_local->size()) != n)
-      return Status::error("IK pose has " + std::to_string(pose_local->size()) + " joints, the skeleton " +
-                           std::to_string(n));
-    for (int j = 0; j < n; ++j)
-      if (!finite_transform((*pose_local)[j]) || (*pose_local)[j].rotation.norm() < 1e-6f)
-        return Status::error("IK pose: joint '" + sk.names[j] + "' has a non-finite or zero transform");
-  }
   if (limits) {
     if (static_cast<int>(limits->size()) != n)
       return Status::error("IK limits have " + std::to_string(limits->size()) + " joints, the skeleton " +
@@ -472,6 +574,38 @@ Status FabrikSolver::validate() const {
       if (Status s = (*limits)[j].validate(sk.names[j]); !s) return Status::error("IK limits: " + s.message);
   }
   if (effectors.empty()) return Status::error("IK: no effectors given");
+  for (size_t e = 0; e < effectors.size(); ++e) {
+    const IkEffector& eff = effectors[e];
+    // Messages are built only on failure.
+    const auto who = [&] { return "IK effector " + std::to_string(e); };
+    if (eff.joint < 0 || eff.joint >= n)
+      return Status::error(who() + ": joint index " + std::to_string(eff.joint) + " is not in the skeleton");
+    const auto name = [&] { return who() + " ('" + sk.names[eff.joint] + "')"; };
+    for (size_t other = 0; other < e; ++other)
+      if (effectors[other].joint == eff.joint) return Status::error(name() + ": the joint is already an effector");
+    if (eff.chain_root >= n || eff.chain_root < -1)
+      return Status::error(name() + ": chain root " + std::to_string(eff.chain_root) + " is not in the skeleton");
+    bool found = eff.chain_root < 0;
+    for (int j = eff.joint; j >= 0 && !found; j = sk.parents[j]) found = j == eff.chain_root;
+    if (!found)
+      return Status::error(name() + ": chain root '" + sk.names[eff.chain_root] + "' is not one of its ancestors");
+  }
+  return Status::success();
+}
+
+// Settings, targets and start pose: what may change between solves of a prepared context.
+// Expects a valid structure.
+Status FabrikSolver::validate_inputs() const {
+  const Skeleton& sk = *skeleton;
+  const int n = sk.joint_count();
+  if (pose_local) {
+    if (static_cast<int>(pose_local->size()) != n)
+      return Status::error("IK pose has " + std::to_string(pose_local->size()) + " joints, the skeleton " +
+                           std::to_string(n));
+    for (int j = 0; j < n; ++j)
+      if (!finite_transform((*pose_local)[j]) || (*pose_local)[j].rotation.norm() < 1e-6f)
+        return Status::error("IK pose: joint '" + sk.names[j] + "' has a non-finite or zero transform");
+  }
   if (!(tolerance > 0) || !std::isfinite(tolerance)) return Status::error("IK: tolerance must be > 0");
   if (max_iterations < 1) return Status::error("IK: max_iterations must be >= 1");
   if (deadlock_window < 1) return Status::error("IK: deadlock_window must be >= 1");
@@ -479,22 +613,10 @@ Status FabrikSolver::validate() const {
     return Status::error("IK: deadlock_step must lie in (0, 2pi] radians");
   for (size_t e = 0; e < effectors.size(); ++e) {
     const IkEffector& eff = effectors[e];
-    // Messages are built only on failure: validation runs on every solve.
-    const auto who = [&] { return "IK effector " + std::to_string(e); };
-    if (eff.joint < 0 || eff.joint >= n)
-      return Status::error(who() + ": joint index " + std::to_string(eff.joint) + " is not in the skeleton");
-    const auto name = [&] { return who() + " ('" + sk.names[eff.joint] + "')"; };
-    for (size_t other = 0; other < e; ++other)
-      if (effectors[other].joint == eff.joint) return Status::error(name() + ": the joint is already an effector");
+    const auto name = [&] { return "IK effector " + std::to_string(e) + " ('" + sk.names[eff.joint] + "')"; };
     if (!eff.target_model.allFinite()) return Status::error(name() + ": target is not a finite position");
     if (eff.has_orientation && (!eff.orientation_model.coeffs().allFinite() || eff.orientation_model.norm() < 1e-6f))
       return Status::error(name() + ": target orientation is not a finite rotation");
-    if (eff.chain_root >= n || eff.chain_root < -1)
-      return Status::error(name() + ": chain root " + std::to_string(eff.chain_root) + " is not in the skeleton");
-    bool found = eff.chain_root < 0;
-    for (int j = eff.joint; j >= 0 && !found; j = sk.parents[j]) found = j == eff.chain_root;
-    if (!found)
-      return Status::error(name() + ": chain root '" + sk.names[eff.chain_root] + "' is not one of its ancestors");
     // Every bone the chain moves needs a direction.
     for (int j = eff.joint; j != eff.chain_root && sk.parents[j] >= 0; j = sk.parents[j]) {
       const Vec3& rest = sk.rest_local[j].translation;
@@ -507,6 +629,11 @@ Status FabrikSolver::validate() const {
   return Status::success();
 }
 
+Status FabrikSolver::validate() const {
+  if (Status s = validate_structure(); !s) return s;
+  return validate_inputs();
+}
+
 Status FabrikSolver::run(FabrikResult& out) const {
   FabrikContext context;
   return run(out, context);
@@ -514,8 +641,44 @@ Status FabrikSolver::run(FabrikResult& out) const {
 
 Status FabrikSolver::run(FabrikResult& out, FabrikContext& context) const {
   if (Status s = validate(); !s) return s;
-  Solve solve(*this, context);
-  solve.setup();
+  detail::Solve solve(*this, context);
+  solve.setup_topology();
+  solve.setup_pose();
+  context.prepared_skeleton = nullptr;  // run() leaves no promise for solve_prepared()
+  iterate(solve, out);
+  return Status::success();
+}
+
+Status FabrikSolver::prepare(FabrikContext& context) const {
+  context.prepared_skeleton = nullptr;
+  if (Status s = validate(); !s) return s;
+  detail::Solve solve(*this, context);
+  solve.setup_topology();
+  solve.setup_pose();
+  context.prepared_skeleton = skeleton;
+  context.prepared_limits = limits;
+  context.prepared_rest_pose = pose_local == nullptr;
+  context.prepared_effectors.clear();
+  for (const IkEffector& e : effectors) context.prepared_effectors.insert(context.prepared_effectors.end(), {e.joint, e.chain_root});
+  return Status::success();
+}
+
+Status FabrikSolver::solve_prepared(FabrikResult& out, FabrikContext& context) const {
+  bool same = context.prepared_skeleton == skeleton && skeleton && context.prepared_limits == limits &&
+              context.prepared_effectors.size() == 2 * effectors.size() &&
+              context.prepared_rest_pose == (pose_local == nullptr);
+  for (size_t e = 0; same && e < effectors.size(); ++e)
+    same = context.prepared_effectors[2 * e] == effectors[e].joint && context.prepared_effectors[2 * e + 1] == effectors[e].chain_root;
+  if (!same) return Status::error("IK: the context was not prepared for this skeleton, limits, effectors and start pose kind");
+  if (Status s = validate_inputs(); !s) return s;
+  detail::Solve solve(*this, context);
+  if (pose_local) solve.setup_pose();
+  iterate(solve, out);
+  return Status::success();
+}
+
+void FabrikSolver::iterate(detail::Solve& solve, FabrikResult& out) const {
+  FabrikContext& context = solve.context();
   const int max_restarts = static_cast<int>(std::ceil(kTwoPi / deadlock_step - 1e-4f)) - 1;
   float best_total = INFINITY;
   out.iterations = 0;
@@ -527,8 +690,7 @@ Status FabrikSolver::run(FabrikResult& out, FabrikContext& context) const {
     bool stuck = false;
     for (int it = 0; it < max_iterations && !solve.all_within(); ++it) {
       context.history.push_back(total);
-      solve.forward();
-      solve.backward();
+      solve.pass();
       ++out.iterations;
       total = solve.measure();
       solve.keep_best(total, best_total);
@@ -542,7 +704,6 @@ Status FabrikSolver::run(FabrikResult& out, FabrikContext& context) const {
     ++out.deadlock_restarts;
   }
   solve.finish(out);
-  return Status::success();
 }
 
 }  // namespace rigless

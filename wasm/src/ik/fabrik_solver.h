@@ -51,13 +51,21 @@ struct FabrikContext {
   std::vector<char> active, is_base, has_fwd_rot, straight;
   std::vector<int> order, effector_of, child_start, children, chain_joint;
   std::vector<JointFrame> frames;
-  std::vector<Vec3> unit_offset, pos, fwd_pos, model_scale, start_pos, fit_from, fit_to;
+  std::vector<Vec3> unit_offset, pos, fwd_pos, model_scale, start_pos, fit_from, fit_to, best_pos;
   std::vector<float> len_min, len_max, model_per_local, reach;
-  std::vector<Quat> rot, fwd_rot, start_rot;
+  std::vector<Quat> rot, fwd_rot, start_rot, best_rot;
   std::vector<Transform> state, start, best;
   std::vector<float> residuals, best_residuals, history;
   bool rotation_limits = false;  // some active joint limits its rotation
+  bool positions_only = false;   // no rotation limits nor target orientations: passes move positions only
+  // What FabrikSolver::prepare() checked and set up (null skeleton = not prepared).
+  const Skeleton* prepared_skeleton = nullptr;
+  const std::vector<JointLimits>* prepared_limits = nullptr;
+  std::vector<int> prepared_effectors;  // #E*2: joint, chain root
+  bool prepared_rest_pose = false;      // prepared with pose_local == null, so the start FK is cached
 };
+
+namespace detail { class Solve; }
 
 struct FabrikSolver {
   const Skeleton* skeleton = nullptr;                  // required, must validate (parents first, no cycles)
@@ -76,6 +84,20 @@ struct FabrikSolver {
   // Validates, then solves. Always bounded: an unreachable target yields the best pose found.
   Status run(FabrikResult& out) const;
   Status run(FabrikResult& out, FabrikContext& context) const;
+
+  // Many solves on one structure (a benchmark, a live drag): prepare() validates everything and
+  // sets up the topology, limit frames and, for the rest pose, the start FK once; solve_prepared()
+  // then checks only the settings, targets and start pose and solves. Between the two calls the
+  // skeleton, the limits and the effectors' joints and chain roots must not change (the context
+  // refuses another skeleton, limits array, effector set or pose kind); targets, orientations,
+  // settings and the values of pose_local may. Results equal run()'s bit for bit.
+  Status prepare(FabrikContext& context) const;
+  Status solve_prepared(FabrikResult& out, FabrikContext& context) const;
+
+ private:
+  Status validate_structure() const;  // skeleton, limits, effector joints and chain roots
+  Status validate_inputs() const;     // settings, targets, orientations, start pose
+  void iterate(detail::Solve& solve, FabrikResult& out) const;
 };
 
 }  // namespace rigless
