@@ -1500,3 +1500,25 @@ EMSCRIPTEN_BINDINGS(rigless_autorig) {
   emscripten::function("autorigSkin", &autorigSkin);
 }
 // ---- end of auto-rig -----------------------------------------------------------------------
+
+// ---- input limits (issue 7): the numbers of src/core/limits.h, for the CLI and the page -----
+#include "../src/core/limits.h"
+
+namespace {
+emscripten::val coreLimits() {
+  namespace L = rigless::limits;
+  emscripten::val o = emscripten::val::object();
+  o.set("fileBytes", double(L::kFileBytes));
+  o.set("vertices", double(L::kVertices));
+  o.set("triangles", double(L::kTriangles));
+  o.set("frames", double(L::kFrames));
+  o.set("joints", double(L::kJoints));
+  o.set("clipTransforms", double(L::kClipTransforms));
+  o.set("accessorElements", double(L::kAccessorElements));
+  o.set("linkChars", double(L::kLinkChars));
+  return o;
+}
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_limits) { emscripten::function("coreLimits", &coreLimits); }
+// ---- end of input limits ------------------------------------------------------------------

@@ -95,6 +95,10 @@ export class Core {
   sampleNames() {
     return this.#module.sampleNames();
   }
+  /** The input limits of the core (src/core/limits.h): { fileBytes, vertices, triangles, frames, joints, clipTransforms, accessorElements, linkChars }. */
+  limits() {
+    return this.#module.coreLimits();
+  }
   /** The Emscripten module, for the job modules (ik, terrain, preroll) that extend this API. */
   get module() {
     return this.#module;

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "../core/fk.h"
+#include "../core/limits.h"
 #include "text_scan.h"
 #include "units.h"
 
@@ -85,6 +86,7 @@ class HierarchyParser {
       if (tok != "{") return error("expected '{' after " + what + ", found " + quoted(tok));
     }
     const int index = static_cast<int>(joints_.size());
+    if (Status st = limits::check("joints", joints_.size() + 1, limits::kJoints); !st) return error(st.message);
     joints_.push_back(std::move(j));
     for (;;) {
       if (!s_.next_token_any_line(tok)) return error("file ends inside " + what + ": missing '}'");
@@ -184,8 +186,9 @@ Status motion_header(TextScanner& s, int& frames, double& frame_time) {
   if (!s.next_token_any_line(tok)) return err("file ends after MOTION: missing 'Frames:'");
   double n = 0;
   if (!colon("Frames", value)) return err("expected 'Frames: <count>' after MOTION, found " + quoted(tok));
-  if (!parse_finite(value, n) || n < 0 || n != std::floor(n) || n > 1e8)
+  if (!parse_finite(value, n) || n < 0 || n != std::floor(n) || n > 1e18)
     return err("Frames: " + quoted(value) + " is not a frame count");
+  if (Status st = limits::check("Frames", static_cast<uint64_t>(n), limits::kFrames); !st) return err(st.message);
   frames = static_cast<int>(n);
   if (!s.next_token_any_line(tok) || tok != "Frame" || !s.next_token_any_line(tok) || !colon("Time", value))
     return err("expected 'Frame Time: <seconds>' after Frames");
@@ -267,6 +270,8 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   double frame_time = 0;
   st = motion_header(s, frames, frame_time);
   if (!st) return st;
+  st = limits::check("frames x joints", uint64_t(frames) * joints.size(), limits::kClipTransforms);
+  if (!st) return Status::error(s.where() + ": " + st.message);
 
   Clip clip;
   clip.name = "motion";

@@ -1,5 +1,7 @@
 #include "gltf_accessor.h"
 
+#include "../core/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -101,6 +103,9 @@ Status read_accessor(const tinygltf::Model& model, int index, int& components, s
   if (components != 0 && components != nc)
     return fail(index, "has " + std::to_string(nc) + " components per element, expected " + std::to_string(components));
   components = nc;
+  if (a.count > limits::kAccessorElements)
+    return fail(index, "count " + std::to_string(a.count) + " is too large (the limit is " +
+                           std::to_string(limits::kAccessorElements) + " elements)");
   const size_t element_size = static_cast<size_t>(nc) * cs;
   // Bounds are checked before allocating, so a hostile count cannot exhaust memory: with a
   // bufferView the data must exist; without one (zeros plus sparse values) the size is capped.

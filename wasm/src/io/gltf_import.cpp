@@ -7,6 +7,7 @@
 #include <string>
 
 #include "../core/fk.h"
+#include "../core/limits.h"
 #include "gltf.h"
 #include "gltf_import_parts.h"
 
@@ -115,6 +116,8 @@ Status build_skeleton(const tinygltf::Model& model, GltfNodes& nodes, Asset& ass
   for (int i = 0; i < n; ++i)
     if (wanted[i])
       for (int k = nodes.parent[i]; k >= 0 && !wanted[k]; k = nodes.parent[k]) wanted[k] = true;
+  Status st = limits::check("skeleton joints", std::count(wanted.begin(), wanted.end(), true), limits::kJoints);
+  if (!st) return st;
 
   Skeleton& sk = asset.skeleton;
   std::set<std::string> used;

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "../core/limits.h"
 #include "gltf_accessor.h"
 #include "gltf_import_parts.h"
 
@@ -170,9 +171,11 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
     if (!channels.empty() && t1 > t0) {
       rate = frame_rate(channels, t0, t1, how);
       const double count = std::round((t1 - t0) * rate) + 1;
-      if (count * nj > 1e7 || count > 1e6)  // 400 MB of transforms
+      if (count * nj > double(limits::kClipTransforms) || count > double(limits::kFrames))
         return Status::error(where + ": " + std::to_string(t1 - t0) + " s at " + std::to_string(rate) +
-                             " fps is too long to sample");
+                             " fps is too long to sample (" + std::to_string(uint64_t(count)) + " frames x " +
+                             std::to_string(nj) + " joints; the limits are " + std::to_string(limits::kFrames) +
+                             " frames and " + std::to_string(limits::kClipTransforms) + " frames x joints)");
       frames = static_cast<int>(count);
     } else if (!channels.empty()) {
       how = "a single pose";

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "../core/limits.h"
 #include "gltf_accessor.h"
 #include "gltf_import_parts.h"
 
@@ -77,8 +78,15 @@ std::vector<Vec3> vec3s(const std::vector<double>& v) {
 // Reads one primitive; skin joint values are mapped through `skin_to_joint` (empty: unskinned).
 Status read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, const std::vector<int>& skin_to_joint,
                       Primitive& out, Notes& notes) {
+  // Counts first, so an oversized mesh is refused before anything is read.
+  auto count_of = [&](int accessor) {
+    return accessor >= 0 && accessor < int(model.accessors.size()) ? uint64_t(model.accessors[accessor].count) : 0;
+  };
+  Status s = limits::check("POSITION: vertices", count_of(attribute(p, "POSITION")), limits::kVertices);
+  if (s && p.indices >= 0) s = limits::check("indices: triangles", count_of(p.indices) / 3, limits::kTriangles);
+  if (!s) return s;
   std::vector<double> v;
-  Status s = read_accessor(model, attribute(p, "POSITION"), 3, v, "POSITION");
+  s = read_accessor(model, attribute(p, "POSITION"), 3, v, "POSITION");
   if (!s) return s;
   out.positions = vec3s(v);
   const size_t nv = out.positions.size();

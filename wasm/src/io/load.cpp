@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "../core/limits.h"
 #include "bvh.h"
 #include "gltf.h"
 #include "obj.h"
@@ -34,6 +35,8 @@ Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_nam
                   Asset& out) {
   out = Asset{};
   if (bytes.empty()) return Status::error(file_name + ": file is empty");
+  if (Status s = limits::check("file bytes", bytes.size(), limits::kFileBytes); !s)
+    return Status::error(file_name + ": " + s.message);
   const std::string format = detect_format(bytes, file_name);
   Status s;
   if (format == "bvh") {

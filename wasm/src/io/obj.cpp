@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "../core/limits.h"
 #include "obj_triangulate.h"
 #include "text_scan.h"
 #include "units.h"
@@ -55,6 +56,7 @@ class ObjParser {
       if (!s_.next_token(key) || key[0] == '#') continue;
       Status st;
       if (key == "v") {
+        if (!(st = limits::check("vertices", f.positions.size() + 1, limits::kVertices))) return error(st.message);
         Vec3 p;
         st = numbers("vertex", 3, 7, p.data(), 3);
         f.positions.push_back(p);
@@ -140,13 +142,17 @@ class ObjParser {
       if (!st) return st;
       f.corners.push_back(c);
       ++face.count;
+      if (face.count > 2 && !(st = limits::check("triangles", triangles_ + face.count - 2, limits::kTriangles)))
+        return error(st.message);
     }
     if (face.count < 3) return error("face has " + std::to_string(face.count) + " vertices, needs at least 3");
+    triangles_ += face.count - 2;
     f.faces.push_back(face);
     return Status::success();
   }
 
   TextScanner s_;
+  uint64_t triangles_ = 0;  // after triangulation, over all groups
 };
 
 Status check_ranges(const ObjFile& f) {
