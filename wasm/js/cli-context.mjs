@@ -40,9 +40,11 @@ export function makeContext(core) {
         throw new CliError(`${path}: cannot write (${e.code ?? e.message})`);
       }
     },
-    /** Imports a file through the core; a bad file fails with the core's message. */
+    /** Imports a file through the core (or a built-in sample named `sample:NAME`). */
     loadAsset(path, { unitScale = 0 } = {}) {
-      const r = core.loadAsset(this.readInput(path), path, { unitScale });
+      const r = path.startsWith('sample:')
+        ? core.sample(path.slice('sample:'.length))
+        : core.loadAsset(this.readInput(path), path, { unitScale });
       if (!r.ok) throw new CliError(r.error);
       return r.asset;
     },
