@@ -2,7 +2,7 @@
 // Installs what `npm start` / `npm test` need and is missing, and nothing else:
 // Debian packages (Emscripten, Eigen, tinygltf, nlohmann-json; Chromium for browser tests)
 // and the npm packages of the lock file. Idempotent and quiet when all is present.
-//   node scripts/setup.mjs [--no-browser]
+//   node scripts/setup.mjs [--no-browser] [--fuzz]
 import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
@@ -22,6 +22,8 @@ const requirements = [
   ['/usr/bin/g++', 'g++'],
 ];
 if (wantBrowser) requirements.push(['/usr/bin/chromium', 'chromium']);
+if (process.argv.includes('--fuzz')) // npm run fuzz only: libFuzzer needs clang and its runtime
+  requirements.push(['/usr/bin/clang++-14', 'clang-14'], ['/usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a', 'libclang-rt-14-dev']);
 
 function say(msg) {
   process.stderr.write(`rigless setup: ${msg}\n`);

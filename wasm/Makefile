@@ -2,6 +2,7 @@
 #   make wasm    -> js/generated/rigless_core.{mjs,wasm} (Emscripten, for the page, tests and CLI)
 #   make native  -> build/native/librigless.a and the native tools in tests/native (g++)
 #   make asan    -> the native tests under AddressSanitizer + UBSan
+#   make fuzz    -> libFuzzer harnesses of the importers (clang-14), see scripts/fuzz.mjs
 # Objects are rebuilt only when a source or header they include changed (-MMD).
 
 SRCS := $(sort $(wildcard src/*/*.cpp))
@@ -69,6 +70,27 @@ $(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS))
 $(BUILD)/asan/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/asan/librigless.a
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(ASAN_FLAGS) -Isrc $^ -o $@
+
+# make fuzz -> build/fuzz/bin/fuzz_{bvh,obj,glb}: libFuzzer harnesses of tests/fuzz over the
+# importers (src/core + src/io only), under ASan + UBSan; run by scripts/fuzz.mjs (npm run fuzz).
+FUZZ_CXX ?= clang++-14
+FUZZ_FLAGS := $(CXXFLAGS_COMMON) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_DIR := ../tests/fuzz
+FUZZ_SRCS := $(sort $(wildcard src/core/*.cpp src/io/*.cpp))
+FUZZ_TOOLS := $(patsubst $(FUZZ_DIR)/%.cpp,$(BUILD)/fuzz/bin/%,$(wildcard $(FUZZ_DIR)/fuzz_*.cpp))
+.PHONY: fuzz
+fuzz: $(FUZZ_TOOLS)
+
+$(BUILD)/fuzz/%.o: %.cpp $(INCLUDE)/.stamp
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+
+$(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS))
+	ar rcs $@ $^
+
+$(BUILD)/fuzz/bin/%: $(FUZZ_DIR)/%.cpp $(FUZZ_DIR)/fuzz_load.h $(BUILD)/fuzz/librigless_io.a
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer -Isrc $< $(BUILD)/fuzz/librigless_io.a -o $@
 
 clean:
 	rm -rf $(BUILD) js/generated

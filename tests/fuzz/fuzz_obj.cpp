@@ -1,0 +1,7 @@
+// libFuzzer harness: OBJ import (and export + re-import of what loads). Built by `make -C wasm fuzz`.
+#include "fuzz_load.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  fuzz_load(data, size, "fuzz.obj");
+  return 0;
+}
