@@ -18,11 +18,21 @@ describe('fuzz regressions', () => {
     expect(new Set(files.map((f) => f.split('.').pop().replace('glb', 'gltf')))).toEqual(new Set(['bvh', 'obj', 'gltf']));
   });
 
-  it.each(files)('%s is refused with a clean error', (name) => {
+  it.each(files)('%s is refused with a clean error, or loads and exports cleanly', (name) => {
     const r = core.loadAsset(new Uint8Array(readFileSync(join(dir, name))), name);
-    expect(r.ok).toBe(false);
-    expect(r.error).toMatch(new RegExp(`^${name.replace(/\./g, '\\.')}: \\S`));
-    expect(r.error).not.toMatch(/abort|RuntimeError|out of memory|memory access/i);
+    if (r.ok) {
+      // accepted (e.g. names that are not UTF-8, which once aborted the GLB writer): every export works
+      for (const format of ['glb', 'bvh', 'obj']) {
+        const e = r.asset.export(format, r.asset.info.clips.length ? 0 : -1);
+        if (format === 'glb') expect(e.ok, e.error).toBe(true);
+        if (e.ok) expect(core.loadAsset(e.bytes, `again.${format}`).ok).toBe(true);
+        else expect(e.error).toMatch(/\S/);
+      }
+      r.asset.dispose();
+    } else {
+      expect(r.error).toMatch(new RegExp(`^${name.replace(/\./g, '\\.')}: \\S`));
+      expect(r.error).not.toMatch(/abort|RuntimeError|out of memory|memory access/i);
+    }
     expect(core.broken).toBe(false);
     const walk = core.sample('walk'); // the module still works afterwards
     expect(walk.ok).toBe(true);

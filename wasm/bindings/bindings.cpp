@@ -75,6 +75,15 @@ class AssetHandle {
       ci.set("fps", c.fps);
       ci.set("frames", c.frame_count);
       ci.set("duration", c.duration());
+      val weights = val::array();  // [{ mesh, targets, weights: Float32Array #frames*#targets }]
+      for (const MorphWeights& w : c.morph_weights) {
+        val wi = val::object();
+        wi.set("mesh", w.mesh);
+        wi.set("targets", w.target_count);
+        wi.set("weights", floats(w.weights));
+        weights.call<void>("push", wi);
+      }
+      ci.set("morphWeights", weights);
       clips.call<void>("push", ci);
     }
     out.set("clips", clips);
@@ -466,6 +475,7 @@ EMSCRIPTEN_BINDINGS(rigless_ik) {
 #include <memory>
 
 #include "../src/preroll/check_shapes.h"
+#include "../src/preroll/preroll_asset.h"
 #include "../src/preroll/preroll_sequence.h"
 #include "../src/preroll/tube.h"
 
@@ -695,26 +705,14 @@ class PrerollHandle {
     return obj_bytes(X, name);
   }
 
-  // The sequence as one GLB: frame 0 as the mesh, frames 1..N as morph targets "frame_0001"...
-  // (the core's exporter writes no morph-weight animation yet). { ok, bytes }.
-  val exportGlb(const std::string& method, const std::string& name) const {
+  // The sequence as one GLB: frame 0 as the mesh, frames 1..N as morph targets "frame_0001"...,
+  // played by a one-hot morph-weight animation at `fps`. { ok, bytes }.
+  val exportGlb(const std::string& method, const std::string& name, double fps) const {
     pr::PrerollMethod m;
     if (Status s = check(0, method, m); !s) return error_value(s.message);
-    Vertices X0, X;
-    job_->frame(0, m, X0);
     Asset asset;
-    asset.source_format = "glb";
-    Mesh mesh = mesh_of(X0, name);
-    for (int f = 1; f <= job_->timing.frames; ++f) {
-      job_->frame(f, m, X);
-      char label[32];
-      std::snprintf(label, sizeof label, "frame_%04d", f);
-      MorphTarget t{label, {}};
-      t.position_deltas.resize(static_cast<size_t>(X.rows()));
-      for (Eigen::Index v = 0; v < X.rows(); ++v) t.position_deltas[v] = (X.row(v) - X0.row(v)).transpose().cast<float>();
-      mesh.morph_targets.push_back(std::move(t));
-    }
-    asset.meshes.push_back(std::move(mesh));
+    if (Status s = pr::preroll_sequence_asset(*job_, m, name, static_cast<float>(fps), asset); !s)
+      return error_value(s.message);
     std::vector<uint8_t> bytes;
     if (Status s = export_glb(asset, -1, bytes); !s) return error_value(s.message);
     val out = preroll_ok();
@@ -753,16 +751,7 @@ class PrerollHandle {
     out.set("bytes", to_js("Uint8Array", reinterpret_cast<const uint8_t*>(text.data()), text.size()));
     return out;
   }
-  Mesh mesh_of(const Vertices& X, const std::string& name) const {
-    Mesh mesh;
-    mesh.name = name;
-    mesh.positions.resize(static_cast<size_t>(X.rows()));
-    for (Eigen::Index v = 0; v < X.rows(); ++v) mesh.positions[v] = X.row(v).transpose().cast<float>();
-    mesh.triangles.resize(static_cast<size_t>(job_->F.rows()));
-    for (Eigen::Index f = 0; f < job_->F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) mesh.triangles[f][k] = static_cast<uint32_t>(job_->F(f, k));
-    return mesh;
-  }
+  Mesh mesh_of(const Vertices& X, const std::string& name) const { return pr::preroll_mesh(X, job_->F, name); }
   std::unique_ptr<pr::PrerollJob> job_ = std::make_unique<pr::PrerollJob>();
   bool ready_ = false;
 };

@@ -60,9 +60,12 @@ export class Preroll {
   shapeObj(positions, name = 'shape') {
     return guarded(this.#core, () => this.#handle.shapeObj(positions, name));
   }
-  /** The sequence as GLB bytes: frame 0 as the mesh, frames 1..N as morph targets → { ok, bytes }. */
-  exportGlb(method = 'poisson', name = 'preroll') {
-    return guarded(this.#core, () => this.#handle.exportGlb(method, name));
+  /**
+   * The sequence as GLB bytes: frame 0 as the mesh, frames 1..N as morph targets, and one
+   * animation `name` (duration N / fps) whose one-hot morph weights play frame f at f / fps → { ok, bytes }.
+   */
+  exportGlb(method = 'poisson', name = 'preroll', fps = 30) {
+    return guarded(this.#core, () => this.#handle.exportGlb(method, name, fps));
   }
   /** Evaluates all frames `repeats` times inside the core; returns the frame count (benchmark). */
   throughput(method, repeats) {

@@ -10,6 +10,11 @@ Status Asset::validate() const {
   for (const Clip& c : clips) {
     Status s = c.validate(skeleton);
     if (!s) return s;
+    for (const MorphWeights& w : c.morph_weights)
+      if (w.mesh >= static_cast<int>(meshes.size()) ||
+          w.target_count != static_cast<int>(meshes[w.mesh].morph_targets.size()))
+        return Status::error("clip '" + c.name + "' morph weights: mesh " + std::to_string(w.mesh) +
+                             " does not exist or has another number of morph targets");
   }
   for (const Mesh& m : meshes) {
     Status s = m.validate(skeleton.joint_count());

@@ -41,6 +41,16 @@ Status Clip::validate(const Skeleton& skeleton) const {
       return Status::error("clip '" + name + "' frame " + std::to_string(i / joint_count) + " joint '" +
                            skeleton.names[i % joint_count] + "' has a non-finite value");
   }
+  for (const MorphWeights& w : morph_weights) {
+    const std::string what = "clip '" + name + "' morph weights of mesh " + std::to_string(w.mesh);
+    if (w.mesh < 0 || w.target_count < 0) return Status::error(what + ": invalid mesh or target count");
+    if (w.weights.size() != static_cast<size_t>(frame_count) * w.target_count)
+      return Status::error(what + ": " + std::to_string(w.weights.size()) + " weights for " +
+                           std::to_string(frame_count) + " frames x " + std::to_string(w.target_count) + " targets");
+    for (size_t i = 0; i < w.weights.size(); ++i)
+      if (!std::isfinite(w.weights[i]))
+        return Status::error(what + ": frame " + std::to_string(i / w.target_count) + " has a non-finite weight");
+  }
   return Status::success();
 }
 

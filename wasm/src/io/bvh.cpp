@@ -77,7 +77,7 @@ class HierarchyParser {
       if (name != "Site") return error("expected 'End Site', found 'End " + name + "'");
     } else {
       if (name.empty()) return error("joint without a name");
-      j.name = name;
+      j.name = utf8_name(name);
     }
     const std::string what = end_site ? "End Site of '" + joints_[parent].name + "'" : "joint '" + name + "'";
     std::string_view tok;

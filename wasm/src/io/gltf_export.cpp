@@ -1,5 +1,5 @@
 // GLB export: skeleton joints as nodes (rest TRS), one skin per skinned mesh, clips as
-// animations (time = frame / fps), meshes with min/max on every POSITION accessor. Written to
+// animations (time = frame / fps; morph weights as a LINEAR "weights" channel on the mesh node), meshes with min/max on every POSITION accessor. Written to
 // pass the Khronos validator without errors.
 #include <algorithm>
 #include <cmath>
@@ -192,7 +192,8 @@ Status add_mesh(const Asset& asset, const Mesh& m, const std::vector<Mat4>& mode
   return Status::success();
 }
 
-void add_clip(const Skeleton& sk, const Clip& c, GlbBuilder& b) {
+// `mesh_node`: #meshes node written for each asset mesh, -1 when the mesh was not written.
+void add_clip(const Skeleton& sk, const Clip& c, const std::vector<int>& mesh_node, GlbBuilder& b) {
   if (c.frame_count == 0) return;
   tinygltf::Animation anim;
   anim.name = c.name;
@@ -232,7 +233,10 @@ void add_clip(const Skeleton& sk, const Clip& c, GlbBuilder& b) {
     if (moves) channel(j, "translation", t, TINYGLTF_TYPE_VEC3, 3);
     if (scales) channel(j, "scale", s, TINYGLTF_TYPE_VEC3, 3);
   }
-  b.model.animations.push_back(anim);
+  for (const MorphWeights& w : c.morph_weights)  // output count = keys * targets (glTF 2.0, 3.11)
+    if (w.target_count > 0 && mesh_node[w.mesh] >= 0)
+      channel(mesh_node[w.mesh], "weights", w.weights, TINYGLTF_TYPE_SCALAR, 1);
+  if (!anim.channels.empty()) b.model.animations.push_back(anim);
 }
 
 }  // namespace
@@ -266,10 +270,13 @@ Status export_glb(const Asset& asset, int clip_index, std::vector<uint8_t>& out)
 
   std::vector<Mat4> model_rest;
   local_to_model(sk, sk.rest_local, model_rest);
-  for (const Mesh& m : asset.meshes) {
+  std::vector<int> mesh_node(asset.meshes.size(), -1);
+  for (size_t i = 0; i < asset.meshes.size(); ++i) {
+    const Mesh& m = asset.meshes[i];
     if (m.vertex_count() == 0 || m.triangle_count() == 0) continue;
     s = add_mesh(asset, m, model_rest, b);
     if (!s) return Status::error("cannot write GLB: " + s.message);
+    mesh_node[i] = static_cast<int>(b.model.nodes.size()) - 1;
   }
   // Even without a skinned mesh the joints get a skin, so viewers (three.js) see them as bones.
   if (sk.joint_count() > 0 && b.model.skins.empty()) {
@@ -278,7 +285,7 @@ Status export_glb(const Asset& asset, int clip_index, std::vector<uint8_t>& out)
     if (!s) return Status::error("cannot write GLB: " + s.message);
   }
   for (int c = 0; c < static_cast<int>(asset.clips.size()); ++c)
-    if (clip_index < 0 || c == clip_index) add_clip(sk, asset.clips[c], b);
+    if (clip_index < 0 || c == clip_index) add_clip(sk, asset.clips[c], mesh_node, b);
   if (b.model.nodes.empty()) return Status::error("cannot write GLB: nothing to write (no joint and no mesh)");
 
   tinygltf::Buffer buffer;

@@ -216,9 +216,10 @@ Status import_gltf(const std::vector<uint8_t>& bytes, Asset& out) {
 
   s = build_skeleton(model, nodes, out);
   if (!s) return s;
-  s = import_gltf_clips(model, nodes, out);
+  std::vector<int> mesh_of_node;
+  s = import_gltf_meshes(model, nodes, out, mesh_of_node);
   if (!s) return s;
-  s = import_gltf_meshes(model, nodes, out);
+  s = import_gltf_clips(model, nodes, mesh_of_node, out);  // after meshes: weights channels name them
   if (!s) return s;
 
   // glTF is metres by definition; only say so when the figure's size suggests another unit.

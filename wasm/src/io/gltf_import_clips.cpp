@@ -1,5 +1,6 @@
-// glTF animations to clips: every TRS channel that targets a skeleton joint is evaluated
-// (LINEAR lerp/slerp, STEP, CUBICSPLINE Hermite) on one fixed frame grid per animation.
+// glTF animations to clips: every TRS channel that targets a skeleton joint, and every "weights"
+// channel of an imported mesh's node, is evaluated (LINEAR lerp/slerp, STEP, CUBICSPLINE Hermite)
+// on one fixed frame grid per animation.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,16 +15,17 @@ namespace rigless {
 
 namespace {
 
-enum class Path { translation, rotation, scale };
+enum class Path { translation, rotation, scale, weights };
 enum class Interp { linear, step, cubic };
 
 struct Channel {
-  int joint = -1;
+  int joint = -1;  // or, for weights, the index into Asset::meshes:
+  int mesh = -1;
   Path path = Path::translation;
   Interp interp = Interp::linear;
   const std::vector<double>* times = nullptr;
   const std::vector<double>* values = nullptr;  // #keys (x3 for cubic: in-tangent, value, out-tangent) by width
-  int width = 3;
+  int width = 3;  // 3, 4, or the mesh's morph target count
 };
 
 // Value of one channel at time t, as `width` doubles.
@@ -44,6 +46,13 @@ void evaluate(const Channel& c, double t, size_t& k, double* out) {
     return;
   }
   while (k + 2 < n && ts[k + 1] <= t) ++k;  // frame times only grow
+  // A frame on a key (float32 key times against the double frame grid) takes the key's value.
+  const double tol = 1e-6 * std::max(1.0, std::abs(t));
+  for (size_t i : {k, k + 1})
+    if (std::abs(t - ts[i]) <= tol) {
+      std::copy(key(i, mid), key(i, mid) + w, out);
+      return;
+    }
   const double dt = ts[k + 1] - ts[k];
   const double u = dt > 0 ? (t - ts[k]) / dt : 1.0;
   const double* a = key(k, mid);
@@ -104,7 +113,8 @@ double frame_rate(const std::vector<Channel>& channels, double t0, double t1, st
 
 }  // namespace
 
-Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, Asset& asset) {
+Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, const std::vector<int>& mesh_of_node,
+                         Asset& asset) {
   const Skeleton& sk = asset.skeleton;
   const int nj = sk.joint_count();
   int skipped_weights = 0, skipped_nodes = 0;
@@ -117,22 +127,27 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
     for (size_t ci = 0; ci < anim.channels.size(); ++ci) {
       const tinygltf::AnimationChannel& ch = anim.channels[ci];
       const std::string at = where + " channel " + std::to_string(ci);
-      if (ch.target_path == "weights") {
-        ++skipped_weights;
-        continue;
-      }
       if (ch.target_node < 0 || ch.target_node >= static_cast<int>(model.nodes.size()))
         return Status::error(at + ": target node " + std::to_string(ch.target_node) + " does not exist");
       Channel c;
+      if (ch.target_path == "weights") {
+        c.path = Path::weights;
+        c.mesh = mesh_of_node[ch.target_node];
+        c.width = c.mesh < 0 ? 0 : static_cast<int>(asset.meshes[c.mesh].morph_targets.size());
+        if (c.width == 0) {  // no imported mesh there, or it lost its targets
+          ++skipped_weights;
+          continue;
+        }
+      }
       c.joint = nodes.joint_of_node[ch.target_node];
-      if (c.joint < 0) {
+      if (c.path != Path::weights && c.joint < 0) {
         ++skipped_nodes;
         continue;
       }
       if (ch.target_path == "translation") c.path = Path::translation;
       else if (ch.target_path == "rotation") c.path = Path::rotation, c.width = 4;
       else if (ch.target_path == "scale") c.path = Path::scale;
-      else return Status::error(at + ": unknown target path '" + ch.target_path + "'");
+      else if (c.path != Path::weights) return Status::error(at + ": unknown target path '" + ch.target_path + "'");
       if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size()))
         return Status::error(at + ": sampler " + std::to_string(ch.sampler) + " does not exist");
       const tinygltf::AnimationSampler& sm = anim.samplers[ch.sampler];
@@ -142,7 +157,7 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
       else return Status::error(at + ": unknown interpolation '" + sm.interpolation + "'");
       for (int acc : {sm.input, sm.output})
         if (!data.count(acc)) {
-          int comps = acc == sm.input ? 1 : c.width;
+          int comps = acc == sm.input || c.path == Path::weights ? 1 : c.width;
           Status s = read_accessor(model, acc, comps, data[acc]);
           if (!s) return Status::error(at + ": " + s.message);
         }
@@ -191,9 +206,19 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
       for (int j = 0; j < nj; ++j) clip.at(f, j) = sk.rest_local[j];  // unkeyed channels keep the rest value
     for (const Channel& c : channels) {
       size_t k = 0;
-      double v[4];
+      std::vector<double> v(c.width);
+      MorphWeights* w = nullptr;
+      if (c.path == Path::weights) {
+        for (MorphWeights& m : clip.morph_weights) w = m.mesh == c.mesh ? &m : w;
+        if (!w) w = &clip.morph_weights.emplace_back();
+        *w = {c.mesh, c.width, std::vector<float>(static_cast<size_t>(frames) * c.width)};
+      }
       for (int f = 0; f < frames; ++f) {
-        evaluate(c, t0 + f / rate, k, v);
+        evaluate(c, t0 + f / rate, k, v.data());
+        if (w) {
+          for (int i = 0; i < c.width; ++i) w->weights[static_cast<size_t>(f) * c.width + i] = float(v[i]);
+          continue;
+        }
         Transform& t = clip.at(f, c.joint);
         if (c.path == Path::translation) t.translation = Vec3(float(v[0]), float(v[1]), float(v[2]));
         else if (c.path == Path::scale) t.scale = Vec3(float(v[0]), float(v[1]), float(v[2]));
@@ -208,7 +233,7 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, A
   }
   if (!rates.empty()) asset.notes.push_back("clip sampling: " + rates);
   if (skipped_weights)
-    asset.notes.push_back(std::to_string(skipped_weights) + " morph weight channel(s) skipped (clips hold joints only)");
+    asset.notes.push_back(std::to_string(skipped_weights) + " morph weight channel(s) skipped (no imported mesh with morph targets at their node)");
   if (skipped_nodes)
     asset.notes.push_back(std::to_string(skipped_nodes) + " channel(s) animate nodes outside the skeleton and were skipped");
   return Status::success();

@@ -241,7 +241,9 @@ void bake(const GltfNodes& nodes, int node, int joint_count, Mesh& m, Notes& not
 
 }  // namespace
 
-Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, Asset& asset) {
+Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, Asset& asset,
+                          std::vector<int>& mesh_of_node) {
+  mesh_of_node.assign(model.nodes.size(), -1);
   Notes notes;
   const int nj = asset.skeleton.joint_count();
   for (int ni : nodes.order) {
@@ -299,6 +301,7 @@ Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, 
     } else {
       bake(nodes, ni, nj, m, notes);
     }
+    mesh_of_node[ni] = static_cast<int>(asset.meshes.size());
     asset.meshes.push_back(std::move(m));
   }
   auto note = [&](int n, const std::string& text) {

@@ -77,7 +77,7 @@ class ObjParser {
         st = face(f, group);
       } else if (key == "o" || key == "g") {
         const std::string_view name = s_.rest_of_line();
-        group_name = name.empty() ? "default" : std::string(name);
+        group_name = name.empty() ? "default" : utf8_name(name);
         group = -1;  // created on its first face, so empty groups make no mesh
       } else if (key == "s" || key == "usemtl" || key == "mtllib") {
         // materials and smoothing groups carry nothing the core keeps

@@ -37,4 +37,8 @@ bool parse_finite(std::string_view token, double& out);
 // The token quoted for an error message: shortened if long, control bytes as \xNN.
 std::string quoted(std::string_view token);
 
+// A name from a text file as valid UTF-8: each byte that is not part of a well-formed sequence
+// becomes '?'. glTF JSON must be UTF-8, and its writer aborts on anything else.
+std::string utf8_name(std::string_view text);
+
 }  // namespace rigless
