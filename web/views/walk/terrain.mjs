@@ -1,0 +1,184 @@
+// The walk view's ground: built from the state's terrain (a preset laid along the walk, or a loaded
+// mesh, plus brush strokes as a height field), drawn as a mesh, and painted on with the mouse.
+import * as THREE from 'three';
+import { groundFromHeightField, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
+import { MAX_STROKES, presetOf, strokeFalloff } from './terrain-state.mjs';
+
+const CELL = 0.05; // height field spacing (m) once strokes are painted
+const MARGIN = 2; // metres of ground around the walk's root path
+const PROBE_HEIGHT = 50; // rays sampling a ground for the height field start this far up
+
+/** xz bounds of the root path of `clip`, padded: { x0, x1, z0, z1 }. */
+function walkBounds(asset, clip, margin = MARGIN) {
+  const p = asset.modelPositions(clip);
+  const J = asset.info.parents.length;
+  let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+  for (let i = 0; i < p.length; i += J * 3) {
+    x0 = Math.min(x0, p[i]); x1 = Math.max(x1, p[i]);
+    z0 = Math.min(z0, p[i + 2]); z1 = Math.max(z1, p[i + 2]);
+  }
+  return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
+}
+
+/** A ground sampled on a grid over `b`, plus the strokes → groundFromHeightField result. */
+function paintedGround(core, base, b, strokes) {
+  const nx = Math.min(400, Math.ceil((b.x1 - b.x0) / CELL) + 1), nz = Math.min(400, Math.ceil((b.z1 - b.z0) / CELL) + 1);
+  const dx = (b.x1 - b.x0) / (nx - 1), dz = (b.z1 - b.z0) / (nz - 1);
+  const points = new Float32Array(nx * nz * 3);
+  for (let iz = 0; iz < nz; ++iz)
+    for (let ix = 0; ix < nx; ++ix) points.set([b.x0 + ix * dx, 0, b.z0 + iz * dz], (iz * nx + ix) * 3);
+  const hits = base.project(points, { above: PROBE_HEIGHT, below: PROBE_HEIGHT });
+  const heights = new Float32Array(nx * nz);
+  for (let i = 0; i < nx * nz; ++i) heights[i] = hits.hit[i] ? hits.points[i * 3 + 1] : 0;
+  for (const s of strokes) {
+    const r = s.radius;
+    const ix0 = Math.max(0, Math.floor((s.x - r - b.x0) / dx)), ix1 = Math.min(nx - 1, Math.ceil((s.x + r - b.x0) / dx));
+    const iz0 = Math.max(0, Math.floor((s.z - r - b.z0) / dz)), iz1 = Math.min(nz - 1, Math.ceil((s.z + r - b.z0) / dz));
+    for (let iz = iz0; iz <= iz1; ++iz)
+      for (let ix = ix0; ix <= ix1; ++ix)
+        heights[iz * nx + ix] += s.strength * strokeFalloff(Math.hypot(b.x0 + ix * dx - s.x, b.z0 + iz * dz - s.z), r);
+  }
+  return groundFromHeightField(core, heights, nx, nz, b.x0, b.z0, dx, dz);
+}
+
+/**
+ * The ground for a terrain state: { ok, ground } or { ok: false, error }.
+ * asset/clip: the walk the preset is laid along; meshGround: the loaded ground (kind 'mesh') or null.
+ */
+export function buildGround(core, asset, clip, terrain, meshGround) {
+  let base;
+  if (terrain.kind === 'mesh') {
+    if (!meshGround) return { ok: false, error: `the ground file '${terrain.meshName}' is not in this browser: load it again` };
+    if (!terrain.strokes.length) return { ok: true, ground: meshGround, shared: true };
+    base = meshGround;
+  } else {
+    const placed = placePreset(core, asset, presetOf(terrain), { clip, ahead: terrain.ahead });
+    if (!placed.ok) return placed;
+    // Just the walk's ground: a preset is square about its origin, and a smaller one leaves the
+    // figure against the sky (readable) rather than against ground far behind it.
+    const b = walkBounds(asset, clip, 1);
+    const [ox, , oz] = placed.preset.origin;
+    const extent = Math.max(2, ...[[b.x0, b.z0], [b.x0, b.z1], [b.x1, b.z0], [b.x1, b.z1]].map(([x, z]) => Math.max(Math.abs(x - ox), Math.abs(z - oz))));
+    const r = groundFromPreset(core, { ...placed.preset, extent });
+    if (!r.ok || !terrain.strokes.length) return r;
+    base = r.ground;
+  }
+  const r = paintedGround(core, base, walkBounds(asset, clip), terrain.strokes);
+  if (base !== meshGround) base.dispose();
+  return r;
+}
+
+// A dark surface just off the background, lit a little (walls darker), with 0.5 m grid lines and
+// 5 cm height contours on slopes: the shape reads from the lines, and the figure stands out against the ground as
+// against the sky. Colours are written as displayed (sRGB), like the background's.
+const groundMaterial = () => new THREE.ShaderMaterial({
+  side: THREE.DoubleSide,
+  polygonOffset: true,
+  polygonOffsetFactor: 1,
+  polygonOffsetUnits: 1,
+  vertexShader: `
+    varying vec3 vWorld;
+    void main() {
+      vec4 w = modelMatrix * vec4(position, 1.0);
+      vWorld = w.xyz;
+      gl_Position = projectionMatrix * viewMatrix * w;
+    }`,
+  fragmentShader: `
+    varying vec3 vWorld;
+    float line(float v, float period) {
+      float d = abs(fract(v / period + 0.5) - 0.5) * period;
+      return 1.0 - smoothstep(0.0, 1.5 * fwidth(v), d);
+    }
+    void main() {
+      // The face's own normal (a stair's tread and riser share vertices), facing up.
+      vec3 n = normalize(cross(dFdx(vWorld), dFdy(vWorld)));
+      if (n.y < 0.0) n = -n;
+      vec3 base = vec3(0.17, 0.185, 0.21);
+      float light = 0.75 + 0.25 * max(dot(n, normalize(vec3(0.4, 1.0, 0.6))), 0.0);
+      // A face across a grid axis (a riser at z = 1) would alias with that axis's lines.
+      float grid = max(line(vWorld.x, 0.5) * step(abs(n.x), 0.5), line(vWorld.z, 0.5) * step(abs(n.z), 0.5));
+      // Contours show slopes; on level faces (a tread can sit on one) and walls they would only alias.
+      float contour = line(vWorld.y + 0.025, 0.05) * smoothstep(0.002, 0.02, 1.0 - abs(n.y)) * smoothstep(0.2, 0.4, abs(n.y));
+      vec3 c = base * light;
+      c = mix(c, vec3(0.36, 0.42, 0.33), grid * 0.8);
+      c = mix(c, vec3(0.55, 0.62, 0.4), contour * 0.7);
+      gl_FragColor = vec4(c, 1.0);
+    }`,
+});
+
+/** The ground as a three.js mesh, replaced on each new ground. */
+export class GroundView {
+  constructor(scene) {
+    this.scene = scene;
+    this.mesh = null;
+    this.vertexCount = 0;
+  }
+  set(ground) {
+    this.clear();
+    if (!ground) return;
+    const m = ground.mesh();
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
+    g.setIndex(new THREE.BufferAttribute(m.indices, 1));
+    this.mesh = new THREE.Mesh(g, groundMaterial());
+    this.mesh.name = 'terrain';
+    this.vertexCount = m.positions.length / 3;
+    this.scene.add(this.mesh);
+  }
+  clear() {
+    if (!this.mesh) return;
+    this.scene.remove(this.mesh);
+    this.mesh.geometry.dispose();
+    this.mesh.material.dispose();
+    this.mesh = null;
+  }
+}
+
+/**
+ * Mouse painting on the ground: with the brush on, a drag over the ground records dabs
+ * (spaced by half the radius) and hands them to onStroke(dabs) when the button is released.
+ * brush(): the state's { mode, radius, strength }.
+ */
+export function attachBrush(view, groundView, brush, onStroke) {
+  const el = view.renderer.domElement;
+  const ray = new THREE.Raycaster();
+  let dabs = null;
+  const hitAt = (e) => {
+    if (!groundView.mesh) return null;
+    const r = el.getBoundingClientRect();
+    ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), view.camera);
+    return ray.intersectObject(groundView.mesh)[0]?.point ?? null;
+  };
+  const dab = (p) => {
+    const b = brush();
+    const last = dabs.at(-1);
+    if (last && Math.hypot(p.x - last.x, p.z - last.z) < b.radius / 2) return;
+    if (dabs.length >= MAX_STROKES) return;
+    dabs.push({ x: +p.x.toFixed(3), z: +p.z.toFixed(3), radius: b.radius, strength: b.mode === 'lower' ? -b.strength : b.strength });
+  };
+  // Capture phase, so the orbit controls never see a drag that paints.
+  el.addEventListener('pointerdown', (e) => {
+    if (brush().mode === 'off' || e.button !== 0) return;
+    const p = hitAt(e);
+    if (!p) return;
+    e.stopImmediatePropagation();
+    el.setPointerCapture(e.pointerId);
+    dabs = [];
+    dab(p);
+  }, true);
+  el.addEventListener('pointermove', (e) => {
+    if (!dabs) return;
+    e.stopImmediatePropagation();
+    const p = hitAt(e);
+    if (p) dab(p);
+  }, true);
+  const end = (e) => {
+    if (!dabs) return;
+    e.stopImmediatePropagation();
+    const done = dabs;
+    dabs = null;
+    if (done.length) onStroke(done);
+  };
+  el.addEventListener('pointerup', end, true);
+  el.addEventListener('pointercancel', end, true);
+}
