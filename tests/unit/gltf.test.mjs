@@ -297,7 +297,11 @@ describe('glTF mesh import', () => {
       expect(m.inverseBind[13]).toBeCloseTo(-1); // hip (joint 0)
       expect(m.morphTargets[0].name).toBe('lift');
       expect(Array.from(m.morphTargets[0].deltas)).toEqual([0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0]);
-      expect(info.notes.join('\n')).toMatch(/morph weight channel/);
+      // the node's weights channel (keys 0 → 1 over 1 s) is sampled on the clip's 30 fps frames
+      const [blink] = info.clips;
+      expect(blink.frames).toBe(31);
+      expect(blink.morphWeights.map((w) => [w.mesh, w.targets, w.weights.length])).toEqual([[0, 1, 31]]);
+      blink.morphWeights[0].weights.forEach((w, f) => expect(w).toBeCloseTo(f / 30, 6));
       // prop: baked to model space (hip + knee + own translation) and bound rigidly to the knee
       const prop = asset.mesh(1);
       expect(Array.from(prop.positions.subarray(0, 3))).toEqual([0, 0.5, 2]);

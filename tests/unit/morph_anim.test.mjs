@@ -2,7 +2,7 @@
 // target per later frame and a one-hot weights animation. Checked with the Khronos validator,
 // three.js (played by its AnimationMixer) against the OBJ sequence, and the core's re-import.
 import { describe, expect, it } from 'vitest';
-import { AnimationMixer } from 'three';
+import { AnimationMixer, LoopOnce } from 'three';
 import { validateBytes } from 'gltf-validator';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
@@ -95,7 +95,10 @@ describe('pre-roll GLB with a morph-weight animation', () => {
     const base = geometry.attributes.position.array;
     const deltas = geometry.morphAttributes.position.map((a) => a.array);
     const mixer = new AnimationMixer(gltf.scene);
-    mixer.clipAction(clip).play();
+    const action = mixer.clipAction(clip);
+    action.setLoop(LoopOnce, 1); // a repeating action wraps to frame 0 at N / fps
+    action.clampWhenFinished = true;
+    action.play();
     const diag = bboxDiagonal(objFrame(N));
     let worst = 0;
     for (let k = 0; k <= N; k++) {

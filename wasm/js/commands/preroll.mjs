@@ -11,7 +11,8 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --to TARGET        the shot's first frame, same topology
   --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
   --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
-  --out OUT          OUT.glb (frame 0 + one morph target per frame) or DIR/name.%04d.obj
+  --out OUT          OUT.glb (frame 0 + one morph target per frame, played by a 30 fps
+                     morph-weight animation) or DIR/name.%04d.obj
   --method M         poisson (default), linear (blendshape baseline) or rig (auto-rig: skeleton
                      from the neutral, posed by the target, interpolated, skinned; GLB only)
   --keys K           rig: key poses from neutral to target (default 2)
@@ -161,7 +162,7 @@ export async function run(argv, ctx) {
       const g = preroll.exportGlb(method, 'preroll');
       if (!g.ok) ctx.fail(`${out}: ${g.error}`);
       ctx.writeOutput(out, g.bytes);
-      ctx.log(`wrote ${out} (${g.bytes.length} bytes, ${frames} morph targets)`);
+      ctx.log(`wrote ${out} (${g.bytes.length} bytes, ${frames} morph targets, animated at 30 fps)`);
     }
     ctx.log(
       `${method}: area deviation p95 ${seq.areaP95.toFixed(3)}, volume deviation max ${(seq.volumeDeviationMax * 100).toFixed(1)}%` +
