@@ -16,6 +16,7 @@ function variants() {
     { ...defaultState(), content: { kind: 'url', url: 'https://example.org/a%20b/walk.bvh?x=1' }, clip: 2, frame: 41.25, playing: false, loop: false, camera: { position: [1.5, 2, -3], target: [0, 0.9, 0] }, params: other },
     { ...defaultState(), content: { kind: 'local', name: 'my walk.bvh' }, frame: 0.001 },
     { ...defaultState(), content: { kind: 'url', url: 'data/walk.glb' } },
+    { ...defaultState(), mode: 'preroll' },
   ];
 }
 
@@ -23,7 +24,7 @@ describe('app state and link codec', () => {
   it('round-trips every valid state exactly, in a short hash', () => {
     for (const s of variants()) {
       const hash = '#' + encodeState(s);
-      expect(hash.length).toBeLessThan(1000);
+      expect(hash.length).toBeLessThan(1200); // every parameter of every group off its default
       expect(decodeHash(hash)).toEqual({ state: s, problems: [], fromLink: true });
     }
   });

@@ -8,8 +8,9 @@
 // ./params/ and one line to `builtinGroups` below.
 import view from './params/view.mjs';
 import terrain from './params/terrain.mjs';
+import preroll from './params/preroll.mjs';
 
-const builtinGroups = [view, terrain];
+const builtinGroups = [view, terrain, preroll];
 
 const groups = new Map(); // group name -> { group, label, params: [full definition] }
 const byKey = new Map(); // key -> full definition

@@ -10,10 +10,9 @@
 //   playing, loop
 //   camera   null (frame the character) or { position: [x,y,z], target: [x,y,z] } in world metres
 //   params   { key: value } for every parameter of wasm/js/params.mjs
-//   terrain  the walk view's ground, brush strokes and contact tags (web/views/walk/terrain-state.mjs)
+//   mode     'walk' (the character on the terrain) | 'preroll' (the pre-roll view, web/views/preroll)
 import LZString from 'lz-string';
 import { paramDefaults, validateParams } from '../../wasm/js/params.mjs';
-import { defaultTerrain, validateTerrain } from '../views/walk/terrain-state.mjs';
 
 export const STATE_VERSION = 1;
 export const MAX_HASH_CHARS = 8192;
@@ -22,11 +21,12 @@ const MAX_JSON_CHARS = 65536;
 const MAX_FRAME = 1e7;
 const MAX_CLIP = 9999;
 const MAX_COORD = 1e6;
+export const MODES = ['walk', 'preroll'];
 
 export const defaultContent = () => ({ kind: 'sample', name: 'walk' });
 
 export function defaultState() {
-  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain() };
+  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), mode: 'walk' };
 }
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
@@ -89,6 +89,10 @@ export function validateState(raw) {
       if (state.frame !== raw.frame) problems.push(`frame: ${raw.frame} is out of range, using ${state.frame}`);
     } else problems.push(`frame: expected a number, got ${show(raw.frame)}`);
   }
+  if (raw.mode !== undefined) {
+    if (MODES.includes(raw.mode)) state.mode = raw.mode;
+    else problems.push(`mode: expected one of ${MODES.join(', ')}, got ${show(raw.mode)}`);
+  }
   for (const key of ['playing', 'loop']) {
     if (raw[key] === undefined) continue;
     if (typeof raw[key] === 'boolean') state[key] = raw[key];
@@ -102,9 +106,6 @@ export function validateState(raw) {
   const p = validateParams(raw.params);
   state.params = p.values;
   problems.push(...p.problems);
-  const t = validateTerrain(raw.terrain);
-  state.terrain = t.terrain;
-  problems.push(...t.problems);
   const known = new Set(Object.keys(state));
   for (const key of Object.keys(raw)) if (!known.has(key)) problems.push(`unknown field '${key.slice(0, 40)}' ignored`);
   return { state, problems };

@@ -1,0 +1,28 @@
+// The colour map's legend and the deviation readout, a small box over the view (bottom left).
+import { SCALE_MAX, cssGradient } from './colormap.mjs';
+import './preroll.css';
+
+/** parent: the element to add the legend to. Returns { element, setVisible(bool), update(readout) }. */
+export function createLegend(parent) {
+  const el = document.createElement('div');
+  el.id = 'preroll-legend';
+  el.hidden = true;
+  el.innerHTML = `
+    <div>face area deviation (relative)</div>
+    <div class="bar" style="background:${cssGradient()}"></div>
+    <div class="ticks"><span>0</span><span>${SCALE_MAX / 2}</span><span>≥ ${SCALE_MAX}</span></div>
+    <div id="preroll-readout"></div>`;
+  parent.append(el);
+  const readout = el.querySelector('#preroll-readout');
+  const fmt = (x) => (Number.isFinite(x) ? x.toFixed(3) : '–');
+  return {
+    element: el,
+    setVisible(v) {
+      el.hidden = !v;
+    },
+    /** { method, frame, frameP95, sequenceP95, volumeDeviationMax } */
+    update(r) {
+      readout.textContent = `${r.method}: frame ${r.frame} p95 ${fmt(r.frameP95)} · sequence p95 ${fmt(r.sequenceP95)} · volume ±${fmt(100 * r.volumeDeviationMax)}%`;
+    },
+  };
+}
