@@ -91,7 +91,7 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
   it.fails('target: in contact every foot joint within 1 cm of its clearance, on flat ground', () => {
     expect(runs.flat.report.metrics.maxContactError).toBeLessThan(0.01);
   });
-  it.fails('target: stairs down without a foot joint inside a step', () => {
+  it('stairs down without a foot joint inside a step (a foot across an edge moves 3 cm clear of it)', () => {
     expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
   });
 });

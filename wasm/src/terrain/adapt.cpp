@@ -93,6 +93,7 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
   co.speed_threshold = params.speed_threshold;
   co.height_threshold = params.height_threshold;
   co.median_window = params.median_window;
+  co.settle_height = 0.2f * params.height_threshold;
   detect_contacts(tracks, heights, out.first_frame, clip.fps, co, tags, out.down);
   return Status::success();
 }

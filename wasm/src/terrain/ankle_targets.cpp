@@ -20,7 +20,7 @@ float ground_y(const Ground& g, const Vec3& p, const ProjectOptions& o, float fa
 
 // A foot put down across a step edge (part of it over a higher or lower tread at the start,
 // middle or end of the contact) is moved along its own length, by the least of up to 30 cm,
-// until all its points stand on one level throughout; zero when it already does or no move helps.
+// until all its points stand on one level throughout, 3 cm clear of an edge; zero when it already does or no move helps.
 Vec3 step_clear_shift(const LegMotion& leg, int first, int last, const Quat& slope, const Ground& ground,
                       const CaptureFloor& floor, const ProjectOptions& project) {
   const int P = static_cast<int>(leg.point_offset.size());
@@ -34,12 +34,17 @@ Vec3 step_clear_shift(const LegMotion& leg, int first, int last, const Quat& slo
   along.y() = 0.0f;
   if (along.norm() < 1e-3f) return Vec3::Zero();
   along.normalize();
+  // Each point is tested a margin to either side along the foot as well, so that a foot moved
+  // off an edge clears it (a point just over the edge flips between the levels frame to frame).
+  const float margin = 0.03f;
   auto spread = [&](const Vec3& shift) {
     float lo = 1e30f, hi = -1e30f;
-    for (const Vec3& x : p) {
-      const float g = ground_y(ground, x + shift, project, floor.height(x + shift));
-      lo = std::min(lo, g), hi = std::max(hi, g);
-    }
+    for (const Vec3& x : p)
+      for (float m : {-margin, 0.0f, margin}) {
+        const Vec3 y = x + shift + along * m;
+        const float g = ground_y(ground, y, project, floor.height(y));
+        lo = std::min(lo, g), hi = std::max(hi, g);
+      }
     return hi - lo;
   };
   if (spread(Vec3::Zero()) < 0.03f) return Vec3::Zero();

@@ -27,6 +27,13 @@ void detect_contacts(const std::vector<std::vector<Vec3>>& tracks, const std::ve
       for (int i = a; i <= b; ++i) ones += raw[i];
       down[f] = 2 * ones > b - a + 1;
     }
+    for (const ContactRange& r : contact_ranges(down)) {
+      int lo = r.first;
+      for (int f = r.first; f <= r.last; ++f)
+        if (heights[k][f] < heights[k][lo]) lo = f;
+      for (int f = r.first; f < lo && heights[k][f] > options.settle_height; ++f) down[f] = 0;
+      for (int f = r.last; f > lo && heights[k][f] > options.settle_height; --f) down[f] = 0;
+    }
   }
   for (const ContactTag& t : tags) {
     if (t.point < 0 || t.point >= P) continue;

@@ -13,6 +13,9 @@ struct ContactOptions {
   float speed_threshold = 0.5f;   // m/s, central-difference speed
   float height_threshold = 0.05f; // metres above the point's own clearance
   int median_window = 5;          // frames, odd, >= 1 (1 = no filter)
+  // metres above the clearance: the ends of a contact higher than this are not down (a point
+  // still slow while it settles or lifts off), so "down" means on its clearance.
+  float settle_height = 0.01f;
 };
 
 // A manual tag: point index (into the flattened list of foot points), inclusive frame range.
@@ -27,7 +30,8 @@ struct ContactRange {
 };
 
 // tracks  #P point tracks (#frames positions); heights  #P x #frames heights over the ground
-// under each point minus its clearance. Frames before `first` are never down.
+// under each point minus its clearance. Frames before `first` are never down; each run keeps
+// at least its lowest frame when trimmed by settle_height.
 // out_down  #P x #frames 0/1.
 void detect_contacts(const std::vector<std::vector<Vec3>>& tracks, const std::vector<std::vector<float>>& heights,
                      int first, float fps, const ContactOptions& options, const std::vector<ContactTag>& tags,
