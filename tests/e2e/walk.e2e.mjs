@@ -49,7 +49,8 @@ describe('walk view', () => {
     await page.selectOption('[data-terrain="kind"] select', 'stairsDown');
     const down = await adaptedAfter(page, flat.adapts);
     expect(flat.rootY - down.rootY).toBeGreaterThan(0.3);
-    expect((await terrainOf(page)).kind).toBe('stairsDown');
+    // The hash is written at most every 250 ms (browsers throttle replaceState): poll it.
+    await expect.poll(async () => (await terrainOf(page)).kind).toBe('stairsDown');
     await page.locator('[data-terrain="adapted"] input').setChecked(false);
     await expect.poll(async () => (await terrainOf(page)).show).toBe('original');
     expect(await page.evaluate(() => window.rigless.view.character.meshes.visible)).toBe(true);
@@ -113,6 +114,7 @@ describe('walk view', () => {
     await page.mouse.move(x(last - 0.3), box.y + box.height / 2, { steps: 5 });
     await page.mouse.up();
     const after = await adaptedAfter(page, before.adapts);
+    await expect.poll(async () => (await terrainOf(page)).tags.length).toBe(1);
     const tag = (await terrainOf(page)).tags[0];
     expect(tag).toMatchObject({ point, down: true });
     expect(after.ranges[point]).not.toEqual(ranges);

@@ -2,8 +2,15 @@
 // Order of a page load: read the link → load the core → show the content → apply the link's view
 // → draw one frame → body[data-state] = 'ready' (or 'error' when nothing can be shown).
 import { loadCore } from '../../wasm/js/core.mjs';
+import { adapt, analyse, groundFromAsset } from '../../wasm/js/terrain.mjs';
 import { Character } from '../views/walk/character.mjs';
+import { createContactTracks } from '../views/walk/contacts.mjs';
+import { createMetrics } from '../views/walk/metrics.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
+import { createPrerollView } from '../views/preroll/view.mjs';
+import { paramList } from '../../wasm/js/params.mjs';
+import { GroundView, attachBrush, buildGround } from '../views/walk/terrain.mjs';
+import { MAX_STROKES, MAX_TAGS } from '../views/walk/terrain-state.mjs';
 import { describeContent, loadContent } from './content.mjs';
 import { createNotice } from './notice.mjs';
 import { createPanel } from './panel.mjs';
@@ -84,13 +91,155 @@ async function start() {
   let shown = false; // some content is on screen
   let shownContent = null; // … and this is its descriptor
 
-  const clipOf = () => view.character?.info.clips[store.get().clip] ?? null;
+  // The pre-roll view (issue 5) shares the scene, the camera and the timeline (its frames are the clip).
+  const prerollView = createPrerollView(core, view, document.body);
+  const inPreroll = () => store.get().mode === 'preroll';
+  const clipOf = () => (inPreroll() ? prerollView.clip() : view.character?.info.clips[store.get().clip] ?? null);
   const timeline = createTimeline($('timeline'), store, clipOf);
   const fileInput = $('file-input');
-  const panel = createPanel(store, core.sampleNames(), { openFile: () => fileInput.click(), frameCharacter });
+  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.glb,.gltf', hidden: true });
+  document.body.append(groundInput);
+  const setTerrain = (patch, origin) => store.set({ terrain: { ...store.get().terrain, ...patch } }, origin);
+  const panel = createPanel(store, core.sampleNames(), {
+    openFile: () => fileInput.click(),
+    frameCharacter,
+    loadGround: () => groundInput.click(),
+    clearStrokes: () => setTerrain({ strokes: [] }),
+    clearTags: () => setTerrain({ tags: [] }),
+  });
+
+  // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
+  // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
+  const groundView = new GroundView(view.scene);
+  const metrics = createMetrics();
+  const tracks = createContactTracks((tag) => {
+    const tags = [...store.get().terrain.tags, tag];
+    if (tags.length > MAX_TAGS) return notice.error(`At most ${MAX_TAGS} contact tags: clear some first.`);
+    setTerrain({ tags });
+  });
+  let adapted = null;
+  let meshGround = null; // the loaded ground file (terrain kind 'mesh')
+  let adaptKey = ''; // the inputs of the shown adapted result
+  let adaptTimer = null;
+  let adapts = 0;
+  const inputsKey = (s) => JSON.stringify([s.clip, { ...s.terrain, brush: 0, show: 0 }, Object.entries(s.params).filter(([k]) => k.startsWith('terrain.'))]);
+  const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filter(([k]) => k.startsWith('terrain.')));
+
+  /** The state's tags (by foot joint name, as links keep them) → the core's (by point index). */
+  function coreTags(asset, s) {
+    if (!s.terrain.tags.length) return [];
+    const an = analyse(core, asset, { clip: s.clip, params: terrainParamsOf(s) });
+    const index = new Map((an.ok ? an.points : []).map((p, i) => [p.name, i]));
+    return s.terrain.tags.filter((t) => index.has(t.point)).map((t) => ({ ...t, point: index.get(t.point) }));
+  }
+
+  function clearAdapted() {
+    if (adapted) {
+      view.scene.remove(adapted.character.group);
+      adapted.character.dispose();
+      if (adapted.ground !== meshGround) adapted.ground.dispose();
+    }
+    adapted = null;
+    groundView.clear();
+    tracks.update(null, 1, []);
+    metrics.update(null);
+  }
+
+  /**
+   * Adapts the shown clip onto the state's terrain (with `ground` as the loaded ground file).
+   * On success the result replaces the shown one; on failure nothing changes. → { ok, error }.
+   */
+  function adaptNow(s = store.get(), ground = meshGround) {
+    const original = view.character;
+    const clip = original?.info.clips[s.clip];
+    if (!clip || clip.frames < 2) {
+      clearAdapted();
+      return { ok: true };
+    }
+    const g = buildGround(core, original.asset, s.clip, s.terrain, ground);
+    if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
+    const r = adapt(core, original.asset, g.ground, { clip: s.clip, params: terrainParamsOf(s), tags: coreTags(original.asset, s) });
+    if (!r.ok) {
+      if (!g.shared) g.ground.dispose();
+      return { ok: false, error: `Adapting to the terrain failed: ${r.error}` };
+    }
+    const previousMesh = meshGround;
+    meshGround = ground;
+    clearAdapted();
+    if (previousMesh && previousMesh !== ground) previousMesh.dispose();
+    const character = new Character(r.asset);
+    view.scene.add(character.group);
+    adapted = { character, report: r.report, ground: g.ground };
+    groundView.set(g.ground);
+    adaptKey = inputsKey(s);
+    adapts++;
+    tracks.update(r.report, character.info.clips[0]?.frames ?? 1, s.terrain.tags);
+    metrics.update(r.report);
+    applyParams(s.params);
+    poseDirty = true;
+    return { ok: true };
+  }
+  function readapt() {
+    clearTimeout(adaptTimer);
+    adaptTimer = null;
+    const s = store.get();
+    if (inputsKey(s) === adaptKey) return;
+    const r = adaptNow(s);
+    if (!r.ok) {
+      notice.error(`${r.error} The previous result stays.`);
+      adaptKey = inputsKey(s); // not retried until the inputs change again
+    }
+  }
+  const scheduleReadapt = () => {
+    clearTimeout(adaptTimer);
+    adaptTimer = setTimeout(readapt, 150);
+  };
+  /** Adapt after a new content: a failure shows the input unchanged. */
+  function adaptContent() {
+    clearAdapted();
+    adaptKey = '';
+    const s = store.get();
+    const r = adaptNow(s);
+    adaptKey = inputsKey(s);
+    if (r.ok) return;
+    if (s.terrain.kind === 'mesh' && !meshGround) {
+      notice.error(`${r.error}; showing the stairs instead.`);
+      setTerrain({ kind: 'stairsUp', meshName: '' }, 'loaded');
+      adaptNow();
+      adaptKey = inputsKey(store.get());
+    } else notice.info(`${r.error} The input is shown as it is.`);
+  }
+
+  groundInput.addEventListener('change', async () => {
+    const file = groundInput.files[0];
+    groundInput.value = '';
+    if (!file) return;
+    const loaded = core.loadAsset(new Uint8Array(await file.arrayBuffer()), file.name);
+    if (!loaded.ok) return notice.error(`Ground ${file.name}: ${loaded.error}. The previous ground stays.`);
+    const g = groundFromAsset(core, loaded.asset, file.name);
+    loaded.asset.dispose();
+    if (!g.ok) return notice.error(`Ground ${file.name}: ${g.error}. The previous ground stays.`);
+    const s = store.get();
+    const next = { ...s, terrain: { ...s.terrain, kind: 'mesh', meshName: file.name, strokes: [] } };
+    const r = adaptNow(next, g.ground);
+    if (!r.ok) {
+      g.ground.dispose();
+      return notice.error(`Ground ${file.name}: ${r.error}. The previous ground stays.`);
+    }
+    setTerrain(next.terrain, 'loaded');
+    adaptKey = inputsKey(store.get());
+  });
+
+  attachBrush(view, groundView, () => store.get().terrain.brush, (dabs) => {
+    const strokes = [...store.get().terrain.strokes, ...dabs];
+    if (strokes.length > MAX_STROKES) notice.error(`At most ${MAX_STROKES} brush dabs: the oldest are dropped.`);
+    setTerrain({ strokes: strokes.slice(-MAX_STROKES) });
+  });
 
   function frameCharacter() {
-    view.frameCharacter();
+    const framing = inPreroll() && prerollView.cameraFraming();
+    if (framing) view.setCamera(framing);
+    else view.frameCharacter();
     storeCamera();
   }
   // The view shows exactly what the state holds (rounded), so a link redraws the same picture.
@@ -124,6 +273,7 @@ async function start() {
     poseDirty = true;
     shown = true;
     shownContent = content;
+    adaptContent();
     return true;
   }
 
@@ -167,15 +317,51 @@ async function start() {
   }
 
   function applyParams(params) {
-    view.character?.setVisible({ mesh: params['view.showMesh'], skeleton: params['view.showSkeleton'] });
+    const showAdapted = !!adapted && store.get().terrain.show === 'adapted';
+    view.character?.setVisible({ mesh: params['view.showMesh'] && !showAdapted, skeleton: params['view.showSkeleton'] && !showAdapted });
+    adapted?.character.setVisible({ mesh: params['view.showMesh'] && showAdapted, skeleton: params['view.showSkeleton'] && showAdapted });
+    if (inPreroll()) for (const c of [view.character, adapted?.character]) c?.setVisible({ mesh: false, skeleton: false });
+    if (groundView.mesh) groundView.mesh.visible = !inPreroll();
+    prerollView.setVisible(inPreroll());
+    document.body.dataset.mode = store.get().mode; // the walk view's overlays give way (preroll.css)
+    $('content-label').textContent = inPreroll() ? 'pre-roll: tube sample' : describeContent(store.get().content);
     view.needsRender = true;
   }
 
+  /** Pre-roll mode: rebuilds when its inputs changed (a failure keeps the previous result); frames a new mode. */
+  function syncPreroll(s, modeChanged) {
+    if (s.mode === 'preroll') {
+      const r = prerollView.sync(s);
+      if (!r.ok) notice.error(`${r.error} The previous result stays.`);
+      const last = lastFrame(prerollView.clip());
+      if (prerollView.shown && s.frame > last) queueMicrotask(() => store.set({ frame: last }, 'loaded')); // N shrank
+    }
+    if (modeChanged) {
+      applyParams(s.params);
+      if (!s.camera) frameCharacter();
+    }
+    poseDirty = true;
+  }
+  /** A link in pre-roll mode: its parameters, else (they fail) the defaults. */
+  function startPreroll() {
+    const r = prerollView.sync(store.get());
+    if (r.ok) return;
+    notice.error(`${r.error} Using the default pre-roll parameters.`);
+    store.set({ params: Object.fromEntries(paramList().filter((d) => d.group === 'preroll').map((d) => [d.key, d.default])) }, 'loaded');
+  }
+
   function applyPose() {
+    if (inPreroll()) {
+      prerollView.show(store.get());
+      poseDirty = false;
+      return;
+    }
     const character = view.character;
     if (!character) return;
     const s = store.get();
     character.setPose(s.clip, s.frame);
+    adapted?.character.setPose(0, s.frame);
+    tracks.setFrame(s.frame);
     poseDirty = false;
     view.needsRender = true;
     const root = character.rootPosition();
@@ -193,8 +379,11 @@ async function start() {
     if (changed.has('content') && origin === 'user') switchTo(s.content);
     if (changed.has('content')) showContentLabel(s.content);
     if (changed.has('clip') || changed.has('frame')) poseDirty = true;
-    if (changed.has('params')) applyParams(s.params);
+    if (changed.has('params') || changed.has('terrain')) applyParams(s.params);
+    if ((changed.has('terrain') || changed.has('params') || changed.has('clip')) && inputsKey(s) !== adaptKey) scheduleReadapt();
+    if (changed.has('terrain') && adapted) tracks.update(adapted.report, adapted.character.info.clips[0]?.frames ?? 1, s.terrain.tags);
     if (changed.has('camera') && origin !== 'camera' && s.camera) view.setCamera(s.camera);
+    if (changed.has('mode') || changed.has('params')) syncPreroll(s, changed.has('mode'));
     timeline.update(s);
     panel.update(s);
     scheduleHashWrite();
@@ -205,6 +394,7 @@ async function start() {
   if (wanted.kind === 'local')
     notice.error(`This link was made from a local file (${wanted.name}); a link cannot carry a file, so the sample is shown. Open the file to see it.`);
   else await show(wanted);
+  if (store.get().mode === 'preroll') startPreroll();
   if (shown) {
     const s = store.get();
     const clips = view.character.info.clips;
@@ -251,7 +441,7 @@ async function start() {
     if (view.needsRender || !drawn) view.render();
     if (!drawn) {
       drawn = true;
-      setPageState(shown ? 'ready' : 'error');
+      setPageState((inPreroll() ? prerollView.shown : shown) ? 'ready' : 'error');
     }
     requestAnimationFrame(tick);
   }
@@ -259,4 +449,16 @@ async function start() {
 
   // Exposed for the console and the browser tests; the page itself never reads it.
   window.rigless = { store, view };
+  // The adapted result in numbers, for the browser tests: kept to what they read.
+  window.__rigless = {
+    get adapts() { return adapts; },
+    get pending() { return adaptTimer !== null; },
+    get metrics() { return adapted?.report.metrics ?? null; },
+    get ranges() { return adapted ? Object.fromEntries(adapted.report.points.map((p) => [p.name, p.ranges])) : null; },
+    get groundVertices() { return groundView.vertexCount; },
+    /** The shown pre-roll frame's deviation numbers (see web/views/preroll/view.mjs), or null. */
+    get preroll() { return prerollView.numbers; },
+    /** Adapted root (joint 0) height at a frame, or null. */
+    rootY: (frame) => adapted?.character.asset.modelMatrices(0, frame)?.[13] ?? null,
+  };
 }

@@ -10,9 +10,11 @@
 //   playing, loop
 //   camera   null (frame the character) or { position: [x,y,z], target: [x,y,z] } in world metres
 //   params   { key: value } for every parameter of wasm/js/params.mjs
+//   terrain  the walk view's ground, brush strokes and contact tags (web/views/walk/terrain-state.mjs)
 //   mode     'walk' (the character on the terrain) | 'preroll' (the pre-roll view, web/views/preroll)
 import LZString from 'lz-string';
 import { paramDefaults, validateParams } from '../../wasm/js/params.mjs';
+import { defaultTerrain, validateTerrain } from '../views/walk/terrain-state.mjs';
 
 export const STATE_VERSION = 1;
 export const MAX_HASH_CHARS = 8192;
@@ -26,7 +28,7 @@ export const MODES = ['walk', 'preroll'];
 export const defaultContent = () => ({ kind: 'sample', name: 'walk' });
 
 export function defaultState() {
-  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), mode: 'walk' };
+  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain(), mode: 'walk' };
 }
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
@@ -106,6 +108,9 @@ export function validateState(raw) {
   const p = validateParams(raw.params);
   state.params = p.values;
   problems.push(...p.problems);
+  const t = validateTerrain(raw.terrain);
+  state.terrain = t.terrain;
+  problems.push(...t.problems);
   const known = new Set(Object.keys(state));
   for (const key of Object.keys(raw)) if (!known.has(key)) problems.push(`unknown field '${key.slice(0, 40)}' ignored`);
   return { state, problems };
