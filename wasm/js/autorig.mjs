@@ -3,19 +3,11 @@
 // (Interpolate, Replace, Fix), bone-heat weights, linear / dual-quaternion Mesh Deform, GLB.
 // Poses are Float32Array #J*10 local transforms (translation xyz, quaternion xyzw, scale xyz),
 // as Asset.restLocal().
-import { failure } from './core.mjs';
+import { failure, guarded } from './core.mjs';
 
 const JOINT_FLOATS = 10;
 
 /** Guards a call into the module: an abort becomes an error value, never a throw. */
-function guarded(core, fn) {
-  try {
-    return fn();
-  } catch (e) {
-    core.broken = true;
-    return failure(`internal error in the core: ${e?.message ?? e}`);
-  }
-}
 
 /**
  * The mesh the rig is built from: one mesh by index or name, or 'auto' — the largest mesh, or

@@ -16,7 +16,7 @@ async function instantiate() {
 export const failure = (error) => ({ ok: false, error: String(error) });
 
 /** Runs a call into the module; an abort (out of memory, a bug) becomes an error value. */
-function guarded(core, fn) {
+export function guarded(core, fn) {
   try {
     return fn();
   } catch (e) {

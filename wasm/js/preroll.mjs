@@ -2,16 +2,8 @@
 // Shapes are flat arrays: positions Float32Array #V*3 (metres, model space), triangles
 // Uint32Array #F*3 shared by every shape. Every fallible call returns { ok: true, ... } or
 // { ok: false, error }; arrays returned are copies owned by JS.
-import { failure } from './core.mjs';
+import { failure, guarded } from './core.mjs';
 
-function guarded(core, fn) {
-  try {
-    return fn();
-  } catch (e) {
-    core.broken = true; // an aborted module cannot be trusted again
-    return failure(`internal error in the core: ${e?.message ?? e}`);
-  }
-}
 
 /** A prepared pre-roll: the neutral's Laplacian is factorised once, frames are back-substitutions. */
 export class Preroll {

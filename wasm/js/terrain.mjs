@@ -1,17 +1,9 @@
 // Terrain adaptation and footstep cleanup (SAUCE D5.9 §4.1) over the core: grounds with ray
 // casts, the clip analysis (capture floor, T-pose, contacts), single stages for inspection and
 // the whole adapt job. Every call returns { ok: true, ... } or { ok: false, error }.
-import { Asset, failure } from './core.mjs';
+import { Asset, failure, guarded } from './core.mjs';
 import { validateParams } from './params.mjs';
 
-function guarded(core, fn) {
-  try {
-    return fn();
-  } catch (e) {
-    core.broken = true; // an aborted module cannot be trusted again
-    return failure(`internal error in the core: ${e?.message ?? e}`);
-  }
-}
 
 /**
  * The core-side parameter object from registry values: { 'terrain.speedThreshold': 0.4, ... }
