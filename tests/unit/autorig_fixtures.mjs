@@ -1,6 +1,8 @@
 // Shared ground truth for the auto-rig tests: the rigs that come with the real characters.
 import { readFileSync } from 'node:fs';
 import { dataPath, readData } from './data.mjs';
+import { bboxDiagonal } from './geometry.mjs';
+export { bboxDiagonal };
 
 /** CMU joints the quality bar of issue 6 is measured on. */
 export const MATCHED = ['lfemur', 'rfemur', 'ltibia', 'rtibia', 'lfoot', 'rfoot', 'lhumerus', 'rhumerus',
@@ -120,14 +122,3 @@ export function meanDistance(a, b) {
   return s / (a.length / 3);
 }
 
-/** Bounding-box diagonal of #V*3 positions. */
-export function bboxDiagonal(p) {
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < p.length; i += 3)
-    for (let k = 0; k < 3; k++) {
-      lo[k] = Math.min(lo[k], p[i + k]);
-      hi[k] = Math.max(hi[k], p[i + k]);
-    }
-  return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
-}

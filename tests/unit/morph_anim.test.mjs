@@ -7,6 +7,7 @@ import { validateBytes } from 'gltf-validator';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
 import { threeLoad, unpackGltf } from './gltf_fixtures.mjs';
+import { bboxDiagonal, maxDistance } from './geometry.mjs';
 
 const core = await loadCore();
 const N = 12;
@@ -34,22 +35,7 @@ function objFrame(k) {
   return p;
 }
 
-function bboxDiagonal(p) {
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < p.length; i += 3)
-    for (let k = 0; k < 3; k++) {
-      lo[k] = Math.min(lo[k], p[i + k]);
-      hi[k] = Math.max(hi[k], p[i + k]);
-    }
-  return Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
-}
 
-function maxDistance(a, b) {
-  let worst = 0;
-  for (let i = 0; i < a.length; i += 3) worst = Math.max(worst, Math.hypot(a[i] - b[i], a[i + 1] - b[i + 1], a[i + 2] - b[i + 2]));
-  return worst;
-}
 
 // base + sum_t weights[t] * deltas[t], #V*3.
 function blend(base, deltas, weights) {
