@@ -1,6 +1,8 @@
 // Launches Debian's Chromium through playwright-core (no browser download works here).
 import { existsSync } from 'node:fs';
 import { chromium } from 'playwright-core';
+import { expect } from 'vitest';
+import { decodeHash } from '../../web/app/state.mjs';
 
 export const chromiumPath = '/usr/bin/chromium';
 
@@ -76,4 +78,14 @@ export async function serveData(page, baseUrl, readData) {
       await route.fulfill({ status: 404, body: 'not found' });
     }
   });
+}
+
+/** The link's state once the page has written its latest state to the hash (writes are throttled). */
+export async function settled(page) {
+  const read = async () => {
+    const [hash, live] = await page.evaluate(() => [location.hash, window.rigless.store.get()]);
+    return { link: decodeHash(hash).state, live: { ...live, frame: Number(live.frame.toFixed(3)) } };
+  };
+  await expect.poll(async () => { const r = await read(); return JSON.stringify(r.link) === JSON.stringify(r.live); }).toBe(true);
+  return (await read()).link;
 }

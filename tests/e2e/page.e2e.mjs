@@ -3,7 +3,7 @@
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { decodeHash, defaultState, encodeState } from '../../web/app/state.mjs';
 import { hasData, readData } from '../unit/data.mjs';
-import { canvasStats, launch, openPage, serveData } from './browser.mjs';
+import { canvasStats, launch, openPage, serveData, settled } from './browser.mjs';
 
 let browser;
 beforeAll(async () => {
@@ -16,15 +16,6 @@ const open = (hash = '') => openPage(browser, base() + hash, { before: (p) => se
 const linkTo = (patch) => '#' + encodeState({ ...defaultState(), ...patch });
 const urlContent = (rel) => ({ kind: 'url', url: `testdata/${rel}` });
 const stateOf = async (page) => decodeHash(await page.evaluate(() => location.hash));
-/** The link's state once the page has written its latest state to the hash (writes are throttled). */
-async function settled(page) {
-  const read = async () => {
-    const [hash, live] = await page.evaluate(() => [location.hash, window.rigless.store.get()]);
-    return { link: decodeHash(hash).state, live: { ...live, frame: Number(live.frame.toFixed(3)) } };
-  };
-  await expect.poll(async () => { const r = await read(); return JSON.stringify(r.link) === JSON.stringify(r.live); }).toBe(true);
-  return (await read()).link;
-}
 const errors = (page) => page.locator('#notice li.error').allInnerTexts();
 const counter = (page) => page.locator('#frame-counter').innerText();
 // The character is framed in the middle of the view; the panel sits top right, outside this box.

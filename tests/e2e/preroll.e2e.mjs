@@ -2,9 +2,9 @@
 // area deviation, on the shared timeline; Poisson against linear; the link reopens the same frame;
 // bad parameters keep the previous result.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import { decodeHash, defaultState, encodeState } from '../../web/app/state.mjs';
+import { defaultState, encodeState } from '../../web/app/state.mjs';
 import { paramDefaults } from '../../wasm/js/params.mjs';
-import { canvasStats, launch, openPage } from './browser.mjs';
+import { canvasStats, launch, openPage, settled } from './browser.mjs';
 
 let browser;
 beforeAll(async () => {
@@ -20,14 +20,6 @@ const numbers = (page) => page.evaluate(() => window.__rigless.preroll);
 const counter = (page) => page.locator('#frame-counter').innerText();
 const drawn = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 const middle = { x0: 0.3, y0: 0.08, x1: 0.7, y1: 0.92 };
-async function settled(page) {
-  const read = async () => {
-    const [hash, live] = await page.evaluate(() => [location.hash, window.rigless.store.get()]);
-    return { link: decodeHash(hash).state, live: { ...live, frame: Number(live.frame.toFixed(3)) } };
-  };
-  await expect.poll(async () => { const r = await read(); return JSON.stringify(r.link) === JSON.stringify(r.live); }).toBe(true);
-  return (await read()).link;
-}
 async function setNumber(page, key, value) {
   const input = page.locator(`[data-param="${key}"] input`).first();
   await input.fill(String(value));
