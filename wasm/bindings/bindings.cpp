@@ -1511,3 +1511,39 @@ emscripten::val coreLimits() {
 
 EMSCRIPTEN_BINDINGS(rigless_limits) { emscripten::function("coreLimits", &coreLimits); }
 // ---- end of input limits ------------------------------------------------------------------
+
+// ---- crowd placement (issue 7, batch): one agent's clip moved, turned and delayed ----------
+#include "../src/terrain/place_clip.h"
+
+namespace {
+// Fills `out` with the input's skeleton and meshes and clip `clip` placed by
+// { x, z, heading (degrees), offset (frames), frames (-1 = input + offset) }
+// → { ok, startInput: [x, y, z], headingInput (degrees), firstFrame, inPlace }.
+val terrainPlaceClip(AssetHandle& out, const AssetHandle& input, int clip, const val& placement) {
+  PlaceClipJob job;
+  job.input = &input.asset();
+  job.clip_index = clip;
+  job.x = num(placement, "x", 0.0f);
+  job.z = num(placement, "z", 0.0f);
+  job.heading_degrees = num(placement, "heading", 0.0f);
+  job.offset = integer(placement, "offset", 0);
+  job.frames = integer(placement, "frames", -1);
+  Clip placed;
+  PlaceClipReport r;
+  const Status s = job.run(placed, r);
+  if (!s) return error_value(s.message);
+  Asset a = input.asset();
+  a.clips = {std::move(placed)};
+  out.set_asset(std::move(a));
+  val o = val::object();
+  o.set("ok", true);
+  o.set("startInput", vec3_js(r.start_input));
+  o.set("headingInput", r.heading_input);
+  o.set("firstFrame", r.first_frame);
+  o.set("inPlace", r.in_place);
+  return o;
+}
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_crowd) { emscripten::function("terrainPlaceClip", &terrainPlaceClip); }
+// ---- end of crowd placement ----------------------------------------------------------------

@@ -2,6 +2,7 @@
 import { parseArgs } from '../cli-context.mjs';
 import { describeParams, paramList, parseSetting } from '../params.mjs';
 import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset } from '../terrain.mjs';
+import { runAgents, usage as agentsUsage } from '../crowd/command.mjs';
 
 export const summary = 'adapt a walk to a ground (stairs, slopes, meshes) and clean up its footsteps';
 export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [--bvh OUT.bvh] [--report REPORT.json]
@@ -18,6 +19,8 @@ export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [
   --set k=v       a parameter (terrain.speedThreshold=0.4 or speedThreshold=0.4); see below
   --tags T.json   manual contacts: [{ "point": "LeftToeBase" or index, "first": 10, "last": 40, "down": true }]
   --clip N        clip of CLIP to adapt (default 0)
+
+${agentsUsage}
 
 parameters:
 ${paramList()
@@ -64,7 +67,9 @@ function loadTags(ctx, path, points) {
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, {
     terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
+    agents: 'string', workers: 'string',
   });
+  if (flags.agents) return runAgents(positional, flags, ctx, parsePreset);
   if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
   if (!flags.out) ctx.fail('adapt needs --out OUT.glb');

@@ -1,0 +1,111 @@
+// `rigless adapt --agents AGENTS.json --terrain GROUND --out DIR`: a crowd, each agent's clip
+// placed (place.mjs), adapted over the one ground on a worker pool (pool.mjs), one GLB per agent
+// in DIR and a report. Called by commands/adapt.mjs, which owns the flags.
+import { createHash } from 'node:crypto';
+import { join, resolve } from 'node:path';
+import { parseSetting } from '../params.mjs';
+import { parseAgents } from './agents.mjs';
+import { defaultWorkers, runCrowd } from './pool.mjs';
+
+export const usage = `   or: rigless adapt --agents AGENTS.json --terrain GROUND --out DIR [--workers N] [--report R.json]
+                    [--set name=value ...] [--clip N] [--unit-scale M]
+  --agents A.json a crowd: [{ "clip": PATH, "position": [x, z], "heading": DEG, "offset": F, "frames": N }];
+                  each clip's start (its hip over the ground at the first frame) goes to position, its walk
+                  turns to heading (0 = +Z, 90 = +X), and it holds its first pose for offset frames before it
+                  moves; frames (optional) sets the output length (default: the clip's frames + offset).
+                  Clip paths are relative to A.json. DIR gets agent-0000.glb ... and crowd-report.json
+                  (or --report); a preset GROUND lies at the origin along +Z. Exit 1 if any agent failed.
+  --workers N     worker threads, one WASM core each (default: the cores available, ${defaultWorkers()} here)`;
+
+const sha256 = (bytes) => createHash('sha256').update(bytes).digest('hex');
+
+/** flags: as commands/adapt.mjs parsed them; parsePreset: its --terrain preset parser. */
+export async function runAgents(positional, flags, ctx, parsePreset) {
+  if (positional.length) ctx.fail(`adapt --agents takes no CLIP (got '${positional[0]}'): the clips are in ${flags.agents}`);
+  if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
+  if (!flags.out) ctx.fail('adapt --agents needs --out DIR');
+  for (const f of ['bvh', 'tags']) if (flags[f] !== undefined) ctx.fail(`--${f} is not available with --agents`);
+  const workers = flags.workers === undefined ? defaultWorkers() : Number(flags.workers);
+  if (!Number.isInteger(workers) || workers < 1 || workers > 256) ctx.fail(`--workers must be a whole number in 1..256, got '${flags.workers}'`);
+  const clip = flags.clip === undefined ? 0 : Number(flags.clip);
+  if (!Number.isInteger(clip) || clip < 0) ctx.fail(`--clip must be a clip index, got '${flags.clip}'`);
+  const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
+  if (!(unitScale >= 0)) ctx.fail(`--unit-scale must be a positive number, got '${flags['unit-scale']}'`);
+  const params = {};
+  for (const s of flags.set ?? []) {
+    const key = s.split('=')[0];
+    const r = parseSetting(key.includes('.') || !s.includes('=') ? s : `terrain.${s}`);
+    if (!r.ok) ctx.fail(r.error);
+    if (!r.key.startsWith('terrain.')) ctx.fail(`--set ${s}: '${r.key}' is not a terrain parameter`);
+    params[r.key] = r.value;
+  }
+
+  const agentsBytes = ctx.readInput(flags.agents);
+  const parsed = parseAgents(new TextDecoder().decode(agentsBytes), flags.agents);
+  if (!parsed.ok) ctx.fail(parsed.error);
+  const { agents } = parsed;
+
+  // Every distinct clip is read and parsed here once, so a bad one stops the run before any work.
+  const maxFrames = ctx.core.limits().frames;
+  const clipSums = {};
+  for (const a of agents) {
+    if (a.path in clipSums) continue;
+    const where = `${flags.agents}: agent ${a.index}: clip ${a.clip}`;
+    let asset;
+    try {
+      asset = ctx.loadAsset(a.path, { unitScale });
+    } catch (e) {
+      ctx.fail(`${where}: ${e.message}`);
+    }
+    const clips = asset.info.clips;
+    asset.dispose();
+    if (clip >= clips.length) ctx.fail(`${where}: has ${clips.length} clip(s); --clip ${clip} does not exist`);
+    const frames = clips[clip].frames;
+    for (const b of agents)
+      if (b.path === a.path && (b.frames < 0 ? frames + b.offset : b.frames) > maxFrames)
+        ctx.fail(`${flags.agents}: agent ${b.index}: ${frames + b.offset} frames is over the limit of ${maxFrames}`);
+    clipSums[a.path] = a.path.startsWith('sample:') ? a.path : sha256(ctx.readInput(a.path));
+  }
+
+  const preset = parsePreset(flags.terrain, ctx.fail);
+  const ground = preset ? { preset: { ...preset.preset, origin: [0, 0, 0], heading: 0 } } : { path: resolve(flags.terrain) };
+  if (!preset) ctx.readInput(flags.terrain); // a missing ground fails here, by name
+  const outDir = resolve(flags.out);
+  let run;
+  try {
+    run = await runCrowd({ agents, ground, params, clip, unitScale, outDir, workers });
+  } catch (e) {
+    ctx.fail(`--terrain ${flags.terrain}: ${e.message}`);
+  }
+
+  const failed = run.results.map((r, i) => ({ ...r, index: i })).filter((r) => !r.ok);
+  const adaptedFrames = run.results.reduce((n, r) => n + (r.ok ? r.frames : 0), 0);
+  const perCore = adaptedFrames / (run.wallMs / 1000) / run.workers;
+  const report = {
+    agentsFile: flags.agents,
+    terrain: flags.terrain,
+    ground: { ...ground, triangles: run.triangles },
+    inputs: { agents: sha256(agentsBytes), terrain: preset ? flags.terrain : sha256(ctx.readInput(flags.terrain)), clips: clipSums },
+    params,
+    clip,
+    workers: run.workers,
+    wallMs: run.wallMs,
+    agentFrames: adaptedFrames,
+    agentFramesPerSecondPerCore: perCore,
+    failed: failed.length,
+    agents: agents.map((a, i) => ({ index: i, clip: a.clip, position: [a.x, a.z], heading: a.heading, offset: a.offset, ...run.results[i] })),
+  };
+  const reportPath = flags.report ?? join(outDir, 'crowd-report.json');
+  ctx.writeOutput(reportPath, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'));
+  ctx.log(
+    `adapted ${agents.length - failed.length} of ${agents.length} agents (${adaptedFrames} agent-frames) over ${flags.terrain} ` +
+      `in ${(run.wallMs / 1000).toFixed(2)} s on ${run.workers} worker(s): ${perCore.toFixed(0)} agent-frames/s per core; ` +
+      `wrote ${outDir} and ${reportPath}`,
+  );
+  for (const f of failed) process.stderr.write(`rigless: agent ${f.index} (${agents[f.index].clip}): ${f.error}\n`);
+  if (failed.length) {
+    process.stderr.write(`rigless: error: ${failed.length} of ${agents.length} agents failed (see ${reportPath})\n`);
+    return 1;
+  }
+  return 0;
+}
