@@ -8,6 +8,7 @@ import { createContactTracks } from '../views/walk/contacts.mjs';
 import { createMetrics } from '../views/walk/metrics.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
 import { createPrerollView } from '../views/preroll/view.mjs';
+import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
 import { GroundView, attachBrush, buildGround } from '../views/walk/terrain.mjs';
 import { MAX_STROKES, MAX_TAGS } from '../views/walk/terrain-state.mjs';
@@ -107,6 +108,7 @@ async function start() {
     clearStrokes: () => setTerrain({ strokes: [] }),
     clearTags: () => setTerrain({ tags: [] }),
   });
+  prerollView.attach(panel.gui, store, notice, $('scrub'));
 
   // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
   // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
@@ -324,7 +326,7 @@ async function start() {
     if (groundView.mesh) groundView.mesh.visible = !inPreroll();
     prerollView.setVisible(inPreroll());
     document.body.dataset.mode = store.get().mode; // the walk view's overlays give way (preroll.css)
-    $('content-label').textContent = inPreroll() ? 'pre-roll: tube sample' : describeContent(store.get().content);
+    $('content-label').textContent = inPreroll() ? `pre-roll: ${params['preroll.shape']} sample` : describeContent(store.get().content);
     view.needsRender = true;
   }
 
@@ -346,8 +348,8 @@ async function start() {
   function startPreroll() {
     const r = prerollView.sync(store.get());
     if (r.ok) return;
-    notice.error(`${r.error} Using the default pre-roll parameters.`);
-    store.set({ params: Object.fromEntries(paramList().filter((d) => d.group === 'preroll').map((d) => [d.key, d.default])) }, 'loaded');
+    notice.error(`${r.error} Using the default pre-roll parameters and edits.`);
+    store.set({ params: Object.fromEntries(paramList().filter((d) => d.group === 'preroll').map((d) => [d.key, d.default])), preroll: defaultPreroll() }, 'loaded');
   }
 
   function applyPose() {
@@ -383,7 +385,7 @@ async function start() {
     if ((changed.has('terrain') || changed.has('params') || changed.has('clip')) && inputsKey(s) !== adaptKey) scheduleReadapt();
     if (changed.has('terrain') && adapted) tracks.update(adapted.report, adapted.character.info.clips[0]?.frames ?? 1, s.terrain.tags);
     if (changed.has('camera') && origin !== 'camera' && s.camera) view.setCamera(s.camera);
-    if (changed.has('mode') || changed.has('params')) syncPreroll(s, changed.has('mode'));
+    if (changed.has('mode') || changed.has('params') || changed.has('preroll')) syncPreroll(s, changed.has('mode'));
     timeline.update(s);
     panel.update(s);
     scheduleHashWrite();

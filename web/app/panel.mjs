@@ -8,7 +8,7 @@ import { MODES } from './state.mjs';
 /**
  * store: the app store; samples: names of the built-in samples;
  * actions: { openFile(), frameCharacter(), loadGround(), clearStrokes(), clearTags() } for the panel's buttons.
- * Returns { update(state), setClips(clips) }.
+ * Returns { update(state), setClips(clips), gui } (gui: for views that add their own folders).
  */
 export function createPanel(store, samples, actions) {
   const gui = new GUI({ title: 'Rigless' });
@@ -77,6 +77,7 @@ export function createPanel(store, samples, actions) {
   }
 
   return {
+    gui,
     update(state) {
       content.sample = state.content.kind === 'sample' ? state.content.name : '';
       content.clip = state.clip;

@@ -12,9 +12,11 @@
 //   params   { key: value } for every parameter of wasm/js/params.mjs
 //   terrain  the walk view's ground, brush strokes and contact tags (web/views/walk/terrain-state.mjs)
 //   mode     'walk' (the character on the terrain) | 'preroll' (the pre-roll view, web/views/preroll)
+//   preroll  the pre-roll view's alignment, intermediate shapes and pose fixes (web/views/preroll/preroll-state.mjs)
 import LZString from 'lz-string';
 import { paramDefaults, validateParams } from '../../wasm/js/params.mjs';
 import { defaultTerrain, validateTerrain } from '../views/walk/terrain-state.mjs';
+import { defaultPreroll, validatePreroll } from '../views/preroll/preroll-state.mjs';
 
 export const STATE_VERSION = 1;
 export const MAX_HASH_CHARS = 8192;
@@ -28,7 +30,7 @@ export const MODES = ['walk', 'preroll'];
 export const defaultContent = () => ({ kind: 'sample', name: 'walk' });
 
 export function defaultState() {
-  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain(), mode: 'walk' };
+  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain(), mode: 'walk', preroll: defaultPreroll() };
 }
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
@@ -111,6 +113,9 @@ export function validateState(raw) {
   const t = validateTerrain(raw.terrain);
   state.terrain = t.terrain;
   problems.push(...t.problems);
+  const pr = validatePreroll(raw.preroll);
+  state.preroll = pr.preroll;
+  problems.push(...pr.problems);
   const known = new Set(Object.keys(state));
   for (const key of Object.keys(raw)) if (!known.has(key)) problems.push(`unknown field '${key.slice(0, 40)}' ignored`);
   return { state, problems };

@@ -1,118 +1,336 @@
-// The page's pre-roll view (issue 5): the built-in tube sample (neutral straight, target bent and
-// twisted by preroll.bend / preroll.twist) interpolated over preroll.frames frames by
-// wasm/js/preroll.mjs, one frame shown at a time on the shared timeline, coloured by face-area
-// deviation. A failed rebuild (e.g. hold >= N) keeps the previous result and reports the error.
+// The page's pre-roll view (issues 5 and 6): a built-in pair of shapes (shapes.mjs) interpolated over
+// preroll.frames frames by one of three routes — Poisson shape interpolation or linear blending
+// (wasm/js/preroll.mjs, with the state's alignment and intermediate shapes) or the rig route
+// (rig-route.mjs, with the state's pose fixes, its skeleton drawn over the mesh) — one frame shown at
+// a time on the shared timeline, coloured by face-area deviation, every route's figures side by side
+// in the legend, the key frames as markers on the timeline. A rebuild that fails keeps the previous
+// result and reports the error; a rig route that fails (not a human shape) leaves the Poisson route.
 import * as THREE from 'three';
-import { createPreroll, makeTube } from '../../../wasm/js/preroll.mjs';
+import { createPreroll } from '../../../wasm/js/preroll.mjs';
+import { createPrerollControls } from './controls.mjs';
+import { createKeyStrip } from './keys.mjs';
 import { createLegend } from './legend.mjs';
 import { PrerollMesh } from './mesh.mjs';
+import { alignMatrix } from './preroll-state.mjs';
+import { RigRoute, rigKey } from './rig-route.mjs';
+import { sampleShapes, shapeKey } from './shapes.mjs';
+import { SkeletonOverlay } from './skeleton.mjs';
 
 export const PREROLL_FPS = 24; // the timeline's rate for pre-roll frames
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(1, 0.35, 0.9).normalize();
 
-/** The inputs that need a new createPreroll (the method only changes which frames are read). */
-const buildKey = (p) => JSON.stringify(['frames', 'ease', 'hold', 'align', 'bend', 'twist'].map((k) => p[`preroll.${k}`]));
+const usesRig = (s) => s.params['preroll.method'] === 'rig' || s.preroll.via.some((v) => v.source === 'rig');
+const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align : s.params['preroll.align']);
+/** The inputs of the Poisson route without its intermediate shapes. */
+const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
+/** … and with them (a rig-route shape depends on the rig and its fixes). */
+const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null]);
+
+function prerollOptions(s, shapes, via = []) {
+  const p = s.params;
+  const manual = p['preroll.align'] === 'manual';
+  return {
+    neutral: shapes.neutral, triangles: shapes.triangles, target: shapes.target, via,
+    frames: p['preroll.frames'], hold: p['preroll.hold'], ease: p['preroll.ease'],
+    align: manual ? 'matrix' : p['preroll.align'], ...(manual ? { matrix: alignMatrix(s.preroll.align) } : {}),
+  };
+}
 
 /**
  * core: the loaded Core; scene: a WalkScene (its THREE scene and camera are shared with the walk view);
- * overlay: the element the legend goes in.
- * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool), numbers }.
+ * overlay: the element the legend and the key strip go in.
+ * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
+ *   attach(gui, store, notice), numbers, proposal(state), exportGlb(state), exportObj(state) }.
  */
 export function createPrerollView(core, scene, overlay) {
   const legend = createLegend(overlay);
-  let built = null; // { key, preroll, frames, mesh, box, sequences: { method: sequence result } }
+  let strip = null;
+  let controls = null;
+  let store = null;
+  let shapes = null; // { key, neutral, triangles, target }
+  let poisson = null; // { key, preroll, frames, box, sequences: { method: sequence result } }
+  let plain = null; // { key, preroll } or { key, error }: the Poisson route without intermediates (proposals)
+  let rig = null; // { key, route } or { key, error }
+  let mesh = null; // PrerollMesh of shapes.triangles
+  let skeleton = null; // SkeletonOverlay of rig.route
   let failedKey = '';
-  let shownFrame = '';
+  let shownKey = '';
+  let shown = null; // { route, frame, positions } of the frame on screen
   let numbers = null;
+  let visible = false;
+  let pickedJoint = -1;
 
-  function build(params) {
-    const tube = makeTube(core, { bend: params['preroll.bend'], twist: params['preroll.twist'] });
-    if (!tube.ok) return tube;
-    const frames = params['preroll.frames'];
-    const r = createPreroll(core, {
-      neutral: tube.positions, triangles: tube.triangles, target: tube.target,
-      frames, hold: params['preroll.hold'], ease: params['preroll.ease'], align: params['preroll.align'],
-    });
+  function dropRig() {
+    skeleton?.dispose();
+    skeleton = null;
+    rig?.route?.dispose();
+    rig = null;
+  }
+  function ensureRig(s, forShapes) {
+    const key = rigKey(s.params);
+    if (rig?.key === key) return { ok: true, built: false };
+    dropRig();
+    const r = RigRoute.build(core, forShapes, s.params);
+    if (!r.ok) {
+      rig = { key, error: r.error };
+      return { ok: false, error: `Rig route: ${r.error}. The Poisson route stays available (route: poisson).` };
+    }
+    rig = { key, route: r.route };
+    skeleton = new SkeletonOverlay(r.route.rig.skeleton.parents);
+    skeleton.object.visible = false;
+    scene.scene.add(skeleton.object);
+    return { ok: true, built: true };
+  }
+  function ensurePlain(s, forShapes) {
+    const key = plainKey(s);
+    if (plain?.key === key) return plain;
+    plain?.preroll?.dispose();
+    const r = createPreroll(core, prerollOptions(s, forShapes));
+    plain = r.ok ? { key, preroll: r.preroll } : { key, error: r.error };
+    return plain;
+  }
+  /** The intermediate shapes of the state as createPreroll's via, or an error. */
+  function viaShapes(s, forShapes) {
+    const via = [];
+    for (const [i, v] of s.preroll.via.entries()) {
+      const name = `intermediate ${i + 1} (${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'})`;
+      let positions;
+      if (v.source === 'rig') {
+        if (!rig?.route) return { ok: false, error: `${name}: the rig route is not available${rig?.error ? ` (${rig.error})` : ''}` };
+        positions = rig.route.meshes[v.at];
+        if (!positions) return { ok: false, error: `${name}: the rig route has frames 0..${rig.route.frames}` };
+      } else {
+        const p = ensurePlain(s, forShapes);
+        const proposal = p.preroll ? p.preroll.propose(0) : p;
+        if (!proposal.ok) return { ok: false, error: `${name}: ${proposal.error}` };
+        positions = proposal.positions;
+      }
+      via.push({ name, positions, frame: v.frame });
+    }
+    return { ok: true, via };
+  }
+
+  function buildPoisson(s, forShapes) {
+    const via = viaShapes(s, forShapes);
+    if (!via.ok) return via;
+    const r = createPreroll(core, prerollOptions(s, forShapes, via.via));
     if (!r.ok) return r;
-    const poisson = r.preroll.sequence('poisson');
-    if (!poisson.ok) {
+    const seq = r.preroll.sequence('poisson');
+    if (!seq.ok) {
       r.preroll.dispose();
-      return poisson;
+      return seq;
     }
     // The camera frames every frame (the aligned neutral is turned towards the target).
-    const box = new THREE.Box3().setFromArray(poisson.positions);
-    return { ok: true, preroll: r.preroll, frames, triangles: tube.triangles, box, poisson };
+    const box = new THREE.Box3().setFromArray(seq.positions);
+    return { ok: true, preroll: r.preroll, frames: s.params['preroll.frames'], box, sequences: { poisson: seq } };
   }
 
   function sequenceOf(method) {
-    if (!built.sequences[method]) {
-      const s = built.preroll.sequence(method);
-      built.sequences[method] = s.ok ? s : { areaP95: NaN, volumeDeviationMax: NaN };
+    if (!poisson.sequences[method]) {
+      const s = poisson.preroll.sequence(method);
+      poisson.sequences[method] = s.ok ? s : { areaP95: NaN, volumeDeviationMax: NaN };
     }
-    return built.sequences[method];
+    return poisson.sequences[method];
   }
 
-  return {
-    /** Rebuilds when the state's pre-roll inputs changed. On failure the previous result stays. */
-    sync(state) {
-      const key = buildKey(state.params);
-      if (built?.key === key || failedKey === key) return { ok: true };
-      const r = build(state.params);
-      if (!r.ok) {
-        failedKey = key;
-        return { ok: false, error: `Pre-roll: ${r.error}` };
+  function markers(s) {
+    if (!poisson) return [];
+    const sel = controls?.selection ?? {};
+    const out = [];
+    const via = s.preroll.via;
+    poisson.preroll.info.keyFrames.forEach((frame, i, all) => {
+      if (i > 0 && i < all.length - 1) return;
+      out.push({ kind: 'key', frame, index: i, label: i === 0 ? `frame ${frame}: the aligned neutral` : `frame ${frame}: the target`, selected: false });
+    });
+    via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${v.frame} (${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'})`, selected: sel.via === i }));
+    if (rig?.route && s.params['preroll.method'] === 'rig')
+      rig.route.keys.forEach((k, i) => out.push({ kind: 'pose', frame: k.frame, index: i, label: `key pose ${i} at frame ${+k.frame.toFixed(2)} (Pose Fix)`, selected: sel.key === i }));
+    return out;
+  }
+
+  function nearPiWarning() {
+    const n = poisson.preroll.info.nearPi;
+    if (!n.length) return '';
+    return n.map((r) => `⚠ frames ${r.fromFrame}..${r.toFrame}: ${r.nearPiFaces} faces rotate near π (up to ${r.maxAngleDegrees.toFixed(0)}°)${r.longWayFaces ? `, ${r.longWayFaces} carried past π` : ''}`).join('; ') +
+      ' — pre-align or add an intermediate shape (Propose).';
+  }
+
+  function onPointer(downEvent) {
+    const canvas = scene.renderer.domElement;
+    const up = (e) => {
+      canvas.removeEventListener('pointerup', up);
+      if (Math.hypot(e.clientX - downEvent.clientX, e.clientY - downEvent.clientY) > 4 || !skeleton?.object.visible) return;
+      const rect = canvas.getBoundingClientRect();
+      const j = skeleton.pick(scene.camera, rect.width, rect.height, e.clientX - rect.left, e.clientY - rect.top);
+      if (j >= 0) controls?.select({ joint: rig.route.names[j] });
+    };
+    canvas.addEventListener('pointerup', up);
+  }
+  scene.renderer.domElement.addEventListener('pointerdown', onPointer);
+
+  const view = {
+    /** Rebuilds what the state's pre-roll inputs changed. On failure the previous result stays. */
+    sync(s) {
+      const errors = [];
+      const sk = shapeKey(s.params);
+      let nextShapes = shapes;
+      if (shapes?.key !== sk) {
+        const r = sampleShapes(core, s.params);
+        if (!r.ok) return { ok: false, error: `Pre-roll: ${r.error}` };
+        nextShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target };
+        if (shapes) dropRig(); // the rig belongs to the previous shapes
       }
-      failedKey = '';
-      if (built) {
-        built.mesh.dispose();
-        built.preroll.dispose();
+      if (usesRig(s)) {
+        const r = ensureRig(s, nextShapes);
+        if (!r.ok) errors.push(r.error);
+        if (rig?.route) {
+          const before = rig.route.fixKey;
+          const a = rig.route.apply(s.preroll.fixes);
+          if (!a.ok) errors.push(`Rig route: ${a.error}`);
+          else if (rig.route.fixKey !== before) errors.push(...a.problems.map((p) => `Pose Fix: ${p}.`));
+        }
       }
-      built = { key, preroll: r.preroll, frames: r.frames, mesh: new PrerollMesh(r.triangles), box: r.box, sequences: { poisson: r.poisson } };
-      built.mesh.object.visible = state.mode === 'preroll';
-      scene.scene.add(built.mesh.object);
-      shownFrame = '';
-      return { ok: true };
+      const key = poissonKey(s);
+      if (poisson?.key !== key && failedKey !== key) {
+        const r = buildPoisson(s, nextShapes);
+        if (!r.ok) {
+          failedKey = key;
+          errors.push(`Pre-roll: ${r.error}`);
+          if (nextShapes !== shapes) dropRig(); // keep the shown shapes consistent
+        } else {
+          failedKey = '';
+          poisson?.preroll.dispose();
+          poisson = { key, ...r };
+          if (nextShapes !== shapes || !mesh) {
+            mesh?.dispose();
+            mesh = new PrerollMesh(nextShapes.triangles);
+            scene.scene.add(mesh.object);
+          }
+          shapes = nextShapes;
+          shownKey = '';
+        }
+      }
+      view.setVisible(s.mode === 'preroll');
+      shownKey = '';
+      return errors.length ? { ok: false, error: errors.join(' ') } : { ok: true };
     },
     get shown() {
-      return !!built;
+      return !!poisson;
     },
-    /** Shows the state's frame (rounded, clamped to 0..N) with the state's method. */
-    show(state) {
-      if (!built) return;
-      const method = state.params['preroll.method'];
-      const f = Math.min(built.frames, Math.max(0, Math.round(state.frame)));
-      const key = `${built.key}|${method}|${f}`;
-      if (key === shownFrame) return;
-      const r = built.preroll.frame(f, method);
-      if (!r.ok) return;
-      built.mesh.show(r.positions, r.faceDeviation);
-      shownFrame = key;
-      const s = sequenceOf(method);
-      numbers = { method, frame: f, frameP95: r.measures.areaP95, p95: s.areaP95, volumeDeviationMax: s.volumeDeviationMax };
-      legend.update({ ...numbers, sequenceP95: s.areaP95 });
-      scene.needsRender = true;
+    /** Shows the state's frame (rounded, clamped to 0..N) on the state's route (Poisson when the rig route failed). */
+    show(s) {
+      if (!poisson) return;
+      const method = s.params['preroll.method'];
+      const rigShown = method === 'rig' && rig?.route && rig.key === rigKey(s.params) && rig.route.frames === poisson.frames;
+      const route = rigShown ? 'rig' : method === 'rig' ? 'poisson' : method;
+      const f = Math.min(poisson.frames, Math.max(0, Math.round(s.frame)));
+      const sel = controls?.selection;
+      pickedJoint = rigShown && sel ? rig.route.names.indexOf(sel.joint) : -1;
+      const key = JSON.stringify([poisson.key, rigShown && rig.route.fixKey, route, f, pickedJoint, sel]);
+      if (key !== shownKey) {
+        let positions, deviation, frameP95;
+        if (rigShown) {
+          positions = rig.route.meshes[f];
+          deviation = rig.route.figures.faceDeviation[f];
+          frameP95 = rig.route.figures.frameP95[f];
+          skeleton.show(rig.route.joints[f], pickedJoint);
+        } else {
+          const r = poisson.preroll.frame(f, route);
+          if (!r.ok) return;
+          ({ positions, faceDeviation: deviation } = r);
+          frameP95 = r.measures.areaP95;
+        }
+        mesh.show(positions, deviation);
+        if (skeleton) skeleton.object.visible = visible && !!rigShown;
+        shown = { route, frame: f, positions };
+        shownKey = key;
+        const figures = (m) => ({ p95: sequenceOf(m).areaP95, volumeDeviationMax: sequenceOf(m).volumeDeviationMax });
+        const routes = {
+          poisson: figures('poisson'),
+          linear: figures('linear'),
+          rig: rig?.route ? { p95: rig.route.figures.areaP95, volumeDeviationMax: rig.route.figures.volumeDeviationMax } : null,
+        };
+        const mine = routes[route];
+        const centroid = [0, 1, 2].map((k) => positions.reduce((sum, x, i) => (i % 3 === k ? sum + x : sum), 0) / (positions.length / 3));
+        numbers = {
+          method: route, frame: f, frameP95, p95: mine.p95, volumeDeviationMax: mine.volumeDeviationMax, routes, centroid,
+          keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length,
+          rig: rig ? (rig.route ? { joints: rig.route.names.length, keyFrames: rig.route.keys.map((k) => k.frame), targetError: rig.route.targetError } : { error: rig.error }) : null,
+        };
+        legend.update({ ...numbers, sequenceP95: mine.p95, warning: route === 'rig' ? '' : nearPiWarning() });
+        scene.needsRender = true;
+      }
+      strip?.update(markers(s), poisson.frames);
     },
     /** The shown pre-roll as a clip for the timeline: frames 0..N. */
     clip() {
-      return built ? { name: 'pre-roll', fps: PREROLL_FPS, frames: built.frames + 1 } : null;
+      return poisson ? { name: 'pre-roll', fps: PREROLL_FPS, frames: poisson.frames + 1 } : null;
     },
     /** A camera { position, target } that frames the neutral and the target, or null. */
     cameraFraming() {
-      if (!built) return null;
-      const center = built.box.getCenter(new THREE.Vector3());
-      const radius = Math.max(built.box.getSize(new THREE.Vector3()).length() / 2, 1e-3);
+      if (!poisson) return null;
+      const center = poisson.box.getCenter(new THREE.Vector3());
+      const radius = Math.max(poisson.box.getSize(new THREE.Vector3()).length() / 2, 1e-3);
       const distance = (radius / Math.sin(THREE.MathUtils.degToRad(FOV / 2))) * 1.05;
       return { target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() };
     },
     setVisible(v) {
-      if (built) built.mesh.object.visible = v;
-      legend.setVisible(v && !!built);
+      visible = v;
+      if (mesh) mesh.object.visible = v;
+      if (skeleton) skeleton.object.visible = v && shown?.route === 'rig';
+      legend.setVisible(v && !!poisson);
+      strip?.setVisible(v && !!poisson);
+      if (store) controls.update(store.get());
       scene.needsRender = true;
     },
-    /** { method, frame, frameP95, p95 (pooled over the in-between frames), volumeDeviationMax } or null. */
+    /** Adds the editing controls to the panel's gui and the key strip over the timeline's scrub bar. */
+    attach(gui, appStore, notice, scrub) {
+      store = appStore;
+      controls = createPrerollControls(gui, store, view, notice);
+      strip = createKeyStrip(overlay, scrub, (m) => {
+        if (m.kind === 'via') controls.select({ via: m.index });
+        if (m.kind === 'pose') controls.select({ key: m.index });
+        store.set({ frame: Math.round(m.frame), playing: false });
+        shownKey = '';
+      });
+      store.subscribe((s, changed) => {
+        if (changed.has('preroll') || changed.has('params') || changed.has('mode')) controls.update(s);
+      });
+      controls.update(store.get());
+      strip.setVisible(visible && !!poisson);
+    },
+    /** The shown frame's deviation numbers and every route's figures, or null. */
     get numbers() {
       return numbers;
     },
+    /** Joint names of the rig route, or null when it is not built. */
+    get rigNames() {
+      return rig?.route ? rig.route.names : null;
+    },
+    get rigKeyCount() {
+      return rig?.route ? rig.route.keys.length : 0;
+    },
+    /** The core's proposed intermediate shape for the state's pre-roll without intermediates → { ok, frame }. */
+    proposal(s) {
+      if (!shapes) return { ok: false, error: 'no pre-roll is shown' };
+      const p = ensurePlain(s, shapes);
+      if (!p.preroll) return { ok: false, error: p.error };
+      const r = p.preroll.propose(0);
+      return r.ok ? { ok: true, frame: r.frame } : r;
+    },
+    /** The shown route as GLB bytes: Poisson / linear morph-target animation, or the rig route's skinned clip. */
+    exportGlb() {
+      if (!shown) return { ok: false, error: 'no pre-roll is shown' };
+      const r = shown.route === 'rig' ? rig.route.exportGlb(PREROLL_FPS) : poisson.preroll.exportGlb(shown.route, 'preroll', PREROLL_FPS);
+      return r.ok ? { ok: true, bytes: r.bytes, name: `preroll-${shown.route}.glb` } : r;
+    },
+    /** The shown frame as OBJ bytes. */
+    exportObj() {
+      if (!shown) return { ok: false, error: 'no pre-roll is shown' };
+      const r = poisson.preroll.shapeObj(shown.positions, `preroll_${shown.route}_${shown.frame}`);
+      return r.ok ? { ok: true, bytes: r.bytes, name: `preroll-${shown.route}.${String(shown.frame).padStart(4, '0')}.obj` } : r;
+    },
   };
+  return view;
 }

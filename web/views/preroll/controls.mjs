@@ -1,0 +1,165 @@
+// The pre-roll view's editing controls in the panel (lil-gui folder 'Pre-roll edits'): the manual
+// alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
+// move, remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write
+// state.preroll (preroll-state.mjs); what is selected for editing is not part of the result, so it
+// stays here.
+import { MAX_VIA, setFix } from './preroll-state.mjs';
+
+function download(bytes, name, type) {
+  const url = URL.createObjectURL(new Blob([bytes], { type }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+/**
+ * gui: the panel's lil-gui; store: the app store; view: the pre-roll view (proposal, rigNames,
+ * rigKeyCount, shownPositions, exportGlb, exportObj); notice: the page's notice.
+ * Returns { update(state), select({ joint?, key?, via? }) }.
+ */
+export function createPrerollControls(gui, store, view, notice) {
+  const folder = gui.addFolder('Pre-roll edits');
+  folder.domElement.id = 'preroll-edits';
+  const get = () => store.get().preroll;
+  const setPreroll = (patch, extra = {}) => store.set({ preroll: { ...get(), ...patch }, ...extra });
+  const tag = (c, name) => ((c.domElement.dataset.edit = name), c);
+
+  // ---- manual alignment (preroll.align = 'manual') ----------------------------------------------
+  const align = { rx: 0, ry: 0, rz: 0, tx: 0, ty: 0, tz: 0, scale: 1 };
+  const alignFolder = folder.addFolder('Manual alignment');
+  const writeAlign = () => setPreroll({ align: { rotate: [align.rx, align.ry, align.rz], translate: [align.tx, align.ty, align.tz], scale: align.scale } });
+  const alignCtls = [
+    ['rx', 'rotate X (°)', -180, 180, 1], ['ry', 'rotate Y (°)', -180, 180, 1], ['rz', 'rotate Z (°)', -180, 180, 1],
+    ['tx', 'move X (m)', -5, 5, 0.01], ['ty', 'move Y (m)', -5, 5, 0.01], ['tz', 'move Z (m)', -5, 5, 0.01],
+    ['scale', 'scale', 0.1, 10, 0.01],
+  ].map(([k, name, lo, hi, step]) => tag(alignFolder.add(align, k, lo, hi, step).name(name).onChange(writeAlign), `align.${k}`));
+
+  // ---- intermediate shapes of the Poisson route ---------------------------------------------------
+  const via = { selected: -1, frame: 1, propose, fromRig, remove };
+  const viaFolder = folder.addFolder('Intermediate shapes (Poisson)');
+  function addVia(entry, extra) {
+    const list = get().via;
+    if (list.length >= MAX_VIA) return notice.error(`At most ${MAX_VIA} intermediate shapes: remove one first.`);
+    via.selected = list.length;
+    setPreroll({ via: [...list, entry] }, extra);
+  }
+  function propose() {
+    const r = view.proposal(store.get());
+    if (!r.ok) return notice.error(`No intermediate shape proposed: ${r.error}`);
+    addVia({ source: 'proposed', frame: r.frame });
+  }
+  function fromRig() {
+    const s = store.get();
+    const f = Math.round(s.frame);
+    if (!view.rigNames) return notice.error('Show the rig route first (route: rig): its frames are the shapes to take.');
+    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return notice.error(`Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`);
+    addVia({ source: 'rig', at: f, frame: f }, { params: { 'preroll.method': 'poisson' } });
+    notice.info(`Rig-route frame ${f} is now an intermediate shape of the Poisson route (shown).`);
+  }
+  function remove() {
+    const list = get().via;
+    if (!(via.selected >= 0 && via.selected < list.length)) return;
+    setPreroll({ via: list.filter((_, i) => i !== via.selected) });
+    via.selected = -1;
+  }
+  tag(viaFolder.add(via, 'propose').name('Propose intermediate shape'), 'via.propose');
+  tag(viaFolder.add(via, 'fromRig').name('Use this rig frame'), 'via.fromRig');
+  let viaSelect = tag(viaFolder.add(via, 'selected', { '-': -1 }).name('selected'), 'via.selected');
+  const viaFrame = tag(viaFolder.add(via, 'frame', 1, 239, 1).name('frame of selected'), 'via.frame').onChange((frame) => {
+    const list = get().via;
+    if (via.selected >= 0 && via.selected < list.length) setPreroll({ via: list.map((v, i) => (i === via.selected ? { ...v, frame } : v)) });
+  });
+  tag(viaFolder.add(via, 'remove').name('Remove selected'), 'via.remove');
+  let viaOptions = '';
+  viaSelect.onChange(() => update(store.get()));
+
+  // ---- Pose Fix of the rig route ----------------------------------------------------------------
+  const pose = { key: 0, joint: 'lhumerus', rx: 0, ry: 0, rz: 0, reset: () => writeFix([0, 0, 0]), resetAll: () => setPreroll({ fixes: [] }) };
+  const poseFolder = folder.addFolder('Pose Fix (rig route)');
+  const writeFix = (rotate) => setPreroll({ fixes: setFix(get().fixes, pose.key, pose.joint, rotate) });
+  let keyCtl = tag(poseFolder.add(pose, 'key', [0]).name('key pose'), 'pose.key');
+  let jointCtl = tag(poseFolder.add(pose, 'joint', [pose.joint]).name('joint (or click one)'), 'pose.joint');
+  const rotCtls = ['rx', 'ry', 'rz'].map((k, i) => tag(poseFolder.add(pose, k, -180, 180, 1).name(`turn ${'XYZ'[i]} (°)`), `pose.${k}`)
+    .onChange(() => writeFix([pose.rx, pose.ry, pose.rz])));
+  tag(poseFolder.add(pose, 'reset').name('Reset this joint'), 'pose.reset');
+  tag(poseFolder.add(pose, 'resetAll').name('Reset all fixes'), 'pose.resetAll');
+  let poseOptions = '';
+  const showFix = () => {
+    const fix = get().fixes.find((f) => f.key === pose.key && f.joint === pose.joint);
+    [pose.rx, pose.ry, pose.rz] = fix ? fix.rotate : [0, 0, 0];
+    for (const c of rotCtls) c.updateDisplay();
+  };
+
+  // ---- downloads ---------------------------------------------------------------------------------
+  const exports = {
+    glb() {
+      const r = view.exportGlb(store.get());
+      if (!r.ok) return notice.error(`GLB export failed: ${r.error}`);
+      download(r.bytes, r.name, 'model/gltf-binary');
+    },
+    obj() {
+      const r = view.exportObj(store.get());
+      if (!r.ok) return notice.error(`OBJ export failed: ${r.error}`);
+      download(r.bytes, r.name, 'text/plain');
+    },
+  };
+  const exportFolder = folder.addFolder('Export');
+  tag(exportFolder.add(exports, 'glb').name('Download GLB (all frames)'), 'export.glb');
+  tag(exportFolder.add(exports, 'obj').name('Download OBJ (this frame)'), 'export.obj');
+
+  function update(s) {
+    folder.show(s.mode === 'preroll');
+    if (s.mode !== 'preroll') return;
+    alignFolder.show(s.params['preroll.align'] === 'manual');
+    const a = s.preroll.align;
+    [align.rx, align.ry, align.rz] = a.rotate;
+    [align.tx, align.ty, align.tz] = a.translate;
+    align.scale = a.scale;
+    for (const c of alignCtls) c.updateDisplay();
+
+    const list = s.preroll.via;
+    if (via.selected >= list.length) via.selected = list.length - 1;
+    const options = Object.fromEntries([['-', -1], ...list.map((v, i) => [`${i + 1}: ${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'} @ ${v.frame}`, i])]);
+    if (JSON.stringify(options) !== viaOptions) {
+      viaOptions = JSON.stringify(options);
+      viaSelect = tag(viaSelect.options(options).name('selected'), 'via.selected').onChange(() => update(store.get()));
+    }
+    via.selected = Math.min(via.selected, list.length - 1);
+    if (list[via.selected]) via.frame = list[via.selected].frame;
+    viaFrame.max(Math.max(1, s.params['preroll.frames'] - 1));
+    viaSelect.updateDisplay();
+    viaFrame.updateDisplay();
+
+    const names = view.rigNames;
+    const keys = view.rigKeyCount;
+    poseFolder.show(s.params['preroll.method'] === 'rig');
+    if (names && JSON.stringify([names, keys]) !== poseOptions) {
+      poseOptions = JSON.stringify([names, keys]);
+      if (!names.includes(pose.joint)) pose.joint = names[0];
+      pose.key = Math.min(pose.key, keys - 1);
+      keyCtl = keyCtl.options([...Array(keys).keys()]).name('key pose').onChange(showFix);
+      jointCtl = jointCtl.options(names).name('joint (or click one)').onChange(showFix);
+      tag(keyCtl, 'pose.key');
+      tag(jointCtl, 'pose.joint');
+    }
+    keyCtl.updateDisplay();
+    jointCtl.updateDisplay();
+    showFix();
+  }
+
+  return {
+    update,
+    /** Selects a joint (name), a key pose or an intermediate shape (index) for editing. */
+    select({ joint, key, via: v }) {
+      if (joint !== undefined) pose.joint = joint;
+      if (key !== undefined) pose.key = key;
+      if (v !== undefined) via.selected = v;
+      update(store.get());
+    },
+    get selection() {
+      return { joint: pose.joint, key: pose.key, via: via.selected };
+    },
+  };
+}

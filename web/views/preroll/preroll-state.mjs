@@ -1,0 +1,92 @@
+// The pre-roll view's edits in the app state (state.preroll): what defines the result beyond the
+// scalar parameters of wasm/js/params/preroll.mjs. Pure data, no meshes: every shape is rebuilt from
+// the built-in sample, so a link stays small. The link codec validates it here (untrusted input,
+// never throws); view.mjs turns it into core calls.
+//
+// preroll  { align: { rotate: [x, y, z] degrees (applied X then Y then Z), translate: [x, y, z] metres,
+//                     scale }                the neutral's matrix when preroll.align is 'manual'
+//            via: [{ source: 'proposed' | 'rig', at (rig only), frame }]
+//                 intermediate shapes of the Poisson route, each at `frame`: 'proposed' is the core's
+//                 proposal (sign-consistent path) for the pre-roll without intermediates; 'rig' is
+//                 frame `at` of the rig route (with its pose fixes)
+//            fixes: [{ key, joint, rotate: [x, y, z] }]
+//                 Pose Fix of the rig route: key pose `key` turns CMU joint `joint` by the rotation
+//                 vector `rotate` (degrees, in the joint's own frame) }
+export const MAX_VIA = 8;
+export const MAX_FIXES = 64;
+export const VIA_SOURCES = ['proposed', 'rig'];
+const MAX_FRAME = 240; // preroll.frames' maximum
+const MAX_KEY = 15;
+const RANGES = { rotate: [-180, 180], translate: [-100, 100], scale: [0.01, 100] };
+
+export const defaultAlign = () => ({ rotate: [0, 0, 0], translate: [0, 0, 0], scale: 1 });
+export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [] });
+
+const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
+const finite = (v) => typeof v === 'number' && Number.isFinite(v);
+const vec3In = (v, [lo, hi]) => Array.isArray(v) && v.length === 3 && v.every((x) => finite(x) && x >= lo && x <= hi);
+const frameOk = (f) => Number.isInteger(f) && f >= 0 && f <= MAX_FRAME;
+
+/** Untrusted value → { preroll, problems }; bad parts fall back to their defaults, bad list entries are dropped. */
+export function validatePreroll(raw) {
+  const preroll = defaultPreroll();
+  const problems = [];
+  if (raw === undefined) return { preroll, problems };
+  if (!isObject(raw)) return { preroll, problems: ['preroll: expected an object'] };
+  if (raw.align !== undefined) {
+    const a = raw.align;
+    if (isObject(a) && vec3In(a.rotate, RANGES.rotate) && vec3In(a.translate, RANGES.translate) && finite(a.scale) && a.scale >= RANGES.scale[0] && a.scale <= RANGES.scale[1])
+      preroll.align = { rotate: [...a.rotate], translate: [...a.translate], scale: a.scale };
+    else problems.push('preroll.align: expected { rotate: 3 degrees in [-180, 180], translate: 3 metres in [-100, 100], scale in [0.01, 100] }, using none');
+  }
+  if (raw.via !== undefined) {
+    const list = Array.isArray(raw.via) ? raw.via : [];
+    const ok = (v) => isObject(v) && VIA_SOURCES.includes(v.source) && frameOk(v.frame) && (v.source !== 'rig' || frameOk(v.at));
+    const good = list.slice(0, MAX_VIA).filter(ok);
+    preroll.via = good.map((v) => (v.source === 'rig' ? { source: 'rig', at: v.at, frame: v.frame } : { source: 'proposed', frame: v.frame }));
+    if (!Array.isArray(raw.via) || good.length !== list.length) problems.push(`preroll.via: bad or extra intermediate shapes dropped (at most ${MAX_VIA})`);
+  }
+  if (raw.fixes !== undefined) {
+    const list = Array.isArray(raw.fixes) ? raw.fixes : [];
+    const ok = (f) => isObject(f) && Number.isInteger(f.key) && f.key >= 0 && f.key <= MAX_KEY &&
+      typeof f.joint === 'string' && /^[a-z]{1,32}$/.test(f.joint) && vec3In(f.rotate, RANGES.rotate);
+    const good = list.slice(0, MAX_FIXES).filter(ok);
+    preroll.fixes = good.map(({ key, joint, rotate }) => ({ key, joint, rotate: [...rotate] }));
+    if (!Array.isArray(raw.fixes) || good.length !== list.length) problems.push(`preroll.fixes: bad or extra pose fixes dropped (at most ${MAX_FIXES})`);
+  }
+  for (const key of Object.keys(raw)) if (!(key in preroll)) problems.push(`preroll: unknown field '${key.slice(0, 40)}' ignored`);
+  return { preroll, problems };
+}
+
+/** The fix list with (key, joint) set to `rotate` (an all-zero rotation removes it). */
+export function setFix(fixes, key, joint, rotate) {
+  const rest = fixes.filter((f) => f.key !== key || f.joint !== joint);
+  return rotate.every((x) => x === 0) ? rest : [...rest, { key, joint, rotate: [...rotate] }];
+}
+
+/** Column-major 4x4 (16 numbers) of align: x' = T + R (s x), R = Rz Ry Rx (degrees). */
+export function alignMatrix({ rotate, translate, scale }) {
+  const [a, b, c] = rotate.map((d) => (d * Math.PI) / 180);
+  const [ca, sa, cb, sb, cc, sc] = [Math.cos(a), Math.sin(a), Math.cos(b), Math.sin(b), Math.cos(c), Math.sin(c)];
+  // Rz(c) Ry(b) Rx(a), row by row.
+  const R = [
+    [cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa],
+    [sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa],
+    [-sb, cb * sa, cb * ca],
+  ];
+  const m = new Array(16).fill(0);
+  for (let col = 0; col < 3; col++) for (let row = 0; row < 3; row++) m[col * 4 + row] = R[row][col] * scale;
+  m[12] = translate[0];
+  m[13] = translate[1];
+  m[14] = translate[2];
+  m[15] = 1;
+  return m;
+}
+
+/** Unit quaternion [x, y, z, w] of a rotation vector in degrees (axis × angle). */
+export function rotationQuaternion(rotate) {
+  const angle = (Math.hypot(...rotate) * Math.PI) / 180;
+  if (angle === 0) return [0, 0, 0, 1];
+  const s = Math.sin(angle / 2) / ((angle * 180) / Math.PI);
+  return [rotate[0] * s, rotate[1] * s, rotate[2] * s, Math.cos(angle / 2)];
+}
