@@ -1512,6 +1512,23 @@ emscripten::val coreLimits() {
 EMSCRIPTEN_BINDINGS(rigless_limits) { emscripten::function("coreLimits", &coreLimits); }
 // ---- end of input limits ------------------------------------------------------------------
 
+// ---- heap in use (issue 7, memory): dlmalloc's mallinfo, for leak tests ------------------
+#include <malloc.h>
+
+namespace {
+// { allocated: bytes in live malloc blocks, footprint: bytes malloc holds from sbrk }.
+emscripten::val coreHeap() {
+  const struct mallinfo m = mallinfo();
+  emscripten::val o = emscripten::val::object();
+  o.set("allocated", double(m.uordblks));
+  o.set("footprint", double(m.arena));
+  return o;
+}
+}  // namespace
+
+EMSCRIPTEN_BINDINGS(rigless_memory) { emscripten::function("coreHeap", &coreHeap); }
+// ---- end of heap in use -------------------------------------------------------------------
+
 // ---- crowd placement (issue 7, batch): one agent's clip moved, turned and delayed ----------
 #include "../src/terrain/place_clip.h"
 

@@ -99,6 +99,13 @@ export class Core {
   limits() {
     return this.#module.coreLimits();
   }
+  /**
+   * The WASM heap now: { allocated (bytes in live malloc blocks), footprint (bytes malloc took
+   * from sbrk), memoryBytes (the whole linear memory; it only grows) }.
+   */
+  heap() {
+    return { ...this.#module.coreHeap(), memoryBytes: this.#module.HEAP8.buffer.byteLength };
+  }
   /** The Emscripten module, for the job modules (ik, terrain, preroll) that extend this API. */
   get module() {
     return this.#module;

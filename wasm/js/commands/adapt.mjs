@@ -1,7 +1,8 @@
 // rigless adapt CLIP --terrain GROUND --out OUT.glb: terrain adaptation and footstep cleanup.
 import { parseArgs } from '../cli-context.mjs';
 import { describeParams, paramList, parseSetting } from '../params.mjs';
-import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset } from '../terrain.mjs';
+import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset, terrainParams } from '../terrain.mjs';
+import { inputPath, recording, replay, reproducibility } from '../replay.mjs';
 import { runAgents, usage as agentsUsage } from '../crowd/command.mjs';
 
 export const summary = 'adapt a walk to a ground (stairs, slopes, meshes) and clean up its footsteps';
@@ -15,10 +16,16 @@ export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [
                   (also ahead=M, extent=M)
   --out OUT.glb   the adapted clip on the input's skeleton (and skinned mesh when it had one)
   --bvh OUT.bvh   also write the adapted clip as BVH
-  --report R.json contact ranges per foot joint, every parameter, timings and the quality figures
+  --report R.json contact ranges per foot joint, every parameter, timings and the quality figures,
+                  the inputs' SHA-256 and the arguments, for --replay
   --set k=v       a parameter (terrain.speedThreshold=0.4 or speedThreshold=0.4); see below
   --tags T.json   manual contacts: [{ "point": "LeftToeBase" or index, "first": 10, "last": 40, "down": true }]
   --clip N        clip of CLIP to adapt (default 0)
+
+   or: rigless adapt --replay REPORT.json [--out OUT.glb] [--report R2.json] [--force]
+  --replay R.json re-run the report's adaptation from the report alone (its inputs, checked by SHA-256,
+                  and every parameter) and check the GLB has the recorded bytes; --out defaults to the
+                  recorded path; a missing or changed input is refused unless --force
 
 ${agentsUsage}
 
@@ -64,12 +71,26 @@ function loadTags(ctx, path, points) {
   });
 }
 
+// The report's replay section: every setting written out (all terrain parameters, the placed
+// preset, the tags) and the arguments that repeat the run on the same files.
+function adaptReplay(ctx, flags, { clipPath, clip, unitScale, params, tags, preset }) {
+  const all = Object.entries(terrainParams(params).params).map(([k, v]) => [`terrain.${k}`, v]);
+  const terrain = preset ? flags.terrain : inputPath(flags.terrain);
+  const argv = [inputPath(clipPath), '--terrain', terrain, '--clip', String(clip), '--unit-scale', String(unitScale),
+    ...all.flatMap(([k, v]) => ['--set', `${k}=${v}`]), ...(flags.tags ? ['--tags', inputPath(flags.tags)] : [])];
+  const parameters = { clip, unitScale, terrain: flags.terrain, preset, tags, params: Object.fromEntries(all) };
+  return reproducibility(ctx, { command: 'adapt', argv, out: flags.out, parameters, side: [flags.bvh] });
+}
+
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, {
     terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
     agents: 'string', workers: 'string',
+    replay: 'string', force: 'boolean',
   });
   if (flags.agents) return runAgents(positional, flags, ctx, parsePreset);
+  if (flags.replay) return replay(ctx, 'adapt', { positional, flags }, run);
+  ctx = recording(ctx);
   if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
   if (!flags.out) ctx.fail('adapt needs --out OUT.glb');
@@ -103,8 +124,9 @@ export async function run(argv, ctx) {
     if (!an.ok) ctx.fail(`${clipPath}: ${an.error}`);
     const preset = parsePreset(flags.terrain, ctx.fail);
     let g;
+    let placed = null;
     if (preset) {
-      const placed = placePreset(core, input, preset.preset, { clip, ahead: preset.ahead });
+      placed = placePreset(core, input, preset.preset, { clip, ahead: preset.ahead });
       if (!placed.ok) ctx.fail(`--terrain ${flags.terrain}: ${placed.error}`);
       g = groundFromPreset(core, placed.preset);
     } else {
@@ -155,6 +177,7 @@ export async function run(argv, ctx) {
         timingsMs: { ...r.timings, totalMs: performance.now() - t0 },
         quality: m,
         notes: [...r.notes, ...r.problems],
+        ...adaptReplay(ctx, flags, { clipPath, clip, unitScale, params, tags, preset: placed?.preset ?? null }),
       };
       ctx.writeOutput(flags.report, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'));
       ctx.log(`wrote ${flags.report}`);

@@ -3,9 +3,11 @@
 import { parseArgs } from '../cli-context.mjs';
 import { createPreroll, shapeOfAsset } from '../preroll.mjs';
 import { rigPreroll } from '../autorig.mjs';
+import { argvOf, inputPath, recording, replay, reproducibility } from '../replay.mjs';
 
 export const summary = 'pre-roll from a neutral shape into a target by Poisson shape interpolation';
 export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames N --out OUT [options]
+   or: rigless preroll --replay REPORT.json [--out OUT] [--report R2.json] [--force]
 
   --from NEUTRAL     the neutral (rest) shape: OBJ, GLB or glTF
   --to TARGET        the shot's first frame, same topology
@@ -26,7 +28,11 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --unit-scale M     metres per file unit for OBJ (default: keep)
   --propose FILE     write a proposed intermediate shape (OBJ) for the first segment with
                      faces rotating near pi
-  --report FILE      JSON: per-frame area and volume deviation, the linear baseline, timings`;
+  --report FILE      JSON: per-frame area and volume deviation, the linear baseline, timings, and
+                     the inputs' SHA-256, every parameter and the arguments, for --replay
+  --replay R.json    re-run the report's pre-roll from the report alone and check every file written
+                     has the recorded bytes (--out defaults to the recorded path; with --report and
+                     --force only); a missing or changed input is refused unless --force`;
 
 const spec = {
   from: 'string',
@@ -44,6 +50,8 @@ const spec = {
   propose: 'string',
   report: 'string',
   keys: 'string',
+  replay: 'string',
+  force: 'boolean',
 };
 
 function wholeNumber(ctx, flag, text) {
@@ -87,6 +95,8 @@ function framePattern(ctx, out) {
 
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, spec);
+  if (flags.replay) return replay(ctx, 'preroll', { positional, flags }, run);
+  ctx = recording(ctx);
   if (positional.length) ctx.fail(`unexpected argument '${positional[0]}' (rigless preroll --help)`);
   for (const need of ['from', 'to', 'frames', 'out']) if (flags[need] === undefined) ctx.fail(`preroll needs --${need} (rigless preroll --help)`);
   const frames = wholeNumber(ctx, 'frames', flags.frames);
@@ -184,6 +194,7 @@ export async function run(argv, ctx) {
         linearBaseline: summaryOf(baseline),
         perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
+        ...prerollReplay(ctx, flags, method),
       };
       ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify(report, null, 2)}\n`));
       ctx.log(`wrote ${flags.report}`);
@@ -192,6 +203,32 @@ export async function run(argv, ctx) {
     preroll.dispose();
   }
   return 0;
+}
+
+// The report's replay section: every flag that shapes the output with its default written out,
+// input paths absolute; outputs (--out, --report, --propose) left to the replay.
+function prerollReplay(ctx, flags, method) {
+  const withPath = (v) => `${inputPath(v.slice(0, v.lastIndexOf('@')))}${v.slice(v.lastIndexOf('@'))}`;
+  const values = {
+    ...flags,
+    from: inputPath(flags.from),
+    to: inputPath(flags.to),
+    via: flags.via?.map(withPath),
+    method,
+    hold: flags.hold ?? '0',
+    align: flags.align ?? 'auto',
+    path: flags.path ?? 'consistent',
+    ease: flags.ease ?? 'linear',
+    keys: method === 'rig' ? flags.keys ?? '2' : undefined,
+    'unit-scale': flags['unit-scale'] ?? '0',
+    out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
+  };
+  const parameters = {
+    method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path,
+    ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
+    keys: values.keys === undefined ? null : Number(values.keys), fps: 30,
+  };
+  return reproducibility(ctx, { command: 'preroll', argv: argvOf(spec, values), out: flags.out, parameters, side: [flags.propose] });
 }
 
 // --method rig: the auto-rig route, written as a skinned GLB with the pre-roll as its clip.
@@ -208,7 +245,7 @@ function runRig(ctx, flags, neutral, target, frames, hold) {
     ctx.log(`rig: ${r.rig.jointCount} joints, ${keys} key poses; last frame within ${(r.targetError * 100).toFixed(2)}% of the target's bbox diagonal`);
     ctx.log(`wrote ${flags.out} (${glb.bytes.length} bytes, ${frames + 1} frames)`);
     if (flags.report)
-      ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify({ method: 'rig', frames, hold, keys, targetError: r.targetError, skeleton: r.rig.toJSON() }, null, 2)}\n`));
+      ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify({ method: 'rig', frames, hold, keys, targetError: r.targetError, skeleton: r.rig.toJSON(), ...prerollReplay(ctx, flags, 'rig') }, null, 2)}\n`));
   } finally {
     r.rig.dispose();
   }

@@ -1,6 +1,7 @@
 // rigless skeleton MESH [--posed POSED] --out SKEL.json|SKEL.glb: the auto-rig's CMU skeleton.
 import { parseArgs } from '../cli-context.mjs';
 import { AutoRig, riggableMesh } from '../autorig.mjs';
+import { recording, reproducibility } from '../replay.mjs';
 
 export const summary = 'build a CMU skeleton from a human mesh (A- or T-pose), optionally posed by a second mesh';
 export const usage = `usage: rigless skeleton MESH [--posed POSED] --out SKEL.json|SKEL.glb [--report REPORT.json]
@@ -23,6 +24,7 @@ export async function run(argv, ctx) {
     mesh: 'string',
     'unit-scale': 'string',
   });
+  ctx = recording(ctx);
   if (positional.length !== 1) ctx.fail('skeleton needs exactly one MESH (rigless skeleton --help)');
   if (!flags.out) ctx.fail('skeleton needs --out SKEL.json or SKEL.glb');
   const format = flags.out.toLowerCase().endsWith('.glb') ? 'glb' : flags.out.toLowerCase().endsWith('.json') ? 'json' : '';
@@ -67,6 +69,7 @@ export async function run(argv, ctx) {
         joints: sk.names.length,
         rings: rings.ok === false ? [] : rings.map((r) => ({ joint: r.joint, purpose: r.purpose, closed: r.closed, faces: r.faces.length })),
         notes: sk.notes,
+        ...reproducibility(ctx, { command: 'skeleton', parameters: { mesh: flags.mesh ?? 'auto', unitScale, posed: flags.posed ?? null } }),
       };
       ctx.writeOutput(flags.report, `${JSON.stringify(report, null, 2)}\n`);
     }
