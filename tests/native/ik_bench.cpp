@@ -1,9 +1,12 @@
 // Native FABRIK benchmark, the reference the WASM build is compared with (tests/bench/cases/ik.mjs).
-// Usage: ik_bench <joints> <bone_length> <tolerance> <max_iterations> <min_ms> < targets
-// The chain is `joints` joints in a straight line along +Z (three-ik needs +Z bones), root fixed at the origin, no limits;
-// stdin holds #T*3 whitespace-separated target coordinates (model space). Every target is solved
-// from the rest pose, in passes over all targets until min_ms have passed.
-// Prints one JSON object: { solves, solves_per_s, iterations, mean_error, max_error }.
+// Usage: ik_bench <solver> <joints> <bone_length> <tolerance> <max_iterations> <min_ms> < targets
+//   solver: general    FabrikSolver, prepared once (its result is always a pose)
+//           chain      FabrikChain, positions only
+//           chain-pose FabrikChain, positions and then the pose (local rotations)
+// The chain is `joints` joints in a straight line along +Z (three-ik needs +Z bones), root fixed
+// at the origin, no limits; stdin holds #T*3 whitespace-separated target coordinates (model
+// space). Every target is solved from the rest pose, in passes over all targets until min_ms
+// have passed. Prints one JSON object: { solves, solves_per_s, iterations, mean_error, max_error }.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,18 +14,24 @@
 #include <string>
 #include <vector>
 
+#include "ik/fabrik_chain.h"
 #include "ik/fabrik_solver.h"
 
 using namespace rigless;
 
 int main(int argc, char** argv) {
-  if (argc != 6) {
-    std::fprintf(stderr, "usage: ik_bench <joints> <bone_length> <tolerance> <max_iterations> <min_ms> < targets\n");
+  const std::string solver = argc == 7 ? argv[1] : "";
+  if (solver != "general" && solver != "chain" && solver != "chain-pose") {
+    std::fprintf(stderr,
+                 "usage: ik_bench <general|chain|chain-pose> <joints> <bone_length> <tolerance> <max_iterations> "
+                 "<min_ms> < targets\n");
     return 2;
   }
-  const int joints = std::atoi(argv[1]);
-  const float bone = std::strtof(argv[2], nullptr);
-  const double min_ms = std::strtod(argv[5], nullptr);
+  const int joints = std::atoi(argv[2]);
+  const float bone = std::strtof(argv[3], nullptr);
+  const float tolerance = std::strtof(argv[4], nullptr);
+  const int max_iterations = std::atoi(argv[5]);
+  const double min_ms = std::strtod(argv[6], nullptr);
   Skeleton sk;
   for (int j = 0; j < joints; ++j) {
     sk.names.push_back("j" + std::to_string(j));
@@ -38,15 +47,21 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // The structure is checked and set up once; each solve returns its iterations and error.
   FabrikSolver ik;
   ik.skeleton = &sk;
-  ik.tolerance = std::strtof(argv[3], nullptr);
-  ik.max_iterations = std::atoi(argv[4]);
+  ik.tolerance = tolerance;
+  ik.max_iterations = max_iterations;
   ik.effectors.assign(1, IkEffector{});
   ik.effectors[0].joint = joints - 1;
   FabrikResult result;
   FabrikContext context;
-  if (Status s = ik.prepare(context); !s) {  // the structure is checked and set up once
+  FabrikChain chain;
+  chain.tolerance = tolerance;
+  chain.max_iterations = max_iterations;
+  std::vector<Transform> local;
+  const bool general = solver == "general", with_pose = solver == "chain-pose";
+  if (Status s = general ? ik.prepare(context) : chain.prepare(sk, joints - 1); !s) {
     std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
     return 1;
   }
@@ -55,14 +70,24 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   while (elapsed_ms < min_ms || solves == 0) {
     for (const Vec3& t : targets) {
-      ik.effectors[0].target_model = t;
-      if (Status s = ik.solve_prepared(result, context); !s) {
+      float error;
+      Status s;
+      if (general) {
+        ik.effectors[0].target_model = t;
+        s = ik.solve_prepared(result, context);
+        iterations += result.iterations;
+        error = s ? result.residuals[0] : 0.0f;
+      } else {
+        s = chain.solve(t);
+        iterations += chain.result().iterations;
+        error = with_pose ? chain.pose(local) : chain.result().residual;
+      }
+      if (!s) {
         std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
         return 1;
       }
-      iterations += result.iterations;
-      error_sum += result.residuals[0];
-      if (result.residuals[0] > error_max) error_max = result.residuals[0];
+      error_sum += error;
+      if (error > error_max) error_max = error;
       ++solves;
     }
     elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

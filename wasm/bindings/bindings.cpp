@@ -253,6 +253,7 @@ EMSCRIPTEN_BINDINGS(rigless_core) {
 #include <algorithm>
 #include <cmath>
 
+#include "../src/ik/fabrik_chain.h"
 #include "../src/ik/fabrik_solver.h"
 
 namespace {
@@ -385,15 +386,8 @@ class IkHandle {
     return out;
   }
 
- private:
-  static val status_value(const Status& s) {
-    if (!s) return error_value(s.message);
-    val out = val::object();
-    out.set("ok", true);
-    return out;
-  }
-
-  // Solver settings and start pose shared by solve() and solveMany().
+  // Solver settings and start pose from JS, shared by solve(), solveMany() and IkChainHandle.
+  // job.pose_local, when set, points into this handle.
   Status prepare(const val& pose_js, const val& options_js, FabrikSolver& job) {
     if (skeleton_.joint_count() == 0) return Status::error("IK: no skeleton set");
     const std::vector<float> pose = emscripten::convertJSArrayToNumberVector<float>(pose_js);
@@ -420,6 +414,14 @@ class IkHandle {
       job.pose_local = &pose_;
     }
     return Status::success();
+  }
+
+ private:
+  static val status_value(const Status& s) {
+    if (!s) return error_value(s.message);
+    val out = val::object();
+    out.set("ok", true);
+    return out;
   }
 
   Status parse_effectors(const val& effectors_js, const val& targets_js, const val& orientations_js,
@@ -453,6 +455,108 @@ class IkHandle {
   FabrikContext context_;
 };
 
+// One effector's chain of an IkHandle's skeleton (limits and start pose as at prepare()), solved
+// by FabrikChain. Per solve only three numbers cross the boundary; results stay in the WASM heap
+// and JS reads them through views (re-fetched after prepare() or a memory growth). JS must call delete().
+class IkChainHandle {
+ public:
+  // pose: #J*10 local or empty; options as IkHandle::solve's (fixedRoot must be 1).
+  val prepare(IkHandle& ik, int effector, int chain_root, const val& pose, const val& options) {
+    FabrikSolver job;
+    Status s = ik.prepare(pose, options, job);
+    if (s && !job.fixed_root) s = Status::error("IK chain: the chain solver holds its base (fixedRoot must be true)");
+    if (s) {
+      chain_.tolerance = job.tolerance;
+      chain_.max_iterations = job.max_iterations;
+      chain_.deadlock_window = job.deadlock_window;
+      chain_.deadlock_step = job.deadlock_step;
+      s = chain_.prepare(*job.skeleton, effector, chain_root, job.limits, job.pose_local);
+    }
+    if (s) {
+      const int n = job.skeleton->joint_count();
+      local_.assign(static_cast<size_t>(n) * 10, 0.0f);
+      model_.assign(static_cast<size_t>(n) * 3, 0.0f);
+    }
+    if (s) s = chain_.validate_settings();
+    if (!s) return error_value(s.message);
+    val out = val::object();
+    out.set("ok", true);
+    out.set("joints", to_js("Int32Array", chain_.joints().data(), chain_.joints().size()));
+    return out;
+  }
+
+  // Solves for one model-space target; returns the residual (metres), or -1 if the target is not
+  // finite (the settings were checked by prepare()). result(): [residual, iterations,
+  // deadlockRestarts, converged].
+  float solve(float x, float y, float z) {
+    if (!chain_.solve(Vec3(x, y, z))) return -1.0f;
+    store_result();
+    return result_[0];
+  }
+
+  // #count*3 floats in the heap for solveBatch(); reallocates, so views must be fetched again.
+  val batch(int count) {
+    batch_.assign(static_cast<size_t>(std::max(count, 0)) * 3, 0.0f);
+    return emscripten::val(emscripten::typed_memory_view(batch_.size(), batch_.data()));
+  }
+
+  // Solves towards each target of batch(); stats(): [solves, mean iterations, mean residual,
+  // max residual]. Returns the number solved, or -1 when a target is not finite.
+  int solveBatch() {
+    const size_t count = batch_.size() / 3;
+    double iterations = 0, sum = 0, worst = 0;
+    for (size_t i = 0; i < count; ++i) {
+      if (!chain_.solve(Vec3(batch_[3 * i], batch_[3 * i + 1], batch_[3 * i + 2]))) return -1;
+      iterations += chain_.result().iterations;
+      sum += chain_.result().residual;
+      worst = std::max(worst, static_cast<double>(chain_.result().residual));
+    }
+    store_result();
+    stats_[0] = static_cast<float>(count);
+    stats_[1] = count ? static_cast<float>(iterations / count) : 0.0f;
+    stats_[2] = count ? static_cast<float>(sum / count) : 0.0f;
+    stats_[3] = static_cast<float>(worst);
+    return static_cast<int>(count);
+  }
+
+  // Recovers the pose of the last solve into local() (#J*10) and modelPositions() (#J*3);
+  // returns the residual measured on its FK.
+  float pose() {
+    const float residual = chain_.pose(pose_local_, &pose_model_);
+    for (size_t j = 0; j < pose_local_.size(); ++j) {
+      const Transform& t = pose_local_[j];
+      const float v[10] = {t.translation.x(), t.translation.y(), t.translation.z(), t.rotation.x(), t.rotation.y(),
+                           t.rotation.z(), t.rotation.w(), t.scale.x(), t.scale.y(), t.scale.z()};
+      std::copy(v, v + 10, local_.begin() + j * 10);
+      std::copy(pose_model_[j].data(), pose_model_[j].data() + 3, model_.begin() + j * 3);
+    }
+    return residual;
+  }
+
+  val result() { return view(result_, 4); }
+  val stats() { return view(stats_, 4); }
+  val positions() { return view(chain_.positions().empty() ? nullptr : chain_.positions()[0].data(), chain_.positions().size() * 3); }
+  val local() { return view(local_.data(), local_.size()); }
+  val modelPositions() { return view(model_.data(), model_.size()); }
+
+ private:
+  static val view(const float* data, size_t count) { return val(emscripten::typed_memory_view(count, data)); }
+  void store_result() {
+    const FabrikChainResult& r = chain_.result();
+    result_[0] = r.residual;
+    result_[1] = static_cast<float>(r.iterations);
+    result_[2] = static_cast<float>(r.deadlock_restarts);
+    result_[3] = r.converged ? 1.0f : 0.0f;
+  }
+
+  FabrikChain chain_;
+  float result_[4] = {0, 0, 0, 0};
+  float stats_[4] = {0, 0, 0, 0};
+  std::vector<float> batch_, local_, model_;
+  std::vector<Transform> pose_local_;
+  std::vector<Vec3> pose_model_;
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(rigless_ik) {
@@ -464,6 +568,18 @@ EMSCRIPTEN_BINDINGS(rigless_ik) {
       .function("jointFrames", &IkHandle::jointFrames)
       .function("solve", &IkHandle::solve)
       .function("solveMany", &IkHandle::solveMany);
+  emscripten::class_<IkChainHandle>("IkChainHandle")
+      .constructor<>()
+      .function("prepare", &IkChainHandle::prepare)
+      .function("solve", &IkChainHandle::solve)
+      .function("batch", &IkChainHandle::batch)
+      .function("solveBatch", &IkChainHandle::solveBatch)
+      .function("pose", &IkChainHandle::pose)
+      .function("result", &IkChainHandle::result)
+      .function("stats", &IkChainHandle::stats)
+      .function("positions", &IkChainHandle::positions)
+      .function("local", &IkChainHandle::local)
+      .function("modelPositions", &IkChainHandle::modelPositions);
 }
 // ---- end IK ----------------------------------------------------------------------------------
 

@@ -112,6 +112,28 @@ export class IkSolver {
     return this.#call(() => this.#handle.solveMany(j, root, targets, optionArray(options)));
   }
 
+  /**
+   * A prepared solver for one effector's chain (up to chainRoot, default the skeleton root), with a
+   * fixed base and free rotations (length limits apply; a rotation limit on the chain is refused):
+   * the same results as solve() with that one effector, for many targets (a drag, a benchmark).
+   * Limits and start pose are taken now. `pose`, options: as solve()'s (fixedRoot must be true).
+   * → { ok, chain: IkChain } or { ok: false, error }
+   */
+  chain(joint, { chainRoot, pose = null, ...options } = {}) {
+    const j = this.jointIndex(joint);
+    if (j < 0) return failure(`IK chain: '${joint}' is not a joint of the skeleton`);
+    const root = chainRoot === undefined ? -1 : this.jointIndex(chainRoot);
+    if (root < 0 && chainRoot !== undefined) return failure(`IK chain: chain root '${chainRoot}' is not a joint of the skeleton`);
+    const module = this.#core.module;
+    const handle = new module.IkChainHandle();
+    const r = this.#call(() => handle.prepare(this.#handle, j, root, pose ?? new Float32Array(0), optionArray(options)));
+    if (!r.ok) {
+      handle.delete();
+      return r;
+    }
+    return { ok: true, chain: new IkChain(this.#core, handle, r.joints) };
+  }
+
   dispose() {
     this.#handle?.delete();
     this.#handle = null;
@@ -124,6 +146,82 @@ export class IkSolver {
       this.#core.broken = true;
       return failure(`internal error in the core: ${e?.message ?? e}`);
     }
+  }
+}
+
+/**
+ * One effector's chain, prepared in the core (see IkSolver.chain). A solve passes three numbers
+ * and reads its results from the WASM heap: no array conversion, no allocation in the core.
+ * Call dispose() when done.
+ */
+export class IkChain {
+  #core;
+  #handle;
+  #views = {};
+  constructor(core, handle, joints) {
+    this.#core = core;
+    this.#handle = handle;
+    /** Int32Array #K: the chain's joints, base first, effector last. */
+    this.joints = joints;
+  }
+
+  /**
+   * Solves towards a model-space target. → residual (metres, >= 0; -1 for a non-finite target);
+   * then `result` and `positions` describe this solve.
+   */
+  solve(x, y, z) {
+    return this.#handle.solve(x, y, z);
+  }
+
+  /** Of the last solve: { residual, iterations, deadlockRestarts, converged }. */
+  get result() {
+    const r = this.#view('result');
+    return { residual: r[0], iterations: r[1], deadlockRestarts: r[2], converged: r[3] === 1 };
+  }
+
+  /** Float32Array #K*3: model positions of the chain's joints after the last solve. A view into
+   * the core, overwritten by the next solve: copy it to keep it. */
+  get positions() {
+    return this.#view('positions');
+  }
+
+  /**
+   * The pose of the last solve (its local rotations keep the start pose's twist; off the chain,
+   * the start pose). → { local: Float32Array #J*10, modelPositions: Float32Array #J*3, residual
+   * (measured on its FK) }; the arrays are views into the core, overwritten by the next pose().
+   */
+  pose() {
+    const residual = this.#handle.pose();
+    return { local: this.#view('local'), modelPositions: this.#view('modelPositions'), residual };
+  }
+
+  /**
+   * Solves towards each target of a Float32Array #T*3 in one call into the core.
+   * → { ok, solves, iterations (mean), meanResidual, maxResidual } or { ok: false, error }
+   */
+  solveMany(targets) {
+    if (!(targets?.length % 3 === 0)) return failure('IK chain: targets must be #T*3 numbers');
+    let batch = this.#views.batch;  // reallocated for a new count, fetched again once detached
+    if (batch?.length !== targets.length) this.#views.batch = batch = this.#handle.batch(targets.length / 3);
+    batch.set(targets);
+    if (this.#handle.solveBatch() < 0) return failure('IK chain: a target is not a finite position');
+    const s = this.#view('stats');
+    return { ok: true, solves: s[0], iterations: s[1], meanResidual: s[2], maxResidual: s[3] };
+  }
+
+  dispose() {
+    this.#handle?.delete();
+    this.#handle = null;
+  }
+
+  // A view into the WASM heap; fetched again once a memory growth has detached it.
+  #view(name) {
+    let v = this.#views[name];
+    if (!v || v.buffer.byteLength === 0) {
+      v = this.#handle[name]();
+      this.#views[name] = v;
+    }
+    return v;
   }
 }
 

@@ -1,9 +1,12 @@
-// IK solves per second on identical chains and targets: our FABRIK in WASM (inside the core, and
-// through the JS API per solve), our native build, and the JS peers three-ik (FABRIK),
-// @aminere/fullik (FABRIK, a Caliko port) and three.js's CCDIKSolver. Every solver starts each
-// target from the straight rest chain (root fixed at the origin, bones along +Z, no limits), stops
-// at the same tolerance or iteration limit, and reports its mean iterations and final error,
-// measured from its own output pose.
+// IK solves per second on identical chains and targets: our FABRIK in WASM (the chain kernel and
+// the general solver, in one call for all targets and through the JS API one call per solve), our
+// native build, and the JS peers three-ik (FABRIK), @aminere/fullik (FABRIK, a Caliko port) and
+// three.js's CCDIKSolver. Like with like: every solver starts each target from the straight rest
+// chain (root fixed at the origin, bones along +Z, no joint limits: none of the peers is given
+// constraints), stops at the same tolerance or iteration limit, and reports its mean iterations
+// and final error, measured from its own output (positions, or the FK of its pose). The timed
+// loop does only the work a caller needs per target (reset to the start pose, solve); counting
+// iterations and measuring the error happen in a separate, untimed pass over the same targets.
 import { execFileSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -79,6 +82,7 @@ function boneChain(T, joints, bone) {
   return { scene, bones, target, reset, error };
 }
 
+// Each solver: solve(x, y, z) is the timed work; stats() gives the last solve's iterations and error.
 function threeIkSolver({ OLD_THREE, threeIk }, joints, bone) {
   const c = boneChain(OLD_THREE, joints, bone);
   c.reset(0, 0, 1);
@@ -86,15 +90,18 @@ function threeIkSolver({ OLD_THREE, threeIk }, joints, bone) {
   const chain = new threeIk.IKChain();
   c.bones.forEach((b, j) => chain.add(new threeIk.IKJoint(b), j === joints - 1 ? { target: c.target } : {}));
   ik.add(chain);
-  return (x, y, z) => {
-    c.reset(x, y, z);
-    let it = 0;
-    // IK.solve() is one FABRIK iteration: loop to the shared tolerance.
-    while (it < MAX_ITERATIONS && chain._getDistanceFromTarget() > TOLERANCE) {
-      ik.solve();
-      it++;
-    }
-    return { iterations: it, error: c.error() };
+  let it = 0;
+  return {
+    solve(x, y, z) {
+      c.reset(x, y, z);
+      it = 0;
+      // IK.solve() is one FABRIK iteration (three-ik fixes it so): loop to the shared tolerance.
+      while (it < MAX_ITERATIONS && chain._getDistanceFromTarget() > TOLERANCE) {
+        ik.solve();
+        it++;
+      }
+    },
+    stats: () => ({ iterations: it, error: c.error() }),
   };
 }
 
@@ -108,17 +115,32 @@ function fullikSolver({ FIK }, joints, bone) {
   const rest = chain.cloneBones();
   let it = 0;
   const solveIK = chain.solveIK;
-  chain.solveIK = function (t) {
+  const counting = function (t) {
     it++;
     return solveIK.call(this, t);
   };
   const target = new FIK.V3();
-  return (x, y, z) => {
-    chain.bones = rest.map((b) => b.clone());
-    it = 0;
+  const solve = (x, y, z) => {
+    // Back to the rest chain in place (solveForTarget replaces chain.bones by clones of the same shape).
+    for (let i = 0; i < rest.length; i++) {
+      const b = chain.bones[i], r = rest[i];
+      b.start.copy(r.start);
+      b.end.copy(r.end);
+      b.length = r.length;
+    }
     target.set(x, y, z);
     chain.solveForTarget(target);
-    return { iterations: it, error: chain.bones[chain.numBones - 1].end.distanceTo(target) };
+  };
+  return {
+    solve,
+    stats(x, y, z) { // solves again with an iteration counter, which the timed loop does not carry
+      chain.solveIK = counting;
+      it = 0;
+      chain.lastTargetLocation.set(Infinity, Infinity, Infinity); // else it skips a repeated target
+      solve(x, y, z);
+      chain.solveIK = solveIK;
+      return { iterations: it, error: chain.bones[chain.numBones - 1].end.distanceTo(target) };
+    },
   };
 }
 
@@ -129,31 +151,77 @@ function ccdSolver(joints, bone) {
   for (let j = joints - 2; j >= 0; j--) links.push({ index: j });
   const ik = { target: joints, effector: joints - 1, links, iteration: 1 };
   const solver = new CCDIKSolver({ skeleton: { bones: [...c.bones, c.target] } }, [ik]);
-  return (x, y, z) => {
-    c.reset(x, y, z);
-    let it = 0;
-    while (it < MAX_ITERATIONS && c.error() > TOLERANCE) {
-      solver.updateOne(ik);
-      it++;
-    }
-    return { iterations: it, error: c.error() };
+  let it = 0;
+  return {
+    solve(x, y, z) {
+      c.reset(x, y, z);
+      it = 0;
+      while (it < MAX_ITERATIONS && c.error() > TOLERANCE) {
+        solver.updateOne(ik);
+        it++;
+      }
+    },
+    stats: () => ({ iterations: it, error: c.error() }),
   };
 }
 
-// Mean iterations and error of a JS solver over all targets, then its speed over the same set.
-function measureJs(solve, t, timeIt) {
+// Our chain kernel through the JS API, one call per solve; with `pose`, each solve also recovers
+// the pose (local rotations) and its error is measured on the FK of that pose.
+function chainSolver(chain, pose) {
+  let last = null;
+  return {
+    solve(x, y, z) {
+      chain.solve(x, y, z);
+      if (pose) last = chain.pose();
+    },
+    stats: () => {
+      const r = chain.result;
+      return { iterations: r.iterations, error: pose ? last.residual : r.residual };
+    },
+  };
+}
+
+// Our general solver through the JS API (effectors as objects, results as new typed arrays).
+function generalSolver(ik, joints, options) {
+  let last = null;
+  return {
+    solve(x, y, z) {
+      last = ik.solve({ effectors: [{ joint: joints - 1, target: [x, y, z] }], ...options });
+    },
+    stats: () => ({ iterations: last.iterations, error: last.residuals[0] }),
+  };
+}
+
+// Mean iterations and error of a per-solve solver over all targets (untimed), then its speed on the same set.
+function measureJs(solver, t, timeIt) {
   let iterations = 0, error = 0, worst = 0;
   const n = t.length / 3;
   for (let i = 0; i < n; i++) {
-    const r = solve(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+    solver.solve(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+    const r = solver.stats(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
     iterations += r.iterations;
     error += r.error;
     worst = Math.max(worst, r.error);
   }
   const ops = timeIt(() => {
-    for (let i = 0; i < n; i++) solve(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
+    for (let i = 0; i < n; i++) solver.solve(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
   }, { minMs: 1000 }) * n;
   return { ops_per_s: ops, error: error / n, max_error: worst, iterations: iterations / n };
+}
+
+// A batch call of ours: fn(targets) → { iterations, meanResidual, maxResidual }.
+function measureBatch(fn, t, timeIt) {
+  const stats = fn(t);
+  if (!stats.ok) throw new Error(stats.error);
+  const ops = timeIt(() => fn(t), { minMs: 1000 }) * (t.length / 3);
+  return { ops_per_s: ops, error: stats.meanResidual, max_error: stats.maxResidual, iterations: stats.iterations };
+}
+
+function measureNative(nativeBin, solver, joints, bone, t) {
+  const r = JSON.parse(execFileSync(nativeBin('ik_bench'),
+    [solver, String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), '1000'],
+    { input: Array.from(t).join(' '), encoding: 'utf8' }));
+  return { ops_per_s: r.solves_per_s, error: r.mean_error, max_error: r.max_error, iterations: r.iterations };
 }
 
 export async function run({ core, nativeBin, timeIt }) {
@@ -163,7 +231,7 @@ export async function run({ core, nativeBin, timeIt }) {
     const reach = bone * (joints - 1);
     const t = targets(reach, TARGETS, joints);
     const name = `ik ${joints}-joint chain (${TARGETS} targets, tol ${TOLERANCE} m)`;
-    const row = (impl, m) => ({ case: name, impl, ...m });
+    const row = (impl, m) => rows.push({ case: name, impl, ...m });
 
     const names = Array.from({ length: joints }, (_, j) => `j${j}`);
     const parents = names.map((_, j) => j - 1);
@@ -173,30 +241,26 @@ export async function run({ core, nativeBin, timeIt }) {
     if (!made.ok) throw new Error(made.error);
     const { ik } = made;
     const options = { tolerance: TOLERANCE, maxIterations: MAX_ITERATIONS };
-    const stats = ik.solveMany(joints - 1, t, options);
-    if (!stats.ok) throw new Error(stats.error);
-    const wasmOps = timeIt(() => ik.solveMany(joints - 1, t, options), { minMs: 1000 }) * TARGETS;
-    rows.push(row('rigless-wasm', {
-      ops_per_s: wasmOps, error: stats.meanResidual, max_error: stats.maxResidual, iterations: stats.iterations,
-    }));
-    const apiSolve = (x, y, z) => {
-      const r = ik.solve({ effectors: [{ joint: joints - 1, target: [x, y, z] }], ...options });
-      return { iterations: r.iterations, error: r.residuals[0] };
-    };
-    rows.push(row('rigless-wasm (JS API, one call per solve)', measureJs(apiSolve, t, timeIt)));
+    const prepared = ik.chain(joints - 1, options);
+    if (!prepared.ok) throw new Error(prepared.error);
+    const { chain } = prepared;
+    row('rigless-wasm chain (one call for all targets)', measureBatch((x) => chain.solveMany(x), t, timeIt));
+    row('rigless-wasm chain (one JS call per solve)', measureJs(chainSolver(chain, false), t, timeIt));
+    row('rigless-wasm chain + pose (one JS call per solve)', measureJs(chainSolver(chain, true), t, timeIt));
+    row('rigless-wasm general (one call for all targets)',
+      measureBatch((x) => ik.solveMany(joints - 1, x, options), t, timeIt));
+    row('rigless-wasm general (JS API solve() per target)', measureJs(generalSolver(ik, joints, options), t, timeIt));
+    chain.dispose();
     ik.dispose();
 
     if (existsSync(nativeBin('ik_bench'))) {
-      const native = JSON.parse(execFileSync(nativeBin('ik_bench'),
-        [String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), '1000'],
-        { input: Array.from(t).join(' '), encoding: 'utf8' }));
-      rows.push(row('rigless-native', {
-        ops_per_s: native.solves_per_s, error: native.mean_error, max_error: native.max_error, iterations: native.iterations,
-      }));
-    } else console.warn(`*** ${nativeBin('ik_bench')} is missing (make -C wasm native): no native IK row ***`);
-    rows.push(row('three-ik 0.1.0 (three 0.112)', measureJs(threeIkSolver(peers, joints, bone), t, timeIt)));
-    rows.push(row('@aminere/fullik 1.3.3', measureJs(fullikSolver(peers, joints, bone), t, timeIt)));
-    rows.push(row(`three ${THREE.REVISION} CCDIKSolver`, measureJs(ccdSolver(joints, bone), t, timeIt)));
+      row('rigless-native chain', measureNative(nativeBin, 'chain', joints, bone, t));
+      row('rigless-native chain + pose', measureNative(nativeBin, 'chain-pose', joints, bone, t));
+      row('rigless-native general', measureNative(nativeBin, 'general', joints, bone, t));
+    } else console.warn(`*** ${nativeBin('ik_bench')} is missing (make -C wasm native): no native IK rows ***`);
+    row('three-ik 0.1.0 (three 0.112)', measureJs(threeIkSolver(peers, joints, bone), t, timeIt));
+    row('@aminere/fullik 1.3.3', measureJs(fullikSolver(peers, joints, bone), t, timeIt));
+    row(`three ${THREE.REVISION} CCDIKSolver`, measureJs(ccdSolver(joints, bone), t, timeIt));
   }
   return rows;
 }

@@ -3,35 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "directions.h"
 
 namespace rigless {
 
 namespace {
+
+using ik_detail::any_perpendicular;
+using ik_detail::rotation_between;
 
 constexpr float kTwoPi = 6.28318531f;
 constexpr float kTiny = 1e-12f;
 
 bool finite_transform(const Transform& t) {
   return t.translation.allFinite() && t.rotation.coeffs().allFinite() && t.scale.allFinite();
-}
-
-Vec3 any_perpendicular(const Vec3& v) {
-  const Vec3 e = std::abs(v.x()) < 0.9f * v.norm() ? Vec3::UnitX() : Vec3::UnitY();
-  return v.cross(e).normalized();
-}
-
-// Smallest rotation taking direction `from` to `to` (model space); identity when either is ~0.
-// The half-way quaternion (|a||b| + a·b, a × b), normalised: cheaper than Eigen's FromTwoVectors.
-Quat rotation_between(const Vec3& from, const Vec3& to) {
-  const float norms = std::sqrt(from.squaredNorm() * to.squaredNorm());
-  if (norms < kTiny) return Quat::Identity();
-  const float w = norms + from.dot(to);
-  if (w < 1e-6f * norms) {  // opposite directions: half a turn about any perpendicular axis
-    const Vec3 axis = any_perpendicular(from);
-    return Quat(0.0f, axis.x(), axis.y(), axis.z());
-  }
-  const Vec3 v = from.cross(to);
-  return Quat(w, v.x(), v.y(), v.z()).normalized();
 }
 
 // Rotation that best turns the unit directions `from` onto `to` (max Σ to·R from), by the
