@@ -191,6 +191,49 @@ describe('pre-roll rig route and edits', () => {
     await page.close();
   });
 
+  it('a neutral and a target from local files: shown, flagged as not linkable, and a link made from them says so', async () => {
+    // A closed box-like tube of 8 x 6 quads, and the same mesh bent by 80 degrees about z.
+    const seg = 8, rings = 6;
+    const ring = (r, bend) => Array.from({ length: seg }, (_, s) => {
+      const a = (2 * Math.PI * s) / seg, y = r * 0.5, t = (bend * Math.PI / 180) * (r / (rings - 1));
+      const x = 0.3 * Math.cos(a);
+      return [x * Math.cos(t) - y * Math.sin(t), x * Math.sin(t) + y * Math.cos(t), 0.3 * Math.sin(a)];
+    });
+    const obj = (bend) => {
+      const v = [];
+      for (let r = 0; r < rings; r++) v.push(...ring(r, bend));
+      const f = [];
+      for (let r = 0; r + 1 < rings; r++)
+        for (let s = 0; s < seg; s++) {
+          const a = r * seg + s + 1, b = r * seg + ((s + 1) % seg) + 1;
+          f.push([a, b, b + seg], [a, b + seg, a + seg]);
+        }
+      for (let s = 1; s + 1 < seg; s++) f.push([1, s + 2, s + 1], [(rings - 1) * seg + 1, (rings - 1) * seg + s + 1, (rings - 1) * seg + s + 2]);
+      return Buffer.from(v.map((p) => `v ${p.join(' ')}`).concat(f.map((t) => `f ${t.join(' ')}`)).join('\n') + '\n');
+    };
+    const { page } = await open(link({ frame: 6 }));
+    await page.setInputFiles('#preroll-neutral-input', { name: 'straight.obj', mimeType: 'text/plain', buffer: obj(0) });
+    await page.setInputFiles('#preroll-target-input', { name: 'bent.obj', mimeType: 'text/plain', buffer: obj(80) });
+    await expect.poll(async () => (await settled(page)).params['preroll.shape']).toBe('file');
+    expect(await errors(page)).toEqual([]);
+    const saved = await settled(page);
+    expect(saved.preroll.files).toEqual({ neutral: 'straight.obj', target: 'bent.obj' });
+    await expect.poll(() => page.locator('#content-label').innerText()).toBe('pre-roll: file sample');
+    expect(await page.locator('#local-flag').isVisible()).toBe(true);
+    const shown = await numbers(page);
+    const count = await page.evaluate(() => window.rigless.view.scene.getObjectByName('pre-roll mesh').geometry.attributes.position.count);
+    expect(count).toBe(3 * (2 * seg * (rings - 1) + 2 * (seg - 2)));
+    expect(shown.routes.poisson.p95).toBeLessThan(shown.routes.linear.p95);
+    const hash = await page.evaluate(() => location.hash);
+    await page.close();
+
+    const again = await open(hash);
+    expect(again.state).toBe('ready');
+    await expect.poll(() => errors(again.page)).toEqual([expect.stringMatching(/straight\.obj, bent\.obj.*a link cannot carry files.*default pre-roll/)]);
+    expect((await settled(again.page)).params['preroll.shape']).toBe('tube');
+    await again.page.close();
+  });
+
   for (const [name, params] of [['Poisson', {}], ['rig', mannequin({ 'preroll.method': 'rig', 'preroll.frames': 6 })]])
     it(`downloads: the ${name} route's GLB passes gltf-validator; the frame's OBJ has every vertex`, async () => {
       const { page } = await open(link({ frame: 3 }, params));

@@ -17,6 +17,7 @@ const edits = {
   align: { rotate: [10, -20, 35], translate: [0.5, -1, 2], scale: 1.25 },
   via: [{ source: 'proposed', frame: 12 }, { source: 'rig', at: 7, frame: 9 }],
   fixes: [{ key: 1, joint: 'lhumerus', rotate: [0, 0, -60] }, { key: 2, joint: 'rradius', rotate: [45, 0, 0] }],
+  files: { neutral: 'rest pose.obj', target: 'shot_0001.glb' },
 };
 
 describe('pre-roll edits in the link', () => {
@@ -34,12 +35,14 @@ describe('pre-roll edits in the link', () => {
       align: { rotate: [0, 0, 500], translate: [0, 0, 0], scale: 1 },
       via: [{ source: 'proposed', frame: 3 }, { source: 'file', frame: 2 }, { source: 'rig', frame: 4 }, { source: 'proposed', frame: 1.5 }],
       fixes: [{ key: 0, joint: 'lfemur', rotate: [1, 2, 3] }, { key: 0, joint: '<script>', rotate: [0, 0, 0] }, { key: 99, joint: 'head', rotate: [0, 0, 0] }],
+      files: { neutral: 7 },
       extra: 1,
     });
     expect(r.preroll.align).toEqual(defaultPreroll().align);
     expect(r.preroll.via).toEqual([{ source: 'proposed', frame: 3 }]);
     expect(r.preroll.fixes).toEqual([{ key: 0, joint: 'lfemur', rotate: [1, 2, 3] }]);
-    expect(r.problems).toHaveLength(4);
+    expect(r.preroll.files).toEqual({ neutral: '', target: '' });
+    expect(r.problems).toHaveLength(5);
     expect(validatePreroll({ via: Array.from({ length: MAX_VIA + 3 }, () => ({ source: 'proposed', frame: 5 })) }).preroll.via).toHaveLength(MAX_VIA);
     expect(validatePreroll('x').problems).toEqual(['preroll: expected an object']);
   });

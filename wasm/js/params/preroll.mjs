@@ -7,7 +7,7 @@ export default {
   label: 'Pre-roll',
   params: [
     { name: 'frames', default: 24, min: 2, max: 240, step: 1, unit: 'frames', help: 'Pre-roll length N: frame 0 is the aligned neutral, frame N the target' },
-    { name: 'shape', default: 'tube', options: ['tube', 'mannequin'], help: 'Built-in shapes: the tube straight into bent and twisted, or the mannequin from its rest pose into the first frame of its walk' },
+    { name: 'shape', default: 'tube', options: ['tube', 'mannequin', 'file'], help: 'Shapes: the tube straight into bent and twisted, the mannequin from its rest pose into the first frame of its walk, or a neutral and a target loaded from files (not carried by a link)' },
     { name: 'method', default: 'poisson', options: ['poisson', 'linear', 'rig'], help: 'Route: Poisson shape interpolation, linear vertex blending to compare, or the auto-rig route (skeleton from the neutral, key poses, skinning; human shapes only)' },
     { name: 'ease', default: 'smooth', options: ['smooth', 'linear'], help: 'Timing from the neutral to the target: ease in/out or constant speed' },
     { name: 'hold', default: 0, min: 0, max: 120, step: 1, unit: 'frames', help: 'Frames the neutral is held at the start (must stay below N)' },

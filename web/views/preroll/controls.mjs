@@ -1,5 +1,5 @@
-// The pre-roll view's editing controls in the panel (lil-gui folder 'Pre-roll edits'): the manual
-// alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
+// The pre-roll view's editing controls in the panel (lil-gui folder 'Pre-roll edits'): shapes loaded
+// from local files, the manual alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
 // move, remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write
 // state.preroll (preroll-state.mjs); what is selected for editing is not part of the result, so it
 // stays here.
@@ -16,7 +16,7 @@ function download(bytes, name, type) {
 
 /**
  * gui: the panel's lil-gui; store: the app store; view: the pre-roll view (proposal, rigNames,
- * rigKeyCount, shownPositions, exportGlb, exportObj); notice: the page's notice.
+ * rigKeyCount, loadShape, exportGlb, exportObj); notice: the page's notice.
  * Returns { update(state), select({ joint?, key?, via? }) }.
  */
 export function createPrerollControls(gui, store, view, notice) {
@@ -25,6 +25,27 @@ export function createPrerollControls(gui, store, view, notice) {
   const get = () => store.get().preroll;
   const setPreroll = (patch, extra = {}) => store.set({ preroll: { ...get(), ...patch }, ...extra });
   const tag = (c, name) => ((c.domElement.dataset.edit = name), c);
+
+  // ---- shapes from local files (preroll.shape = 'file') -----------------------------------------
+  const files = { neutral: '', target: '' }; // loaded in this page (the state's names may come from a link)
+  const loadFolder = folder.addFolder('Shapes from files');
+  for (const which of ['neutral', 'target']) {
+    const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.glb,.gltf', hidden: true, id: `preroll-${which}-input` });
+    document.body.append(input);
+    input.addEventListener('change', async () => {
+      const file = input.files[0];
+      input.value = '';
+      if (!file) return;
+      const r = view.loadShape(which, new Uint8Array(await file.arrayBuffer()), file.name);
+      if (!r.ok) return notice.error(`${which} ${file.name}: ${r.error}. The previous shapes stay.`);
+      files[which] = file.name;
+      const other = which === 'neutral' ? 'target' : 'neutral';
+      if (!files[other]) return notice.info(`${file.name} is the ${which}; now load the ${other} (same topology).`);
+      notice.info('A link cannot carry these local files: whoever opens it is told to load them.');
+      setPreroll({ files: { ...files } }, { params: { 'preroll.shape': 'file' }, frame: 0 });
+    });
+    tag(loadFolder.add({ load: () => input.click() }, 'load').name(`Load ${which}…`), `load.${which}`);
+  }
 
   // ---- manual alignment (preroll.align = 'manual') ----------------------------------------------
   const align = { rx: 0, ry: 0, rz: 0, tx: 0, ty: 0, tz: 0, scale: 1 };
@@ -110,6 +131,9 @@ export function createPrerollControls(gui, store, view, notice) {
   tag(exportFolder.add(exports, 'obj').name('Download OBJ (this frame)'), 'export.obj');
 
   function update(s) {
+    // The toolbar's flag: what is shown cannot be carried by a link (as for a dropped file).
+    const flag = document.getElementById('local-flag');
+    if (flag) flag.hidden = s.mode === 'preroll' ? s.params['preroll.shape'] !== 'file' : s.content.kind !== 'local';
     folder.show(s.mode === 'preroll');
     if (s.mode !== 'preroll') return;
     alignFolder.show(s.params['preroll.align'] === 'manual');

@@ -11,7 +11,9 @@
 //                 frame `at` of the rig route (with its pose fixes)
 //            fixes: [{ key, joint, rotate: [x, y, z] }]
 //                 Pose Fix of the rig route: key pose `key` turns CMU joint `joint` by the rotation
-//                 vector `rotate` (degrees, in the joint's own frame) }
+//                 vector `rotate` (degrees, in the joint's own frame)
+//            files: { neutral, target }   names of the local files of preroll.shape 'file': a link
+//                 cannot carry the files, only says which they were }
 export const MAX_VIA = 8;
 export const MAX_FIXES = 64;
 export const VIA_SOURCES = ['proposed', 'rig'];
@@ -20,7 +22,7 @@ const MAX_KEY = 15;
 const RANGES = { rotate: [-180, 180], translate: [-100, 100], scale: [0.01, 100] };
 
 export const defaultAlign = () => ({ rotate: [0, 0, 0], translate: [0, 0, 0], scale: 1 });
-export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [] });
+export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [], files: { neutral: '', target: '' } });
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
 const finite = (v) => typeof v === 'number' && Number.isFinite(v);
@@ -53,6 +55,12 @@ export function validatePreroll(raw) {
     const good = list.slice(0, MAX_FIXES).filter(ok);
     preroll.fixes = good.map(({ key, joint, rotate }) => ({ key, joint, rotate: [...rotate] }));
     if (!Array.isArray(raw.fixes) || good.length !== list.length) problems.push(`preroll.fixes: bad or extra pose fixes dropped (at most ${MAX_FIXES})`);
+  }
+  if (raw.files !== undefined) {
+    const f = raw.files;
+    const name = (v) => typeof v === 'string' && v.length <= 256;
+    if (isObject(f) && name(f.neutral) && name(f.target)) preroll.files = { neutral: f.neutral, target: f.target };
+    else problems.push('preroll.files: expected { neutral, target } file names');
   }
   for (const key of Object.keys(raw)) if (!(key in preroll)) problems.push(`preroll: unknown field '${key.slice(0, 40)}' ignored`);
   return { preroll, problems };

@@ -1,10 +1,11 @@
-// The pre-roll view's built-in example shapes (a link carries no mesh, only which sample):
+// The pre-roll view's example shapes. A link carries no mesh, only which sample:
 //   'tube'      the generated closed tube, straight into bent by preroll.bend and twisted by preroll.twist;
-//   'mannequin' the walk sample's mannequin: its rest (bind) mesh into the first frame of its walk.
+//   'mannequin' the walk sample's mannequin: its rest (bind) mesh into the first frame of its walk;
+//   'file'      a neutral and a target loaded from local files (kept here; a link only names them).
 import { skinAssetMesh } from '../../../wasm/js/autorig.mjs';
-import { makeTube } from '../../../wasm/js/preroll.mjs';
+import { makeTube, shapeOfAsset } from '../../../wasm/js/preroll.mjs';
 
-export const SHAPES = ['tube', 'mannequin'];
+const loaded = { neutral: null, target: null, version: 0 }; // { name, positions, triangles } each
 
 let mannequin = null; // built once: { ok, neutral, triangles, target } or the failure
 
@@ -20,10 +21,36 @@ function mannequinShapes(core) {
 }
 
 /** The key of the shapes a parameter set picks (equal keys, equal shapes). */
-export const shapeKey = (p) => JSON.stringify(p['preroll.shape'] === 'tube' ? ['tube', p['preroll.bend'], p['preroll.twist']] : [p['preroll.shape']]);
+export function shapeKey(p) {
+  const shape = p['preroll.shape'];
+  return JSON.stringify(shape === 'tube' ? [shape, p['preroll.bend'], p['preroll.twist']] : shape === 'file' ? [shape, loaded.version] : [shape]);
+}
 
-/** params: the state's parameters → { ok, neutral #V*3, triangles #F*3, target #V*3 } or { ok: false, error }. */
-export function sampleShapes(core, params) {
+/** Imports a local file's first mesh as the loaded neutral or target → { ok, name } or { ok: false, error }. */
+export function loadShape(core, which, bytes, name) {
+  const r = core.loadAsset(bytes, name);
+  if (!r.ok) return r;
+  const s = shapeOfAsset(r.asset, name);
+  r.asset.dispose();
+  if (!s.ok) return s;
+  loaded[which] = { name, positions: s.positions, triangles: s.triangles };
+  loaded.version++;
+  return { ok: true, name };
+}
+
+/**
+ * params: the state's parameters; files: state.preroll.files (the names a link recorded)
+ * → { ok, neutral #V*3, triangles #F*3, target #V*3, targetTriangles? } or { ok: false, error }.
+ */
+export function sampleShapes(core, params, files) {
+  if (params['preroll.shape'] === 'file') {
+    const { neutral, target } = loaded;
+    if (neutral && target) return { ok: true, neutral: neutral.positions, triangles: neutral.triangles, target: target.positions, targetTriangles: target.triangles };
+    const named = [files.neutral, files.target].filter(Boolean);
+    return { ok: false, error: named.length
+      ? `the shapes were local files (${named.join(', ')}): a link cannot carry files, load them again (Pre-roll edits)`
+      : `load a neutral and a target first (Pre-roll edits: Load neutral…, Load target…)` };
+  }
   if (params['preroll.shape'] === 'mannequin') return mannequinShapes(core);
   const tube = makeTube(core, { bend: params['preroll.bend'], twist: params['preroll.twist'] });
   return tube.ok ? { ok: true, neutral: tube.positions, triangles: tube.triangles, target: tube.target } : tube;

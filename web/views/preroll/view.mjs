@@ -13,7 +13,7 @@ import { createLegend } from './legend.mjs';
 import { PrerollMesh } from './mesh.mjs';
 import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
-import { sampleShapes, shapeKey } from './shapes.mjs';
+import { loadShape, sampleShapes, shapeKey } from './shapes.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
 
 export const PREROLL_FPS = 24; // the timeline's rate for pre-roll frames
@@ -31,7 +31,7 @@ function prerollOptions(s, shapes, via = []) {
   const p = s.params;
   const manual = p['preroll.align'] === 'manual';
   return {
-    neutral: shapes.neutral, triangles: shapes.triangles, target: shapes.target, via,
+    neutral: shapes.neutral, triangles: shapes.triangles, target: shapes.target, targetTriangles: shapes.targetTriangles, via,
     frames: p['preroll.frames'], hold: p['preroll.hold'], ease: p['preroll.ease'],
     align: manual ? 'matrix' : p['preroll.align'], ...(manual ? { matrix: alignMatrix(s.preroll.align) } : {}),
   };
@@ -41,7 +41,7 @@ function prerollOptions(s, shapes, via = []) {
  * core: the loaded Core; scene: a WalkScene (its THREE scene and camera are shared with the walk view);
  * overlay: the element the legend and the key strip go in.
  * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
- *   attach(gui, store, notice), numbers, proposal(state), exportGlb(state), exportObj(state) }.
+ *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name), exportGlb(state), exportObj(state) }.
  */
 export function createPrerollView(core, scene, overlay) {
   const legend = createLegend(overlay);
@@ -176,9 +176,9 @@ export function createPrerollView(core, scene, overlay) {
       const sk = shapeKey(s.params);
       let nextShapes = shapes;
       if (shapes?.key !== sk) {
-        const r = sampleShapes(core, s.params);
+        const r = sampleShapes(core, s.params, s.preroll.files);
         if (!r.ok) return { ok: false, error: `Pre-roll: ${r.error}` };
-        nextShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target };
+        nextShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target, targetTriangles: r.targetTriangles };
         if (shapes) dropRig(); // the rig belongs to the previous shapes
       }
       if (usesRig(s)) {
@@ -318,6 +318,10 @@ export function createPrerollView(core, scene, overlay) {
       if (!p.preroll) return { ok: false, error: p.error };
       const r = p.preroll.propose(0);
       return r.ok ? { ok: true, frame: r.frame } : r;
+    },
+    /** Loads a local file's first mesh as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
+    loadShape(which, bytes, name) {
+      return loadShape(core, which, bytes, name);
     },
     /** The shown route as GLB bytes: Poisson / linear morph-target animation, or the rig route's skinned clip. */
     exportGlb() {
