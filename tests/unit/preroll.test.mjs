@@ -3,7 +3,7 @@
 // and its fixes, and clean errors.
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
-import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
+import { createPreroll, makeMannequinArm, makeTube } from '../../wasm/js/preroll.mjs';
 import { bboxDiagonal, maxDistance } from './geometry.mjs';
 
 const core = await loadCore();
@@ -19,8 +19,6 @@ function prepare(options) {
   if (!r.ok) throw new Error(r.error);
   return r.preroll;
 }
-
-
 
 function transform(m, p) {
   const out = new Float32Array(p.length);
@@ -62,8 +60,8 @@ describe.each(table)('quality on the tube: $name', (c) => {
   const t = tube(c.bend, c.twist);
   const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N };
 
-  it('the paper method (shortest paths, no alignment) is at least as good as the reference; linear blending is far worse', () => {
-    const p = prepare({ ...base, align: 'none', path: 'shortest' });
+  it('the paper method (shortest paths, free volume, no alignment) is at least as good as the reference; linear blending is far worse', () => {
+    const p = prepare({ ...base, align: 'none', path: 'shortest', volume: 'free' });
     const poisson = p.sequence('poisson');
     const linear = p.sequence('linear');
     expect(poisson.areaP95).toBeLessThanOrEqual(upTo(c.poisson));
@@ -74,14 +72,18 @@ describe.each(table)('quality on the tube: $name', (c) => {
     p.dispose();
   });
 
-  it('sign-consistent paths keep the area at least as well, and strictly better near pi', () => {
-    const p = prepare({ ...base, align: 'none', path: 'consistent' });
+  it('the default (sign-consistent paths, volume kept) is at least as good on area and volume, and strictly better near pi', () => {
+    const p = prepare({ ...base, align: 'none' });
     const s = p.sequence('poisson');
     expect(s.areaP95).toBeLessThanOrEqual(upTo(c.poisson));
+    expect(s.volumeDeviationMax).toBeLessThanOrEqual(upTo(c.poissonVol, 0.01));
+    // The volume constraint is met to first order: well under the reference's volume change.
+    expect(s.volumeDeviationMax).toBeLessThan(0.001);
     if (c.bend === 150) {
       expect(s.areaP95).toBeLessThan(Number(c.poisson) / 2);
-      expect(s.volumeDeviationMax).toBeLessThan((0.01 * Number(c.poissonVol)) / 2);
+      expect(s.volumeDeviationMax).toBeLessThan((0.01 * Number(c.poissonVol)) / 10);
     }
+    expect(s.selfIntersections).toEqual([]);
     p.dispose();
   });
 
@@ -95,6 +97,119 @@ describe.each(table)('quality on the tube: $name', (c) => {
     const s = p.sequence('poisson');
     expect(s.stepRatio).toBeGreaterThan(0.99);
     expect(s.stepRatio).toBeLessThan(3);
+    p.dispose();
+  });
+});
+
+describe('why the default keeps the volume (bend 120° + twist 90°)', () => {
+  const t = tube(120, 90);
+  const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', volume: 'free' };
+
+  it('sign-consistent paths carry the sheared faces past pi, as their true path does, and the free solve swells', () => {
+    const consistent = prepare({ ...base, path: 'consistent' });
+    const shortest = prepare({ ...base, path: 'shortest' });
+    // Faces in the bend's inner side turn by up to ~184° on the way the generating bend takes them;
+    // shortest arcs send those the other way round.
+    expect(consistent.info.nearPi[0].longWayFaces).toBeGreaterThan(10);
+    expect(shortest.info.nearPi[0].longWayFaces).toBe(0);
+    const c = consistent.sequence('poisson');
+    const s = shortest.sequence('poisson');
+    expect(c.areaP95).toBeLessThan(0.8 * s.areaP95);
+    // Unconstrained, the right paths give more swelling (3.1%) than the table's 1.8%, which the wrong
+    // ones happen to offset; the shortest paths also cross the tube through itself.
+    expect(c.volumeDeviationMax).toBeGreaterThan(0.01 * Number(table[2].poissonVol));
+    expect(s.volumeDeviationMax).toBeLessThanOrEqual(upTo(table[2].poissonVol, 0.01));
+    expect(s.selfIntersections.length).toBeGreaterThan(0);
+    expect(c.selfIntersections).toEqual([]);
+    consistent.dispose();
+    shortest.dispose();
+  });
+});
+
+describe('self-intersecting in-between frames are flagged', () => {
+  it('bend 150° by shortest paths and by linear blending: which frames, how many pairs, where', () => {
+    const t = tube(150, 0);
+    const p = prepare({ neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', path: 'shortest' });
+    for (const s of [p.sequence('poisson'), p.sequence('linear')]) {
+      expect(s.selfIntersections.length).toBeGreaterThan(2);
+      for (const c of s.selfIntersections) {
+        expect(c.frame).toBeGreaterThan(0);
+        expect(c.frame).toBeLessThan(N);
+        expect(c.pairs).toBeGreaterThan(0);
+        expect(c.faces.length).toBeGreaterThanOrEqual(2);
+        // The crossing faces are on the part that bends: above the pivot at 30% of the length at rest.
+        let y = 0;
+        for (const f of c.faces) for (let k = 0; k < 3; k++) y += t.positions[3 * t.triangles[3 * f + k] + 1] / (3 * c.faces.length);
+        expect(y).toBeGreaterThan(3);
+        expect(c.centre.length).toBe(3);
+      }
+    }
+    p.dispose();
+  });
+
+  it('a mesh of duplicated vertices (every triangle its own corners) is welded for the solve: same frames, no crossings', () => {
+    const t = tube(90, 0);
+    // Split every triangle into its own three corners: neighbours now share positions, not indices.
+    const n = t.triangles.length;
+    const split = (pos) => {
+      const out = new Float32Array(3 * n);
+      for (let i = 0; i < n; i++) out.set(pos.subarray(3 * t.triangles[i], 3 * t.triangles[i] + 3), 3 * i);
+      return out;
+    };
+    const triangles = Uint32Array.from({ length: n }, (_, i) => i);
+    const p = prepare({ neutral: split(t.positions), triangles, target: split(t.target), frames: 6, align: 'none' });
+    const q = prepare({ neutral: t.positions, triangles: t.triangles, target: t.target, frames: 6, align: 'none' });
+    // The seams are welded for the solve: the same closed surface, the same frames, nothing crossing.
+    expect(p.info.closed).toBe(true);
+    const a = p.sequence('poisson');
+    const b = q.sequence('poisson');
+    expect(a.selfIntersections).toEqual([]);
+    const mid = p.frame(3).positions;
+    const ref = q.frame(3).positions;
+    let worst = 0;
+    for (let i = 0; i < n; i++)
+      for (let k = 0; k < 3; k++) worst = Math.max(worst, Math.abs(mid[3 * i + k] - ref[3 * t.triangles[i] + k]));
+    expect(worst).toBeLessThan(1e-5);
+    expect(a.volumeDeviationMax).toBeCloseTo(b.volumeDeviationMax, 6);
+    p.dispose();
+    q.dispose();
+  });
+});
+
+describe('generated case: the mannequin raises an arm overhead', () => {
+  const m = makeMannequinArm(core, { degrees: 130 });
+  const base = { neutral: m.positions, triangles: m.triangles, target: m.target, frames: N };
+
+  it('is the closed 12k-triangle mannequin with the left hand above the head', () => {
+    expect(m.ok).toBe(true);
+    expect(m.triangles.length / 3).toBe(12000);
+    let top = -Infinity;
+    let headTop = -Infinity;
+    for (let i = 0; i < m.target.length; i += 3) {
+      top = Math.max(top, m.target[i + 1]);
+      headTop = Math.max(headTop, m.positions[i + 1]);
+    }
+    expect(top).toBeGreaterThan(headTop + 0.3);
+    const p = prepare({ ...base, frames: 2 });
+    expect(p.info.closed).toBe(true);
+    p.dispose();
+  });
+
+  it('Poisson keeps area and volume where linear blending shrinks the arm through the body', () => {
+    const p = prepare(base);
+    const diag = bboxDiagonal(m.target);
+    expect(maxDistance(p.frame(N).positions, m.target)).toBeLessThan(1e-5 * diag);
+    expect(maxDistance(p.frame(0).positions, transform(p.info.alignment, m.positions))).toBeLessThan(1e-5 * diag);
+    const poisson = p.sequence('poisson');
+    const linear = p.sequence('linear');
+    // Most of the body does not move, so the pooled p95 is small for both; the arm is where they differ.
+    expect(poisson.areaP95).toBeLessThan(0.01);
+    expect(linear.areaP95).toBeGreaterThan(20 * poisson.areaP95);
+    expect(linear.volumeDeviationMax).toBeGreaterThan(0.03);
+    expect(poisson.volumeDeviationMax).toBeLessThan(0.001);
+    expect(poisson.stepRatio).toBeLessThan(3);
+    expect(poisson.selfIntersections).toEqual([]);
+    expect(linear.selfIntersections.length).toBeGreaterThan(0);
     p.dispose();
   });
 });

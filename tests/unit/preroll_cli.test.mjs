@@ -73,6 +73,25 @@ describe('rigless preroll', () => {
     expect(r.perFrame[6].volumeDeviation).toBeLessThan(r.perFrame[6].volumeDeviation + 1); // finite
     expect(Number.isFinite(r.perFrame[6].volumeDeviation)).toBe(true);
     expect(r.keyFrames).toEqual([0, 12]);
+    // Volume kept by default; self-crossing frames listed (none on the default path).
+    expect(r.summary.volumeDeviationMax).toBeLessThan(0.001);
+    expect(r.selfIntersections).toEqual([]);
+  });
+
+  it('--volume free is the paper solve; --path shortest on a 150° bend reports the frames that cross', async () => {
+    const ctx = quietContext();
+    const neutral = writeTube(ctx, 'n5.obj', 0, 0);
+    const target = writeTube(ctx, 't5.obj', 150, 0);
+    const report = join(dir, 'cross.json');
+    const args = ['--from', neutral.path, '--to', target.path, '--frames', '20', '--align', 'none', '--path', 'shortest', '--volume', 'free'];
+    expect(await command.run([...args, '--out', join(dir, 'c.glb'), '--report', report], ctx)).toBe(0);
+    const r = JSON.parse(readFileSync(report, 'utf8'));
+    expect(r.summary.volumeDeviationMax).toBeGreaterThan(0.1); // the table's 17%
+    expect(r.selfIntersections.length).toBeGreaterThan(2);
+    expect(r.selfIntersections[0].pairs).toBeGreaterThan(0);
+    expect(ctx.lines.join('\n')).toMatch(/warning: frame \d+: \d+ triangle pairs cross/);
+    await expect(command.run([...args.slice(0, -2), '--volume', 'some', '--out', join(dir, 'd.glb')], ctx)).rejects.toThrow(/volume must be keep or free/);
+    await expect(command.run([...args, '--fps', '0', '--out', join(dir, 'd.glb')], ctx)).rejects.toThrow(/--fps must be/);
   });
 
   it('writes a GLB with one morph target per frame that imports back', async () => {
@@ -80,9 +99,12 @@ describe('rigless preroll', () => {
     const neutral = writeTube(ctx, 'n2.obj', 0, 0);
     const target = writeTube(ctx, 't2.obj', 90, 0);
     const out = join(dir, 'tube.glb');
-    expect(await command.run(['--from', neutral.path, '--to', target.path, '--frames', '8', '--align', 'none', '--out', out], ctx)).toBe(0);
+    expect(await command.run(['--from', neutral.path, '--to', target.path, '--frames', '8', '--align', 'none', '--fps', '24', '--out', out], ctx)).toBe(0);
     const m = firstMesh(readFileSync(out), 'tube.glb');
     expect(m.morphTargets).toHaveLength(8);
+    // --fps sets the morph-weight animation's rate: frames 0..8 last 8 / 24 s.
+    expect(m.info.clips[0].duration).toBeCloseTo(8 / 24, 5);
+    expect(ctx.lines.join('\n')).toMatch(/animated at 24 fps/);
     // Base + last morph target = the target.
     const d = m.morphTargets[7].deltas;
     const end = m.positions.map((x, i) => x + d[i]);

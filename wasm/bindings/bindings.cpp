@@ -593,6 +593,7 @@ EMSCRIPTEN_BINDINGS(rigless_ik) {
 #include "../src/preroll/check_shapes.h"
 #include "../src/preroll/preroll_asset.h"
 #include "../src/preroll/preroll_sequence.h"
+#include "../src/preroll/mannequin_case.h"
 #include "../src/preroll/tube.h"
 
 namespace {
@@ -659,7 +660,8 @@ class PrerollHandle {
  public:
   // options: { neutral, triangles, target, targetTriangles?, via: [{ name, positions, triangles?, frame }],
   //            frames, hold, ease: 'linear'|'smooth', align: 'auto'|'similarity'|'none'|'matrix',
-  //            matrix (16 column-major, model space), path: 'consistent'|'shortest', nearPiDegrees }
+  //            matrix (16 column-major, model space), path: 'consistent'|'shortest', volume: 'keep'|'free',
+  //            nearPiDegrees }
   val setup(const val& o) {
     job_ = std::make_unique<pr::PrerollJob>();
     ready_ = false;
@@ -716,6 +718,9 @@ class PrerollHandle {
     const std::string path = o["path"].isUndefined() ? "consistent" : o["path"].as<std::string>();
     if (path != "consistent" && path != "shortest") return error_value("path must be consistent or shortest");
     job_->path = path == "shortest" ? pr::RotationPath::shortest : pr::RotationPath::consistent;
+    const std::string volume = o["volume"].isUndefined() ? "keep" : o["volume"].as<std::string>();
+    if (volume != "keep" && volume != "free") return error_value("volume must be keep or free, got '" + volume + "'");
+    job_->keep_volume = volume == "keep";
     if (!o["nearPiDegrees"].isUndefined()) job_->near_pi_degrees = o["nearPiDegrees"].as<double>();
     if (Status s = job_->prepare(); !s) return error_value(s.message);
     ready_ = true;
@@ -768,7 +773,8 @@ class PrerollHandle {
     return out;
   }
 
-  // { ok, positions: Float32Array (N+1)*#V*3, measures: [...], areaP95, volumeDeviationMax, stepRatio, secondsPerFrame }
+  // { ok, positions: Float32Array (N+1)*#V*3, measures: [...], areaP95, volumeDeviationMax, stepRatio, secondsPerFrame,
+  //   selfIntersections: [{ frame, pairs, faces: Uint32Array, centre: Float32Array 3 }] }
   val sequence(const std::string& method) const {
     pr::PrerollMethod m;
     if (Status s = check(0, method, m); !s) return error_value(s.message);
@@ -787,6 +793,17 @@ class PrerollHandle {
     out.set("volumeDeviationMax", seq.volume_deviation_max);
     out.set("stepRatio", seq.step_ratio);
     out.set("secondsPerFrame", seq.seconds_per_frame);
+    val crossing = val::array();
+    for (const pr::SelfIntersectionReport& r : seq.self_intersections) {
+      val c = val::object();
+      c.set("frame", r.frame);
+      c.set("pairs", r.pairs);
+      c.set("faces", to_js("Uint32Array", r.faces.data(), r.faces.size()));
+      const float centre[3] = {float(r.centre.x()), float(r.centre.y()), float(r.centre.z())};
+      c.set("centre", to_js("Float32Array", centre, 3));
+      crossing.call<void>("push", c);
+    }
+    out.set("selfIntersections", crossing);
     return out;
   }
 
@@ -889,6 +906,21 @@ val prerollTube(const val& o) {
   return out;
 }
 
+// The mannequin with its left arm raised overhead by its own skin: { positions, triangles, target }
+// for options { degrees = 130 } (shoulder turn up from the A-pose).
+val prerollMannequinArm(const val& o) {
+  Vertices V, T;
+  Faces F;
+  if (Status s = pr::mannequin_arm_raise(o["degrees"].isNumber() ? o["degrees"].as<double>() : 130.0, V, F, T); !s)
+    return error_value(s.message);
+  val out = preroll_ok();
+  out.set("positions", preroll_positions(V));
+  out.set("target", preroll_positions(T));
+  std::vector<uint32_t> tri(F.data(), F.data() + F.size());
+  out.set("triangles", to_js("Uint32Array", tri.data(), tri.size()));
+  return out;
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(rigless_preroll) {
@@ -904,6 +936,7 @@ EMSCRIPTEN_BINDINGS(rigless_preroll) {
       .function("shapeObj", &PrerollHandle::shapeObj)
       .function("throughput", &PrerollHandle::throughput);
   emscripten::function("prerollTube", &prerollTube);
+  emscripten::function("prerollMannequinArm", &prerollMannequinArm);
 }
 // ---- end of pre-roll ----------------------------------------------------------------------
 

@@ -35,7 +35,9 @@ export class Preroll {
   /**
    * All frames → { ok, positions: Float32Array (N+1)*#V*3, measures: [per frame as in frame()],
    * areaP95 (pooled over in-between frames), volumeDeviationMax, stepRatio (largest / median
-   * per-frame max vertex step), secondsPerFrame }.
+   * per-frame max vertex step), secondsPerFrame, selfIntersections: [{ frame, pairs, faces:
+   * Uint32Array, centre: Float32Array 3 }] (in-between frames whose triangles cross where the keys
+   * around them do not; triangles sharing a vertex or a rest position never count) }.
    */
   sequence(method = 'poisson') {
     return guarded(this.#core, () => this.#handle.sequence(method));
@@ -73,7 +75,9 @@ export class Preroll {
  * Prepares a pre-roll.
  * options: { neutral, triangles, target, targetTriangles?, via?: [{ name, positions, triangles?, frame }],
  *   frames (N), hold = 0, ease = 'linear' | 'smooth', align = 'auto' | 'similarity' | 'none' | 'matrix',
- *   matrix?: 16 numbers column-major, path = 'consistent' | 'shortest', nearPiDegrees = 165 }
+ *   matrix?: 16 numbers column-major, path = 'consistent' | 'shortest', nearPiDegrees = 165,
+ *   volume = 'keep' (each closed shell's enclosed volume follows the linear interpolation of the
+ *   keys' volumes: a constrained Poisson solve) | 'free' (the paper's unconstrained solve) }
  * → { ok, preroll: Preroll } or { ok: false, error } (mismatched topology, degenerate triangles,
  *   bad frame numbers are errors naming the shape).
  */
@@ -96,6 +100,15 @@ export function createPreroll(core, options) {
  */
 export function makeTube(core, options = {}) {
   return guarded(core, () => core.module.prerollTube(options));
+}
+
+/**
+ * The mannequin case of issue 5: the built-in mannequin at rest and with its left arm raised
+ * overhead by its own skin; options { degrees = 130 } (shoulder turn up from the A-pose's 45°
+ * below horizontal) → { ok, positions, triangles, target }.
+ */
+export function makeMannequinArm(core, options = {}) {
+  return guarded(core, () => core.module.prerollMannequinArm(options));
 }
 
 /** The first mesh of an imported asset as a pre-roll shape: { positions, triangles } or an error value. */

@@ -13,8 +13,9 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --to TARGET        the shot's first frame, same topology
   --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
   --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
-  --out OUT          OUT.glb (frame 0 + one morph target per frame, played by a 30 fps
-                     morph-weight animation) or DIR/name.%04d.obj
+  --out OUT          OUT.glb (frame 0 + one morph target per frame, played by a morph-weight
+                     animation at --fps) or DIR/name.%04d.obj
+  --fps F            frames per second of the GLB animation (default 30)
   --method M         poisson (default), linear (blendshape baseline) or rig (auto-rig: skeleton
                      from the neutral, posed by the target, interpolated, skinned; GLB only)
   --keys K           rig: key poses from neutral to target (default 2)
@@ -22,6 +23,8 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
                      or 16 comma-separated numbers: a column-major 4x4 matrix for the neutral
   --path P           consistent (default: rotation paths agree across neighbouring faces)
                      or shortest (each face its own shortest arc, as in the paper)
+  --volume V         keep (default: each closed shell's enclosed volume follows the linear
+                     interpolation of the keys' volumes) or free (the paper's unconstrained solve)
   --ease E           linear (default) or smooth (ease in and out)
   --hold H           frames held on the neutral at the start (default 0)
   --mesh NAME        the mesh to use in each file (default: the first)
@@ -43,6 +46,8 @@ const spec = {
   method: 'string',
   align: 'string',
   path: 'string',
+  volume: 'string',
+  fps: 'string',
   ease: 'string',
   hold: 'string',
   mesh: 'string',
@@ -108,6 +113,8 @@ export async function run(argv, ctx) {
   if (!lower.endsWith('.glb') && !lower.endsWith('.obj')) ctx.fail(`--out ${out}: write .glb or DIR/name.%04d.obj`);
   const objFrame = lower.endsWith('.obj') ? framePattern(ctx, out) : null;
   const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
+  const fps = flags.fps === undefined ? 30 : Number(flags.fps);
+  if (!(fps > 0 && fps <= 1000)) ctx.fail(`--fps must be a number in (0, 1000], got '${flags.fps}'`);
   if (!(unitScale >= 0)) ctx.fail(`--unit-scale must be a positive number, got '${flags['unit-scale']}'`);
 
   const neutral = loadShape(ctx, flags.from, flags.mesh, unitScale);
@@ -131,6 +138,7 @@ export async function run(argv, ctx) {
     hold,
     ease: flags.ease ?? 'linear',
     path: flags.path ?? 'consistent',
+    volume: flags.volume ?? 'keep',
     ...parseAlign(ctx, flags.align),
   });
   if (!r.ok) ctx.fail(r.error);
@@ -161,6 +169,11 @@ export async function run(argv, ctx) {
 
     const seq = preroll.sequence(method);
     if (!seq.ok) ctx.fail(seq.error);
+    for (const c of seq.selfIntersections)
+      ctx.log(
+        `warning: frame ${c.frame}: ${c.pairs} triangle pairs cross (${c.faces.length} faces around ` +
+          `(${Array.from(c.centre, (x) => x.toFixed(3)).join(', ')})); add an intermediate shape (--via) there`,
+      );
     if (objFrame) {
       for (let f = 0; f <= frames; f++) {
         const o = preroll.exportObj(f, method, 'preroll');
@@ -169,10 +182,10 @@ export async function run(argv, ctx) {
       }
       ctx.log(`wrote ${frames + 1} frames ${objFrame(0)} .. ${objFrame(frames)}`);
     } else {
-      const g = preroll.exportGlb(method, 'preroll');
+      const g = preroll.exportGlb(method, 'preroll', fps);
       if (!g.ok) ctx.fail(`${out}: ${g.error}`);
       ctx.writeOutput(out, g.bytes);
-      ctx.log(`wrote ${out} (${g.bytes.length} bytes, ${frames} morph targets, animated at 30 fps)`);
+      ctx.log(`wrote ${out} (${g.bytes.length} bytes, ${frames} morph targets, animated at ${fps} fps)`);
     }
     ctx.log(
       `${method}: area deviation p95 ${seq.areaP95.toFixed(3)}, volume deviation max ${(seq.volumeDeviationMax * 100).toFixed(1)}%` +
@@ -194,6 +207,7 @@ export async function run(argv, ctx) {
         linearBaseline: summaryOf(baseline),
         perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
+        selfIntersections: seq.selfIntersections.map((c) => ({ ...c, centre: Array.from(c.centre), faces: Array.from(c.faces) })),
         ...prerollReplay(ctx, flags, method),
       };
       ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify(report, null, 2)}\n`));
@@ -218,15 +232,17 @@ function prerollReplay(ctx, flags, method) {
     hold: flags.hold ?? '0',
     align: flags.align ?? 'auto',
     path: flags.path ?? 'consistent',
+    volume: method === 'rig' ? undefined : flags.volume ?? 'keep',
+    fps: flags.fps ?? '30',
     ease: flags.ease ?? 'linear',
     keys: method === 'rig' ? flags.keys ?? '2' : undefined,
     'unit-scale': flags['unit-scale'] ?? '0',
     out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
   };
   const parameters = {
-    method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path,
+    method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path, volume: values.volume ?? null,
     ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
-    keys: values.keys === undefined ? null : Number(values.keys), fps: 30,
+    keys: values.keys === undefined ? null : Number(values.keys), fps: Number(flags.fps ?? 30),
   };
   return reproducibility(ctx, { command: 'preroll', argv: argvOf(spec, values), out: flags.out, parameters, side: [flags.propose] });
 }

@@ -30,10 +30,12 @@ struct Clip {
   const Transform& at(int frame, int joint) const {
     return local[static_cast<size_t>(frame) * joint_count + joint];
   }
+  // Every per-frame array follows the new frame count; values are reset (identity, weight 0).
   void resize(int frames, int joints) {
     frame_count = frames;
     joint_count = joints;
     local.assign(static_cast<size_t>(frames) * joints, Transform{});
+    for (MorphWeights& w : morph_weights) w.weights.assign(static_cast<size_t>(frames) * w.target_count, 0.0f);
   }
 
   // Local pose at a fractional frame (clamped to the clip): lerp translation/scale, slerp rotation.

@@ -43,6 +43,37 @@ std::vector<std::vector<int>> edge_neighbours(const Faces& F) {
   return out;
 }
 
+// Per component: true when each of its undirected edges is shared by exactly two faces.
+std::vector<char> closed_components(const Faces& F, const std::vector<int>& component, int count) {
+  std::vector<std::pair<uint64_t, int>> edges;
+  edges.reserve(static_cast<size_t>(F.rows()) * 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = static_cast<uint32_t>(F(f, k)), b = static_cast<uint32_t>(F(f, (k + 1) % 3));
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), component[F(f, k)]);
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<char> closed(static_cast<size_t>(count), 1);
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    if (j - i != 2) closed[edges[i].second] = 0;
+    i = j;
+  }
+  return closed;
+}
+
+// Signed volume of each component of X (#V by 3), from the origin: for a closed component it does
+// not depend on where the origin is.
+Eigen::VectorXd component_volumes(const Vertices& X, const Faces& F, const std::vector<int>& component, int count) {
+  Eigen::VectorXd vol = Eigen::VectorXd::Zero(count);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+    vol[component[F(f, 0)]] += a.dot(b.cross(c)) / 6.0;
+  }
+  return vol;
+}
+
 }  // namespace
 
 Status PoissonInterpolator::validate() const {
@@ -128,6 +159,8 @@ Status PoissonInterpolator::prepare() {
   const size_t nk = keys.size();
   face_keys_.assign(nk, std::vector<FaceKey>(static_cast<size_t>(nf)));
   key_centroids_.assign(nk, Eigen::MatrixX3d::Zero(component_count_, 3));
+  key_volumes_.assign(nk, Eigen::VectorXd());
+  component_closed_ = closed_components(F, component_, component_count_);
   std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
   for (Eigen::Index v = 0; v < nv; ++v)
     if (component_[v] >= 0) count[component_[v]] += 1.0;
@@ -141,6 +174,7 @@ Status PoissonInterpolator::prepare() {
     }
     for (Eigen::Index v = 0; v < nv; ++v)
       if (component_[v] >= 0) key_centroids_[k].row(component_[v]) += keys[k].row(v) / count[component_[v]];
+    key_volumes_[k] = component_volumes(keys[k], F, component_, component_count_);
   }
 
   face_neighbours_ = edge_neighbours(F);
@@ -192,13 +226,14 @@ void PoissonInterpolator::choose_paths(int segment) {
   }
 }
 
-// solver_.solve(rhs) with the three coordinates interleaved: P^T L^-T D^-1 L^-1 P rhs in one
-// pass over the factor per triangular solve instead of one per column (the solve is memory-bound).
-Eigen::MatrixX3d PoissonInterpolator::solve3(const Eigen::MatrixX3d& rhs) const {
+// solver_.solve(rhs) with the C columns interleaved: P^T L^-T D^-1 L^-1 P rhs in one pass over
+// the factor per triangular solve instead of one per column (the solve is memory-bound).
+template <int C>
+Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor> PoissonInterpolator::solve_rows(
+    const Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor>& rhs) const {
   const Eigen::Index n = rhs.rows();
   if (n == 0) return rhs;
-  using RowMajor3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  RowMajor3 x = solver_.permutationP() * rhs;
+  Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor> x = solver_.permutationP() * rhs;
   const Eigen::SparseMatrix<double>& L = solver_.matrixL().nestedExpression();  // unit lower, by column
   const Eigen::VectorXd& D = solver_.vectorD();
   const int* outer = L.outerIndexPtr();
@@ -206,28 +241,53 @@ Eigen::MatrixX3d PoissonInterpolator::solve3(const Eigen::MatrixX3d& rhs) const 
   const double* value = L.valuePtr();
   double* X = x.data();
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double a = X[3 * j], b = X[3 * j + 1], c = X[3 * j + 2];
+    double xj[C];
+    for (int c = 0; c < C; ++c) xj[c] = X[C * j + c];
     for (int k = outer[j]; k < outer[j + 1]; ++k) {
       const int i = inner[k];
       if (i <= j) continue;  // the stored unit diagonal, if any
-      X[3 * i] -= value[k] * a;
-      X[3 * i + 1] -= value[k] * b;
-      X[3 * i + 2] -= value[k] * c;
+      for (int c = 0; c < C; ++c) X[C * i + c] -= value[k] * xj[c];
     }
   }
   for (Eigen::Index j = 0; j < n; ++j) x.row(j) /= D[j];
   for (Eigen::Index j = n - 1; j >= 0; --j) {
-    double a = X[3 * j], b = X[3 * j + 1], c = X[3 * j + 2];
+    double xj[C];
+    for (int c = 0; c < C; ++c) xj[c] = X[C * j + c];
     for (int k = outer[j]; k < outer[j + 1]; ++k) {
       const int i = inner[k];
       if (i <= j) continue;
-      a -= value[k] * X[3 * i];
-      b -= value[k] * X[3 * i + 1];
-      c -= value[k] * X[3 * i + 2];
+      for (int c = 0; c < C; ++c) xj[c] -= value[k] * X[C * i + c];
     }
-    X[3 * j] = a, X[3 * j + 1] = b, X[3 * j + 2] = c;
+    for (int c = 0; c < C; ++c) X[C * j + c] = xj[c];
   }
-  return solver_.permutationPinv() * Eigen::MatrixX3d(x);
+  return solver_.permutationPinv() * x;
+}
+
+// min E(x) s.t. V_c(x) = lerp of the keys' V_c (closed components c): x = x0 + lambda_c y on c,
+// where y = L^-1 g is the energy-cheapest direction for the volume gradient g, and lambda_c makes
+// the volume, linearised at x0, meet its goal: lambda_c = (goal - V_c(x0)) / (g(x0)^T y)_c.
+// y comes from the same pass over the factor as x0, so g there is taken from the interpolated
+// face deformations (dV/dp = sum over the corner's faces of (D e1 x D e2) / 6) instead of x0.
+void PoissonInterpolator::keep_volumes(int segment, double t, Eigen::Ref<RowsX3> x0, const RowsX3& y) const {
+  auto at = [&](int v) -> Eigen::Vector3d {  // pinned vertices sit at the origin in the solve
+    return reduced_[v] >= 0 ? Eigen::Vector3d(x0.row(reduced_[v])) : Eigen::Vector3d::Zero();
+  };
+  Eigen::VectorXd volume = Eigen::VectorXd::Zero(component_count_), gy = Eigen::VectorXd::Zero(component_count_);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int c = component_[F(f, 0)];
+    if (!component_closed_[c]) continue;
+    const Eigen::Vector3d p[3] = {at(F(f, 0)), at(F(f, 1)), at(F(f, 2))};
+    volume[c] += p[0].dot(p[1].cross(p[2])) / 6.0;
+    for (int a = 0; a < 3; ++a)
+      if (const int i = reduced_[F(f, a)]; i >= 0) gy[c] += p[(a + 1) % 3].cross(p[(a + 2) % 3]).dot(y.row(i)) / 6.0;
+  }
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(component_count_);
+  for (int c = 0; c < component_count_; ++c) {
+    const double goal = (1.0 - t) * key_volumes_[segment][c] + t * key_volumes_[segment + 1][c];
+    if (component_closed_[c] && gy[c] > 0) lambda[c] = (goal - volume[c]) / gy[c];
+  }
+  for (size_t v = 0; v < reduced_.size(); ++v)
+    if (const int i = reduced_[v]; i >= 0) x0.row(i) += lambda[component_[v]] * y.row(i);
 }
 
 void PoissonInterpolator::evaluate(double u, Vertices& X) const {
@@ -238,16 +298,33 @@ void PoissonInterpolator::evaluate(double u, Vertices& X) const {
   const std::vector<FaceKey>& b = face_keys_[k + 1];
   const std::vector<FaceSegment>& seg = face_segments_[k];
 
-  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(solver_.rows(), 3);
+  // Columns 0-2: div of the interpolated gradients; 3-5 (keep_volume): the volume gradient of
+  // the interpolated faces.
+  const bool volume = keep_volume && std::find(component_closed_.begin(), component_closed_.end(), 1) != component_closed_.end();
+  using Rows6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+  Rows6 rhs = Rows6::Zero(solver_.rows(), 6);
+  const Vertices& X0 = keys[0];
   for (Eigen::Index f = 0; f < nf; ++f) {
     const double h = seg[f].half_angle * t;
     const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * h, seg[f].axis)) * a[f].q;
     const Eigen::Matrix3d D = q.toRotationMatrix() * ((1.0 - t) * a[f].S + t * b[f].S);
     const Eigen::Matrix3d C = D * corner_grad_[f];
     for (int c = 0; c < 3; ++c)
-      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i) += C.col(c).transpose();
+      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i).head<3>() += C.col(c).transpose();
+    if (!volume || !component_closed_[component_[F(f, 0)]]) continue;
+    const Eigen::Vector3d e1 = X0.row(F(f, 1)) - X0.row(F(f, 0)), e2 = X0.row(F(f, 2)) - X0.row(F(f, 0));
+    const Eigen::Vector3d g = (D * e1).cross(D * e2) / 6.0;
+    for (int c = 0; c < 3; ++c)
+      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i).tail<3>() += g.transpose();
   }
-  const Eigen::MatrixX3d solved = solve3(rhs);
+  RowsX3 solved;
+  if (volume) {
+    const Rows6 both = solve_rows<6>(rhs);
+    solved = both.leftCols<3>();
+    keep_volumes(k, t, solved, both.rightCols<3>());
+  } else {
+    solved = solve_rows<3>(rhs.leftCols<3>());
+  }
 
   X.resize(nv, 3);
   Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(component_count_, 3);

@@ -10,6 +10,15 @@
 // so its centroid (vertex mean) follows the linear interpolation of the keys' centroids; at a
 // key the solution therefore equals the key exactly (up to round-off). Vertices that no triangle
 // uses are blended linearly.
+//
+// Volume (keep_volume): the Poisson energy is minimised subject to each closed component's
+// enclosed volume following the linear interpolation of the keys' volumes (one Lagrange
+// multiplier per component, the volume linearised at the unconstrained solution; its direction
+// L^-1 g costs three more columns in the same pass over the factor). Without it the integrated
+// shape swells where the interpolated stretches are incompatible: by 3.1% on the tube bent 120
+// degrees and twisted 90 degrees, whose sheared faces turn past pi on their true path (the
+// shortest arcs send 33 of them the wrong way, which happens to offset the swelling: 1.8%).
+// At a key the correction is zero.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -35,6 +44,7 @@ struct PoissonInterpolator {
                                    // triangles must not be degenerate (check_triangle_mesh)
   std::vector<double> key_times;   // #K strictly increasing; evaluate(key_times[k]) == keys[k]
   RotationPath path = RotationPath::consistent;
+  bool keep_volume = true;         // closed components keep the linearly interpolated volume
 
   // Fails on fewer than two keys, sizes unlike keys[0], times not strictly increasing.
   Status validate() const;
@@ -63,7 +73,11 @@ struct PoissonInterpolator {
     double half_angle;  // in [0, pi]; the path of r^t is angle 2 * half_angle * t
   };
   void choose_paths(int segment);
-  Eigen::MatrixX3d solve3(const Eigen::MatrixX3d& rhs) const;
+  using RowsX3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  template <int C>
+  Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor> solve_rows(
+      const Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor>& rhs) const;
+  void keep_volumes(int segment, double t, Eigen::Ref<RowsX3> x0, const RowsX3& y) const;
 
   bool prepared_ = false;
   std::vector<std::vector<FaceKey>> face_keys_;          // #K x #F
@@ -73,6 +87,8 @@ struct PoissonInterpolator {
   std::vector<int> component_;                           // #V: component id, -1 for unused vertices
   int component_count_ = 0;
   std::vector<Eigen::MatrixX3d> key_centroids_;          // #K: #components by 3 vertex means
+  std::vector<Eigen::VectorXd> key_volumes_;             // #K: #components enclosed volumes
+  std::vector<char> component_closed_;                   // #components: every edge has two faces
   std::vector<std::vector<int>> face_neighbours_;        // #F: faces sharing an edge
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "area_deviation.h"
 #include "check_shapes.h"
@@ -9,6 +10,7 @@
 #include "face_areas.h"
 #include "linear_blend.h"
 #include "procrustes_align.h"
+#include "self_intersections.h"
 
 namespace rigless::preroll {
 
@@ -75,13 +77,27 @@ Status PrerollJob::prepare() {
     face_areas(keys[k], F, key_areas_[k]);
     key_volumes_[k] = enclosed_volume(keys[k], F);
   }
-  closed = is_closed(F);
+  // Duplicated vertices (UV seams, split normals) that coincide in every key are one vertex for
+  // the solve, so the surface does not come apart along its seams; the copies follow their first.
+  weld_ = weld_ids(neutral, 1e-9 * bounding_box_diagonal(neutral));
+  for (const Vertices& key : keys) {
+    const double tolerance = 1e-9 * bounding_box_diagonal(key);
+    for (size_t v = 0; v < weld_.size(); ++v)
+      if (weld_[v] != static_cast<int>(v) && (key.row(v) - key.row(weld_[v])).norm() > tolerance) weld_[v] = static_cast<int>(v);
+  }
+  welded_F_.resize(F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) welded_F_(f, c) = weld_[F(f, c)];
+  closed = is_closed(welded_F_);
+  key_pairs_.resize(keys.size());
+  for (size_t k = 0; k < keys.size(); ++k) intersecting_pairs(keys[k], F, weld_, key_pairs_[k]);
 
   // 4. Poisson interpolation: decompositions and the one factorisation.
-  poisson.F = F;
+  poisson.F = welded_F_;
   poisson.keys = keys;
   poisson.key_times = key_times;
   poisson.path = path;
+  poisson.keep_volume = keep_volume;
   if (Status s = poisson.prepare(); !s) return s;
 
   // 5. Faces whose rotation nears pi.
@@ -112,10 +128,12 @@ Status PrerollJob::prepare() {
 
 void PrerollJob::frame(int f, PrerollMethod method, Vertices& X) const {
   const double u = timing.parameter(f);
-  if (method == PrerollMethod::linear)
+  if (method == PrerollMethod::linear) {
     linear_blend(keys, key_times, u, X);
-  else
-    poisson.evaluate(u, X);
+    return;
+  }
+  poisson.evaluate(u, X);
+  for (size_t v = 0; v < weld_.size(); ++v) X.row(v) = X.row(weld_[v]);
 }
 
 FrameMeasures PrerollJob::measure(int f, const Vertices& X, Eigen::VectorXd* dev) const {
@@ -134,6 +152,28 @@ FrameMeasures PrerollJob::measure(int f, const Vertices& X, Eigen::VectorXd* dev
   return m;
 }
 
+bool PrerollJob::self_intersections(int f, const Vertices& X, SelfIntersectionReport& out) const {
+  double t = 0.0;
+  const int k = key_segment(key_times, timing.parameter(f), t);
+  std::vector<uint64_t> pairs, known, fresh;
+  intersecting_pairs(X, F, weld_, pairs);
+  std::set_union(key_pairs_[k].begin(), key_pairs_[k].end(), key_pairs_[k + 1].begin(), key_pairs_[k + 1].end(),
+                 std::back_inserter(known));
+  std::set_difference(pairs.begin(), pairs.end(), known.begin(), known.end(), std::back_inserter(fresh));
+  out = SelfIntersectionReport();
+  out.frame = f;
+  out.pairs = static_cast<int>(fresh.size());
+  for (uint64_t p : fresh) {
+    out.faces.push_back(static_cast<int>(p >> 32));
+    out.faces.push_back(static_cast<int>(p & 0xffffffffu));
+  }
+  std::sort(out.faces.begin(), out.faces.end());
+  out.faces.erase(std::unique(out.faces.begin(), out.faces.end()), out.faces.end());
+  for (int face : out.faces)
+    for (int c = 0; c < 3; ++c) out.centre += X.row(F(face, c)).transpose() / (3.0 * out.faces.size());
+  return !fresh.empty();
+}
+
 Status PrerollJob::propose_intermediate(int segment, int& out_frame, Vertices& X) const {
   if (!poisson.prepared()) return Status::error("propose_intermediate: the job is not prepared");
   if (segment < 0 || segment + 1 >= static_cast<int>(keys.size()))
@@ -145,16 +185,18 @@ Status PrerollJob::propose_intermediate(int segment, int& out_frame, Vertices& X
   out_frame = (a + b) / 2;
   const double u = timing.parameter(out_frame);
   if (path == RotationPath::consistent) {
-    poisson.evaluate(u, X);
+    frame(out_frame, PrerollMethod::poisson, X);
     return Status::success();
   }
   PoissonInterpolator consistent;  // same keys, sign-consistent paths (factorised again)
-  consistent.F = F;
+  consistent.F = welded_F_;
   consistent.keys = keys;
   consistent.key_times = key_times;
   consistent.path = RotationPath::consistent;
+  consistent.keep_volume = keep_volume;
   if (Status s = consistent.prepare(); !s) return s;
   consistent.evaluate(u, X);
+  for (size_t v = 0; v < weld_.size(); ++v) X.row(v) = X.row(weld_[v]);
   return Status::success();
 }
 

@@ -39,6 +39,14 @@ struct NearPiReport {
   std::vector<int> faces;       // indices of the flagged faces (near pi or long way)
 };
 
+// Triangles of an in-between frame that cross each other and do not cross in the keys around it.
+struct SelfIntersectionReport {
+  int frame = 0;
+  int pairs = 0;                // crossing triangle pairs new in this frame
+  std::vector<int> faces;       // the triangles of those pairs, ascending
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // mean centroid of those faces in the frame
+};
+
 struct FrameMeasures {
   int segment = 0;
   double t = 0.0;             // position within the segment
@@ -59,6 +67,7 @@ struct PrerollJob {
   AlignMode align = AlignMode::rigid;
   Eigen::Affine3d user_alignment = Eigen::Affine3d::Identity();  // model space, for AlignMode::matrix
   RotationPath path = RotationPath::consistent;
+  bool keep_volume = true;          // closed components keep the interpolated volume (PoissonInterpolator)
   double near_pi_degrees = 165.0;   // rotation above which a face is reported
 
   Status validate() const;
@@ -71,12 +80,15 @@ struct PrerollJob {
   std::vector<double> key_times;    // #K parameters
   PoissonInterpolator poisson;
   std::vector<NearPiReport> near_pi;  // one per segment with flagged faces
-  bool closed = false;              // the neutral is a closed manifold (volume is meaningful)
+  bool closed = false;              // the neutral, its seams welded, is closed (volume is meaningful)
 
   // f in 0..N; X  #V by 3 (output).
   void frame(int f, PrerollMethod method, Vertices& X) const;
   // Measures of X as frame f; dev  #F per-face relative area deviation (output, may be null).
   FrameMeasures measure(int f, const Vertices& X, Eigen::VectorXd* dev) const;
+  // Crossing triangles of X as frame f that the keys around it do not have (false when none).
+  // Triangles that share a vertex, or a vertex position in the neutral, never count.
+  bool self_intersections(int f, const Vertices& X, SelfIntersectionReport& out) const;
   // A shape for the middle of `segment`, from the sign-consistent Poisson path: a starting point
   // the user can accept, move or edit. out_frame  its frame (between the segment's keys).
   Status propose_intermediate(int segment, int& out_frame, Vertices& X) const;
@@ -84,6 +96,9 @@ struct PrerollJob {
  private:
   std::vector<Eigen::VectorXd> key_areas_;
   std::vector<double> key_volumes_;
+  std::vector<int> weld_;                        // #V: vertex ids merged by position in every key
+  Faces welded_F_;                               // #F by 3: F over weld_, what the solve sees
+  std::vector<std::vector<uint64_t>> key_pairs_; // #K: crossing pairs already in each key
 };
 
 }  // namespace rigless::preroll

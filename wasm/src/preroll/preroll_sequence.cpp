@@ -7,13 +7,14 @@
 
 namespace rigless::preroll {
 
-void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSequence& out) {
+void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSequence& out, bool check_intersections) {
   const int n = job.timing.frames;
   out.frames.assign(static_cast<size_t>(n) + 1, Vertices());
   out.measures.assign(static_cast<size_t>(n) + 1, FrameMeasures());
   double seconds = 0.0;
   std::vector<double> pooled;
   out.volume_deviation_max = 0.0;
+  out.self_intersections.clear();
   Eigen::VectorXd dev;
   for (int f = 0; f <= n; ++f) {
     const auto start = std::chrono::steady_clock::now();
@@ -24,6 +25,9 @@ void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSeque
     if (key || f < job.timing.hold) continue;
     pooled.insert(pooled.end(), dev.data(), dev.data() + dev.size());
     out.volume_deviation_max = std::max(out.volume_deviation_max, out.measures[f].volume_deviation);
+    SelfIntersectionReport crossing;
+    if (check_intersections && job.self_intersections(f, out.frames[f], crossing))
+      out.self_intersections.push_back(std::move(crossing));
   }
   out.area_p95 = quantile(Eigen::Map<Eigen::VectorXd>(pooled.data(), static_cast<Eigen::Index>(pooled.size())), 0.95);
   out.seconds_per_frame = seconds / (n + 1);

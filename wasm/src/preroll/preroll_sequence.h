@@ -16,9 +16,13 @@ struct PrerollSequence {
   // those steps on the moving frames (1 for uniform motion).
   double step_ratio = 0.0;
   double seconds_per_frame = 0.0;        // evaluation only, measures excluded
+  // In-between frames with triangles crossing that do not cross in the keys (when checked).
+  std::vector<SelfIntersectionReport> self_intersections;
 };
 
 // job  prepared; method  Poisson or the linear baseline; out  (output).
-void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSequence& out);
+// check_intersections  also look for self-intersecting in-between frames (a grid pass per frame).
+void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSequence& out,
+                       bool check_intersections = true);
 
 }  // namespace rigless::preroll
