@@ -91,6 +91,7 @@ describe('rigless adapt --report / --replay', () => {
     expect(spawned.status).toBe(2);
     expect(spawned.stderr.trim().split('\n')).toHaveLength(1);
 
+    expect(await failure(adaptCommand, ['--replay', report, '--force'])).toMatch(/--force needs --out, so that the recorded .*adapted\.glb is kept/);
     const ctx = quietContext(core);
     expect(await adaptCommand.run(['--replay', report, '--out', tampered, '--force'], ctx)).toBe(0);
     expect(ctx.lines[0]).toMatch(/^warning: input .*walk\.bvh changed/);

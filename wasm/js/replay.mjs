@@ -5,6 +5,7 @@
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
+import { CliError } from './cli-context.mjs';
 
 /** Lower-case hex SHA-256 of bytes (Uint8Array) or of a string as UTF-8, as written to disk. */
 export const sha256 = (data) => createHash('sha256').update(data).digest('hex');
@@ -89,7 +90,7 @@ export async function replay(ctx, command, { positional, flags }, run) {
   try {
     report = JSON.parse(new TextDecoder().decode(ctx.readInput(path)));
   } catch (e) {
-    if (e?.constructor?.name === 'CliError') throw e;
+    if (e instanceof CliError) throw e;
     ctx.fail(`${path}: not JSON (${e.message})`);
   }
   if (report?.command && report.command !== command)
@@ -112,6 +113,7 @@ export async function replay(ctx, command, { positional, flags }, run) {
     if (!problem) continue;
     const what = `input ${input.absolute} ${problem}`;
     if (!flags.force) ctx.fail(`${what}: refusing to replay ${path} (--force replays anyway)`);
+    if (!flags.out) ctx.fail(`${what}: --force needs --out, so that the recorded ${report.replay.out} is kept`);
     ctx.log(`warning: ${what}; replaying anyway (--force)`);
   }
 
@@ -121,15 +123,15 @@ export async function replay(ctx, command, { positional, flags }, run) {
   const rec = recording(ctx);
   const code = await run(argv, rec);
   const made = rec.io.outputs.filter((o) => o.path !== flags.report);
-  const differs = made.length !== expected.length ? made.length : made.findIndex((o, i) => o.sha256 !== expected[i].sha256);
-  if (differs < 0) {
+  const i = made.findIndex((o, k) => o.sha256 !== expected[k]?.sha256);
+  const what = made.length !== expected.length
+    ? `wrote ${made.length} file(s), the report has ${expected.length}`
+    : i >= 0 ? `${made[i].path} differs from ${expected[i].path} in the report (SHA-256 ${short(made[i].sha256)}, recorded ${short(expected[i].sha256)})` : null;
+  if (!what) {
     ctx.log(`replayed ${path}: ${made.length} file(s) identical to the report's, byte for byte` +
       (made.length === 1 ? ` (SHA-256 ${short(made[0].sha256)})` : ''));
     return code;
   }
-  const what = made.length !== expected.length
-    ? `wrote ${made.length} file(s), the report has ${expected.length}`
-    : `${made[differs].path} differs from ${expected[differs].path} in the report (SHA-256 ${short(made[differs].sha256)}, recorded ${short(expected[differs].sha256)})`;
   if (flags.force) {
     ctx.log(`warning: replay ${what}`);
     return code;
