@@ -8,7 +8,18 @@ import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { defaultState, encodeState } from '../../web/app/state.mjs';
 import { paramDefaults } from '../../wasm/js/params.mjs';
 import { defaultPreroll } from '../../web/views/preroll/preroll-state.mjs';
+import { loadCore } from '../../wasm/js/core.mjs';
+import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
 import { canvasStats, launch, openPage, settled } from './browser.mjs';
+
+const coreFlagsCrossings = await (async () => {
+  const core = await loadCore();
+  const tube = makeTube(core, { segments: 8, rings: 8 });
+  const r = createPreroll(core, { neutral: tube.positions, triangles: tube.triangles, target: tube.target, frames: 2 });
+  const flags = r.ok && r.preroll.sequence('linear').selfIntersections !== undefined;
+  r.preroll?.dispose();
+  return flags;
+})();
 
 let browser;
 beforeAll(async () => {
@@ -141,6 +152,16 @@ describe('pre-roll rig route and edits', () => {
     expect(after.via).toBe(1);
     expect(after.routes.poisson.p95).toBeLessThanOrEqual(before.routes.poisson.p95);
     expect(await errors(page)).toEqual([]);
+    await page.close();
+  });
+
+  // The core's self-intersection check (Preroll.sequence().selfIntersections) is newer than this view.
+  it.skipIf(!coreFlagsCrossings)('frames where the mesh crosses itself are flagged (linear blending of a 170° bend and twist)', async () => {
+    const { page } = await open(link({ frame: 12 }, { 'preroll.bend': 170, 'preroll.twist': 170, 'preroll.method': 'linear' }));
+    await expect.poll(async () => (await numbers(page)).crossingFrames?.length ?? 0).toBeGreaterThan(0);
+    const crossing = (await numbers(page)).crossingFrames;
+    expect(crossing.every((f) => f > 0 && f < 24)).toBe(true);
+    expect(await page.locator('#preroll-warning').innerText()).toMatch(/linear: the mesh crosses itself in frames \d+/);
     await page.close();
   });
 

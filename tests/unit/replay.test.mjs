@@ -103,6 +103,24 @@ describe('rigless adapt --report / --replay', () => {
     expect(await failure(adaptCommand, ['--replay', report, '--out', tampered])).toMatch(new RegExp(`input ${tags} is missing`));
   });
 
+  it('replays over a ground mesh file and refuses it once changed', async () => {
+    writeFileSync(clip, shortWalkBvh(core, 30));
+    const ground = join(dir, 'ramp.obj'); // a 4 m square tilted 3 degrees along +Z
+    const rise = 4 * Math.tan((3 * Math.PI) / 180);
+    writeFileSync(ground, `v -2 0 -1\nv 2 0 -1\nv 2 ${rise} 3\nv -2 ${rise} 3\nf 1 3 2\nf 1 4 3\n`);
+    const out = join(dir, 'ramp.glb'), report = join(dir, 'ramp.json');
+    await adaptCommand.run([clip, '--terrain', ground, '--out', out, '--report', report], quietContext(core));
+    const r = readJson(report);
+    expect(r.inputs.map((i) => [i.path, i.sha256])).toEqual([[clip, hash(clip)], [ground, hash(ground)]]);
+    expect(r.parameters).toMatchObject({ terrain: ground, preset: null });
+    expect(await adaptCommand.run(['--replay', report, '--out', join(dir, 'ramp2.glb')], quietContext(core))).toBe(0);
+    expect(sameBytes(out, join(dir, 'ramp2.glb'))).toBe(true);
+    writeFileSync(ground, `${readFileSync(ground, 'utf8')}f 1 2 3\n`);
+    expect(await failure(adaptCommand, ['--replay', report, '--out', join(dir, 'ramp3.glb')])).toMatch(
+      new RegExp(`input ${ground} changed since the report`),
+    );
+  });
+
   it('takes the report alone and names a report of another command', async () => {
     expect(await failure(adaptCommand, ['--replay', report, '--set', 'blendIn=4'])).toMatch(/--replay takes the report alone .*--set/);
     writeFileSync(join(dir, 'other.json'), JSON.stringify({ command: 'preroll', replay: { argv: [] }, inputs: [] }));

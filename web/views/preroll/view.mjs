@@ -156,6 +156,18 @@ export function createPrerollView(core, scene, overlay) {
       ' — pre-align or add an intermediate shape (Propose).';
   }
 
+  /** The in-between frames of a route whose triangles cross (the core's check; cloth and hair break there). */
+  function crossingWarning(route) {
+    const frames = (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame);
+    if (!frames.length) return '';
+    const runs = [];
+    for (const f of frames) {
+      if (runs.length && runs.at(-1)[1] === f - 1) runs.at(-1)[1] = f;
+      else runs.push([f, f]);
+    }
+    return `⚠ ${route}: the mesh crosses itself in frames ${runs.map(([a, b]) => (a === b ? a : `${a}–${b}`)).join(', ')}.`;
+  }
+
   function onPointer(downEvent) {
     const canvas = scene.renderer.domElement;
     const up = (e) => {
@@ -256,9 +268,10 @@ export function createPrerollView(core, scene, overlay) {
         numbers = {
           method: route, frame: f, frameP95, p95: mine.p95, volumeDeviationMax: mine.volumeDeviationMax, routes, centroid,
           keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length,
+          crossingFrames: route === 'rig' ? null : (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame),
           rig: rig ? (rig.route ? { joints: rig.route.names.length, keyFrames: rig.route.keys.map((k) => k.frame), targetError: rig.route.targetError } : { error: rig.error }) : null,
         };
-        legend.update({ ...numbers, sequenceP95: mine.p95, warning: route === 'rig' ? '' : nearPiWarning() });
+        legend.update({ ...numbers, sequenceP95: mine.p95, warning: route === 'rig' ? '' : [nearPiWarning(), crossingWarning(route)].filter(Boolean).join(' ') });
         scene.needsRender = true;
       }
       strip?.update(markers(s), poisson.frames);
