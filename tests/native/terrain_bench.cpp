@@ -1,7 +1,7 @@
 // Native twin of the WASM terrain benchmark and a command-line probe of the pipeline:
-//   terrain_bench CLIP KIND [MIN_MS] [AHEAD]
+//   terrain_bench CLIP KIND [MIN_MS] [AHEAD] [CLIP_INDEX]
 // KIND: flat, stairs-up, stairs-down, slope-up, slope-down, bumps (laid along the walk, AHEAD
-// metres, default 1, in front of the start). Adapts the clip's first clip repeatedly for MIN_MS
+// metres, default 1, in front of the start). Adapts clip CLIP_INDEX (default 0) repeatedly for MIN_MS
 // (default 0 = once) and prints one JSON object: frames_per_s and the quality figures; with
 // TERRAIN_WORST=1 in the environment also each foot point's worst frame (stderr). KIND
 // "capture" is the clip's own fitted floor, where the adaptation should change little.
@@ -26,7 +26,7 @@ using namespace rigless;
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: terrain_bench CLIP KIND [MIN_MS] [AHEAD]\n");
+    std::fprintf(stderr, "usage: terrain_bench CLIP KIND [MIN_MS] [AHEAD] [CLIP_INDEX]\n");
     return 2;
   }
   const std::string kind = argv[2];
@@ -42,16 +42,22 @@ int main(int argc, char** argv) {
   }
   TerrainAdaptJob job;
   job.input = &asset;
+  job.clip_index = argc > 5 ? std::stoi(argv[5]) : 0;
+  if (job.clip_index < 0 || job.clip_index >= static_cast<int>(asset.clips.size())) {
+    std::fprintf(stderr, "terrain_bench: no clip %d\n", job.clip_index);
+    return 2;
+  }
+  const Clip& clip = asset.clips[job.clip_index];
   TerrainAnalysis an;
-  s = analyse_clip(asset.skeleton, asset.clips[0], job.params, {}, {}, an);
+  s = analyse_clip(asset.skeleton, clip, job.params, {}, {}, an);
   if (!s) {
     std::fprintf(stderr, "terrain_bench: %s\n", s.message.c_str());
     return 2;
   }
   std::vector<Vec3> hip;
-  for (int f = 0; f < asset.clips[0].frame_count; ++f) {
+  for (int f = 0; f < clip.frame_count; ++f) {
     std::vector<Vec3> p;
-    model_positions(asset.skeleton, asset.clips[0], static_cast<float>(f), p);
+    model_positions(asset.skeleton, clip, static_cast<float>(f), p);
     hip.push_back(p[an.feet.hip]);
   }
   GroundPreset preset;
@@ -99,7 +105,7 @@ int main(int argc, char** argv) {
       r.ms_analysis, r.ms_targets, r.ms_ik);
   if (std::getenv("TERRAIN_WORST")) {  // the worst frame of each point for sink and contact error
     ClipMotion in_m, out_m;
-    evaluate_motion(asset.skeleton, asset.clips[0], in_m);
+    evaluate_motion(asset.skeleton, clip, in_m);
     evaluate_motion(asset.skeleton, r.clip, out_m);
     for (int k = 0; k < r.analysis.point_count(); ++k) {
       const FootPoint& pt = r.analysis.point(k);

@@ -58,6 +58,24 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     expect(down[n - 1]).toBeLessThan(-0.17 * 6);
   });
 
+  it('counter-balancing by the centre of mass: the hips lean forward stepping up and hold on flat ground', async () => {
+    const core = await loadCore();
+    // Mean hip shift along the walk with balancing against without it (m).
+    const lean = (name) => {
+      const { ground, preset, report } = runs[name];
+      const off = adapt(core, input, ground, { params: { balance: false } });
+      expect(off.ok).toBe(true);
+      const on = report.hipOffset, without = off.report.hipOffset;
+      const [dx, dz] = [Math.sin(preset.heading ?? 0), Math.cos(preset.heading ?? 0)];
+      let sum = 0;
+      for (let f = 0; 3 * f < on.length; f++) sum += (on[3 * f] - without[3 * f]) * dx + (on[3 * f + 2] - without[3 * f + 2]) * dz;
+      off.asset.dispose();
+      return sum / (on.length / 3);
+    };
+    expect(lean('stairs up')).toBeGreaterThan(0.01);
+    expect(Math.abs(lean('flat'))).toBeLessThan(0.005);
+  });
+
   it('slope: in mid-stance the foot takes the 12° slope (input pitch + 12° ± 4°)', () => {
     const { asset, report, ground } = runs['slope 12°'];
     const J = input.info.jointNames.length;
@@ -80,18 +98,30 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     expect(checked).toBeGreaterThan(0);
   });
 
-  it('foot contacts lock: the pivot of each contact stays put (drift under 12 mm on every ground)', () => {
-    for (const { report } of Object.values(runs)) expect(report.metrics.maxDrift).toBeLessThan(0.012);
+  it('foot contacts lock: the pivot of each contact stays put (drift under 1 cm on every ground)', () => {
+    for (const { report } of Object.values(runs)) expect(report.metrics.maxDrift).toBeLessThan(0.01);
+  });
+
+  it.each(['flat', 'stairs up', 'stairs down'])('%s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
+    expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
+  });
+
+  it.each(['flat', 'stairs up', 'stairs down', 'slope 12°'])('%s: in contact every foot joint within 1 cm of its clearance', (name) => {
+    expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
 
   // Targets of the issue not met yet (see the report of issue 4).
-  it.fails('target: drift under 5 mm over every slow stretch, on flat ground', () => {
-    expect(runs.flat.report.metrics.maxDrift).toBeLessThan(0.005);
+  it.fails('target: in contact every foot joint within 1 cm of its clearance, on bumps', () => {
+    // A rigid foot (heel, ball, toe tip) cannot rest all three points on ground curved by 5 cm
+    // bumps of 1 m wavelength: 1.4 cm at worst.
+    expect(runs.bumps.report.metrics.maxContactError).toBeLessThan(0.01);
   });
-  it.fails('target: in contact every foot joint within 1 cm of its clearance, on flat ground', () => {
-    expect(runs.flat.report.metrics.maxContactError).toBeLessThan(0.01);
+  it.fails('target: drift under 5 mm over every slow stretch, on the slope and on bumps', () => {
+    // Ball and toe tip held together as one rigid foot while the input bends the toes, tilted to
+    // a curved or sloped ground: 6.7 mm on the slope, 8.9 mm on bumps.
+    expect(Math.max(runs['slope 12°'].report.metrics.maxDrift, runs.bumps.report.metrics.maxDrift)).toBeLessThan(0.005);
   });
-  it('stairs down without a foot joint inside a step (a foot across an edge moves 3 cm clear of it)', () => {
+  it('stairs down without a foot joint inside a step (a foot across an edge moves clear of it)', () => {
     expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
   });
 });
@@ -113,6 +143,58 @@ describe('adapt: the built-in walk (heel, ball and toe joints) and a skinned glT
     r.asset.dispose();
     ground.dispose();
     asset.dispose();
+  });
+
+  it.skipIf(!hasData)('Fox (a quadruped in centimetres that says metres) adapts in metres with four feet', async () => {
+    const core = await loadCore();
+    const input = core.loadAsset(readData('gltf/Fox.glb'), 'Fox.glb').asset;
+    const clip = input.info.clips.findIndex((c) => c.name === 'Walk');
+    // Flat ground at the file's y = 0, wide enough for the cycle walking forward in file units.
+    const { ground } = groundFromPreset(core, { kind: 'flat', extent: 1000 });
+    const r = adapt(core, input, ground, { clip });
+    expect(r.ok).toBe(true);
+    const { report } = r;
+    expect(report.legs.length).toBe(4);
+    expect(report.notes.some((n) => /adapted in metres at 0\.01/.test(n))).toBe(true);
+    expect(report.points.every((p) => p.ranges.length >= 1)).toBe(true);
+    // In-place cycle: it walks forward 0.3-3 m/s, i.e. 30-300 file units/s.
+    const speed = Math.hypot(...report.forwardVelocity);
+    expect(speed).toBeGreaterThan(30);
+    expect(speed).toBeLessThan(300);
+    const m = report.metrics; // metres
+    expect(m.maxSink).toBeLessThan(0.01);
+    expect(m.maxContactError).toBeLessThan(0.01);
+    expect(m.rootAccelOutput).toBeLessThanOrEqual(m.rootAccelInput + 0.01);
+    expect(m.boneScaleMax).toBeLessThanOrEqual(report.params.stretchMax + 1e-4);
+    expect(m.minKneeAgreement).toBeGreaterThan(0.9);
+    expect(r.asset.info.jointNames).toEqual(input.info.jointNames);
+    expect(r.asset.modelPositions(0).every(Number.isFinite)).toBe(true);
+    for (const a of [r.asset, input, ground]) a.dispose();
+  });
+
+  it.skipIf(!hasData)('Quaternius robot: detached foot controllers (Foot.L beside UpperLeg.L > LowerLeg.L) map and adapt', async () => {
+    const core = await loadCore();
+    const input = core.loadAsset(readData('gltf/Quaternius_robot.glb'), 'robot.glb').asset;
+    const clip = input.info.clips.findIndex((c) => c.name === 'Robot_Walking');
+    const { ground } = groundFromPreset(core, { kind: 'flat', extent: 100 });
+    // Its in-place cycle slides the stance foot back at 1.4-5.9 m/s (no single treadmill speed),
+    // so contacts come from the height threshold alone.
+    const r = adapt(core, input, ground, { clip, params: { speedThreshold: 10 } });
+    expect(r.ok).toBe(true);
+    const { report } = r;
+    expect(report.legs.map((l) => [l.upper, l.knee, l.ankle]).sort()).toEqual([
+      ['UpperLeg.L', 'LowerLeg.L', 'Foot.L'], ['UpperLeg.R', 'LowerLeg.R', 'Foot.R'],
+    ]);
+    expect(report.notes.some((n) => /Foot.L' is a controller of its own/.test(n))).toBe(true);
+    expect(report.points.every((p) => p.ranges.length >= 1)).toBe(true);
+    const m = report.metrics;
+    expect(m.maxSink).toBeLessThan(0.01);
+    expect(m.maxContactError).toBeLessThan(0.01);
+    expect(m.minKneeAgreement).toBeGreaterThan(0.9);
+    expect(m.boneScaleMin).toBeGreaterThanOrEqual(report.params.stretchMin - 1e-4);
+    expect(m.boneScaleMax).toBeLessThanOrEqual(report.params.stretchMax + 1e-4);
+    expect(r.asset.modelPositions(0).every(Number.isFinite)).toBe(true);
+    for (const a of [r.asset, input, ground]) a.dispose();
   });
 
   it.skipIf(!hasData)('CesiumMan keeps its skinned mesh in the adapted GLB', async () => {

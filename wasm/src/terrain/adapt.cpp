@@ -8,6 +8,8 @@
 #include "../ik/fabrik_solver.h"
 #include "ankle_targets.h"
 #include "balance.h"
+#include "detached_leg.h"
+#include "figure_units.h"
 #include "hip_target.h"
 #include "in_place.h"
 #include "motion.h"
@@ -70,31 +72,79 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
   out = TerrainAnalysis{};
   Status s = map_feet(sk, feet, out.feet);
   if (!s) return s;
+  const float unit = figure_metres_per_unit(out.feet);
+  if (unit != 1.0f) {  // analysed in metres, reported in the figure's units
+    Skeleton scaled = sk;
+    Clip c = clip;
+    scale_skeleton(scaled, unit);
+    scale_clip(c, unit);
+    FootMap fm = out.feet;
+    s = analyse_clip(scaled, c, params, feet, tags, out);
+    if (!s) return s;
+    fm.notes = out.feet.notes;
+    fm.notes.push_back("figure legs are " + std::to_string(fm.legs[0].length) + " units long: analysed in metres at " +
+                       std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
+    out.feet = fm;
+    out.floor.offset /= unit;
+    for (float& c : out.clearance) c /= unit;
+    return Status::success();
+  }
   ClipMotion motion;
   evaluate_motion(sk, clip, motion);
   out.first_frame = first_analysed_frame(motion, out.feet.hip);
   if (out.first_frame > 0) out.feet.notes.push_back("frame 0 is an added T-pose: left out of the analysis");
-  std::vector<std::vector<Vec3>> tracks;
   for (int l = 0; l < static_cast<int>(out.feet.legs.size()); ++l)
     for (int i = 0; i < static_cast<int>(out.feet.legs[l].points.size()); ++i) {
       out.point_leg.push_back(l);
       out.point_slot.push_back(i);
-      tracks.push_back(point_track(motion, out.feet.legs[l].points[i]));
     }
-  s = fit_capture_floor(tracks, out.first_frame, clip.fps, params.speed_threshold, out.floor, out.clearance);
-  if (!s) return s;
-  std::vector<std::vector<float>> heights(tracks.size());
-  for (size_t k = 0; k < tracks.size(); ++k) {
-    heights[k].resize(tracks[k].size());
-    for (size_t f = 0; f < tracks[k].size(); ++f)
-      heights[k][f] = tracks[k][f].y() - out.floor.height(tracks[k][f]) - out.clearance[k];
-  }
   ContactOptions co;
   co.speed_threshold = params.speed_threshold;
   co.height_threshold = params.height_threshold;
   co.median_window = params.median_window;
   co.settle_height = 0.2f * params.height_threshold;
-  detect_contacts(tracks, heights, out.first_frame, clip.fps, co, tags, out.down);
+  auto detect = [&]() -> Status {
+    std::vector<std::vector<Vec3>> tracks;
+    for (int k = 0; k < out.point_count(); ++k) tracks.push_back(point_track(motion, out.point(k)));
+    Status st = fit_capture_floor(tracks, out.first_frame, clip.fps, params.speed_threshold, out.floor, out.clearance);
+    if (!st) return st;
+    std::vector<std::vector<float>> heights(tracks.size());
+    for (size_t k = 0; k < tracks.size(); ++k) {
+      heights[k].resize(tracks[k].size());
+      for (size_t f = 0; f < tracks[k].size(); ++f)
+        heights[k][f] = tracks[k][f].y() - out.floor.height(tracks[k][f]) - out.clearance[k];
+    }
+    detect_contacts(tracks, heights, out.first_frame, clip.fps, co, tags, out.down);
+    return Status::success();
+  };
+  s = detect();
+  if (!s) return s;
+  // A derived heel placed from the rest pose is then set on the sole by the first contacts: on
+  // the first frame its whole foot is down, it is lowered to the clearance of the foot's lowest
+  // other point, and the analysis runs again with it.
+  bool moved = false;
+  for (int k = 0, k0 = 0; k < out.point_count(); ++k) {
+    if (out.point_slot[k] == 0) k0 = k;
+    FootPoint& heel = out.feet.legs[out.point_leg[k]].points[out.point_slot[k]];
+    const int P = static_cast<int>(out.feet.legs[out.point_leg[k]].points.size());
+    if (!heel.derived || P < 2) continue;
+    float other = 1e30f;
+    for (int i = 1; i < P; ++i) other = std::min(other, out.clearance[k0 + i]);
+    const float drop = out.clearance[k] - other;
+    if (drop < 1e-3f) continue;
+    for (int f = out.first_frame; f < motion.frames; ++f) {
+      bool all = true;
+      for (int i = 0; i < P; ++i) all = all && out.down[k0 + i][f];
+      if (!all) continue;
+      const Vec3 p = motion.point(f, heel) - Vec3(0, drop, 0);
+      heel.offset_local = (motion.at(f, heel.joint).inverse() * p.homogeneous()).head<3>();
+      out.feet.notes.push_back("heel of '" + heel.name + "' set on the sole by its first contact (frame " +
+                               std::to_string(f) + "), " + std::to_string(drop) + " m lower than from the rest pose");
+      moved = true;
+      break;
+    }
+  }
+  if (moved) return detect();
   return Status::success();
 }
 
@@ -138,6 +188,39 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   Status s = validate();
   if (!s) return s;
   out = TerrainAdaptResult{};
+  FootMap mapped;
+  s = map_feet(input->skeleton, feet, mapped);
+  if (!s) return s;
+  const float unit = figure_metres_per_unit(mapped);
+  if (unit != 1.0f) {  // adapted in metres, written back in the figure's units
+    Asset scaled;
+    scaled.skeleton = input->skeleton;
+    scale_skeleton(scaled.skeleton, unit);
+    scaled.clips = {input->clips[clip_index]};
+    scale_clip(scaled.clips[0], unit);
+    Ground g;
+    scale_ground(*ground, unit, g);
+    TerrainAdaptJob job = *this;
+    job.input = &scaled;
+    job.clip_index = 0;
+    job.ground = &g;
+    s = job.run(out);
+    if (!s) return s;
+    const float inv = 1.0f / unit;
+    scale_clip(out.clip, inv);
+    out.forward_velocity *= inv;
+    for (float& v : out.root_offset) v *= inv;
+    for (Vec3& v : out.hip_offset) v *= inv;
+    for (auto& leg : out.ankle_target)
+      for (Vec3& v : leg) v *= inv;
+    mapped.notes = out.analysis.feet.notes;
+    mapped.notes.push_back("figure legs are " + std::to_string(mapped.legs[0].length) + " units long: adapted in metres at " +
+                           std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
+    out.analysis.feet = mapped;
+    out.analysis.floor.offset *= inv;
+    for (float& c : out.analysis.clearance) c *= inv;
+    return Status::success();
+  }
   const Skeleton& sk = input->skeleton;
   Clip clip = input->clips[clip_index];
   const int n = clip.frame_count;
@@ -185,6 +268,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   // 5. Ankle targets per leg.
   const int L = static_cast<int>(fm.legs.size());
   std::vector<AnkleTargets> targets(L);
+  std::vector<std::vector<Vec3>> ankle_in(L);  // #L x #frames input ankles after the root projection
   AnkleTargetOptions ao;
   ao.blend_in = params.blend_in;
   ao.blend_out = params.blend_out;
@@ -215,6 +299,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
       }
     }
     ankle_targets(lm, *ground, an.floor, ao, targets[l]);
+    ankle_in[l] = lm.ankle_position;
     k0 += P;
   }
 
@@ -228,15 +313,27 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     max_radius[l] = fm.legs[l].length * params.stretch_max;
   }
   std::vector<Vec3> balance_shift(n, Vec3::Zero());
-  if (params.balance) {
-    std::vector<std::vector<int>> pivots(L);
-    for (int l = 0; l < L; ++l) pivots[l] = targets[l].pivot;
-    balance_offsets(hip, out.root_offset, an.floor, *ground, project, ankle, pivots, params.balance_gain,
-                    params.hip_halflife, fps, balance_shift);
+  hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
+  if (params.balance) {  // then the legs' reach again, from the balanced hips
+    BalanceInput bi;
+    bi.legs = &fm.legs;
+    bi.hip = hip;
+    bi.hip_shift = out.hip_offset;
+    bi.ankle_input = ankle_in;
+    bi.ankle_target = ankle;
+    for (int l = 0; l < L; ++l) bi.pivot.push_back(targets[l].pivot);
+    bi.root_offset = out.root_offset;
+    bi.floor = an.floor;
+    bi.ground = ground;
+    bi.project = project;
+    bi.gain = params.balance_gain;
+    bi.halflife = params.hip_halflife;
+    bi.fps = fps;
+    balance_offsets(bi, balance_shift);
     for (int l = 0; l < L; ++l)
       for (int f = 0; f < n; ++f) sockets[l][f] += balance_shift[f];
+    hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
   }
-  hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
   for (int f = 0; f < n; ++f) out.hip_offset[f] += balance_shift[f];
   out.ms_targets = static_cast<float>(now_ms() - t1);
   for (const AnkleTargets& t : targets) {
@@ -253,7 +350,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   ik.tolerance = params.ik_tolerance;
   ik.max_iterations = params.ik_iterations;
   ik.deadlock_step = params.ik_deadlock_step;
+  std::vector<int> effector_leg;  // FABRIK places the legs whose foot hangs from the knee
   for (const Leg& leg : fm.legs) {
+    if (leg.detached) continue;
+    effector_leg.push_back(static_cast<int>(&leg - fm.legs.data()));
     IkEffector e;
     e.joint = leg.ankle;
     e.has_orientation = true;
@@ -270,9 +370,11 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
               clip.local.begin() + static_cast<size_t>(f + 1) * clip.joint_count, local.begin());
     local_to_model(sk, local, model);
     translate_model(sk, model, fm.hip, up * out.root_offset[f] + out.hip_offset[f], local);
+    for (size_t i = 0; i < effector_leg.size(); ++i) {
+      ik.effectors[i].target_model = targets[effector_leg[i]].position[f];
+      ik.effectors[i].orientation_model = targets[effector_leg[i]].rotation[f];
+    }
     for (int l = 0; l < L; ++l) {
-      ik.effectors[l].target_model = targets[l].position[f];
-      ik.effectors[l].orientation_model = targets[l].rotation[f];
       // Stretch only as far as this frame needs (FABRIK alone would use any length in range).
       const Leg& leg = fm.legs[l];
       const float need = (sockets[l][f] + out.hip_offset[f] - balance_shift[f] - targets[l].position[f]).norm() / leg.length;
@@ -282,10 +384,18 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
       }
     }
     ik.pose_local = &local;
-    s = ik.run(r, ctx);
-    if (!s) return Status::error("adapt: frame " + std::to_string(f) + ": " + s.message);
-    if (!r.converged) ++out.ik_unconverged_frames;
-    for (const Leg& leg : fm.legs) swivel_knee(sk, motion, f, leg, targets[&leg - fm.legs.data()].rotation[f], r.local, model);
+    if (ik.effectors.empty()) {
+      r.local = local;
+    } else {
+      s = ik.run(r, ctx);
+      if (!s) return Status::error("adapt: frame " + std::to_string(f) + ": " + s.message);
+      if (!r.converged) ++out.ik_unconverged_frames;
+    }
+    for (int l = 0; l < L; ++l) {
+      const Leg& leg = fm.legs[l];
+      if (leg.detached) place_detached_leg(sk, leg, targets[l].position[f], targets[l].rotation[f], r.local, model);
+      else swivel_knee(sk, motion, f, leg, targets[l].rotation[f], r.local, model);
+    }
     for (int j = 0; j < sk.joint_count(); ++j) {
       const Transform& t = r.local[j];
       if (!t.translation.allFinite() || !t.rotation.coeffs().allFinite())

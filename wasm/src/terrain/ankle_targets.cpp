@@ -1,5 +1,6 @@
 #include "ankle_targets.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
@@ -18,42 +19,105 @@ float ground_y(const Ground& g, const Vec3& p, const ProjectOptions& o, float fa
   return h.hit ? h.point.y() : fallback;
 }
 
-// A foot put down across a step edge (part of it over a higher or lower tread at the start,
-// middle or end of the contact) is moved along its own length, by the least of up to 30 cm,
-// until all its points stand on one level throughout, 3 cm clear of an edge; zero when it already does or no move helps.
-Vec3 step_clear_shift(const LegMotion& leg, int first, int last, const Quat& slope, const Ground& ground,
-                      const CaptureFloor& floor, const ProjectOptions& project) {
+struct Lock {
+  int point, first, last;  // a run of frames in which one foot point is down
+  Vec3 at;                 // where it was put down: ground + clearance under it
+};
+
+// A foot put down across a step edge (a point held over a higher or lower tread than the
+// others) is moved along its own length, by the least of up to 30 cm, until every point that
+// is down stands on one level, 3 cm clear of an edge, and no point that is up would be below
+// the ground there; zero when it already does or no move helps. Down points are sampled at
+// the start, middle and end of each lock, up points every 4 frames of the phase.
+Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int first, int last, const Quat& slope,
+                      const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project) {
   const int P = static_cast<int>(leg.point_offset.size());
   if (P < 2) return Vec3::Zero();
-  std::vector<Vec3> p;
-  for (int f : {first, (first + last) / 2, last}) {
-    const Quat q = (slope * leg.ankle_rotation[f]).normalized();
-    for (int k = 0; k < P; ++k) p.push_back(leg.ankle_position[f] + q * leg.point_offset[k][f]);
-  }
-  Vec3 along = p[P - 1] - p[0];
+  auto at = [&](int k, int f) {
+    return Vec3(leg.ankle_position[f] + (slope * leg.ankle_rotation[f]).normalized() * leg.point_offset[k][f]);
+  };
+  std::vector<Vec3> down;
+  struct Up {
+    Vec3 p;
+    float above;  // how far the input holds it over its own clearance
+  };
+  std::vector<Up> up;
+  for (const Lock& l : locks)
+    for (int f : {l.first, (l.first + l.last) / 2, l.last}) down.push_back(at(l.point, f));
+  for (int f = first; f <= last; f += 4)
+    for (int k = 0; k < P; ++k)
+      if (!leg.down[k][f]) up.push_back({at(k, f), leg.input_height[k][f] - leg.clearance[k]});
+  Vec3 along = at(P - 1, first) - at(0, first);
   along.y() = 0.0f;
   if (along.norm() < 1e-3f) return Vec3::Zero();
   along.normalize();
-  // Each point is tested a margin to either side along the foot as well, so that a foot moved
-  // off an edge clears it (a point just over the edge flips between the levels frame to frame).
-  const float margin = 0.03f;
-  auto spread = [&](const Vec3& shift) {
+  // Each down point is tested a margin to either side along the foot as well, so that a foot
+  // moved off an edge clears it (a point just over the edge flips between the levels).
+  const float margin = 0.015f;
+  auto fits = [&](const Vec3& shift, float& spread) {
     float lo = 1e30f, hi = -1e30f;
-    for (const Vec3& x : p)
+    for (const Vec3& x : down)
       for (float m : {-margin, 0.0f, margin}) {
         const Vec3 y = x + shift + along * m;
         const float g = ground_y(ground, y, project, floor.height(y));
         lo = std::min(lo, g), hi = std::max(hi, g);
       }
-    return hi - lo;
+    spread = hi - lo;
+    if (spread >= 0.02f) return false;
+    for (const Up& u : up) {
+      const Vec3 y = u.p + shift;
+      if (ground_y(ground, y, project, floor.height(y)) > hi + std::max(0.0f, u.above) + 0.01f) return false;
+    }
+    return true;
   };
-  if (spread(Vec3::Zero()) < 0.03f) return Vec3::Zero();
+  float spread = 0.0f;
+  if (fits(Vec3::Zero(), spread)) return Vec3::Zero();
   for (int cm = 1; cm <= 30; ++cm)
     for (float sign : {-1.0f, 1.0f}) {
       const Vec3 shift = along * (sign * 0.01f * cm);
-      if (spread(shift) < 0.03f) return shift;
+      if (fits(shift, spread)) return shift;
+    }
+  // No move keeps every up point clear: at least stand on one level.
+  for (int cm = 0; cm <= 30; ++cm)
+    for (float sign : {-1.0f, 1.0f}) {
+      const Vec3 shift = along * (sign * 0.01f * cm);
+      fits(shift, spread);
+      if (spread < 0.02f) return shift;
     }
   return Vec3::Zero();
+}
+
+// The foot plane (§4.1.3, rolling by the rotation between the foot planes): the pitch (about
+// the foot's side axis) and roll (about its length) that bring every down point k, at
+// points[k] now, to heights[k], as a least-squares fit with the held height change `lift`;
+// roll is damped where the points lie nearly on one line. Returns (pitch, roll, lift).
+Vec3 foot_plane_fit(const std::vector<Vec3>& points, const std::vector<float>& heights, const Vec3& centre,
+                    const Vec3& along, const Vec3& side) {
+  Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
+  Eigen::Vector3f b = Eigen::Vector3f::Zero();
+  for (size_t k = 0; k < points.size(); ++k) {
+    const Vec3 v = points[k] - centre;
+    const Eigen::Vector3f row(v.dot(along), v.dot(side), 1.0f);
+    A += row * row.transpose();
+    b += row * (heights[k] - points[k].y());
+  }
+  A(0, 0) += 1e-6f;  // (1 mm / m)^2: one point down leaves the input's pitch
+  A(1, 1) += 4e-4f;  // (2 cm)^2: roll only where the down points span the foot's width
+  A(2, 2) += 1e-9f;
+  const Eigen::Vector3f x = A.ldlt().solve(b);
+  return x.allFinite() ? Vec3(x[0], x[1], x[2]) : Vec3::Zero();
+}
+
+// Turns a foot pose by pitch and roll about `centre` (side = along x up), so that to first
+// order a point's height changes by pitch * its offset along the foot + roll * its offset to the side.
+void turn_foot(const Vec3& pitch_roll, const Vec3& centre, const Vec3& along, const Vec3& side, Vec3& ankle, Quat& q) {
+  const Vec3 axis = side * pitch_roll.x() - along * pitch_roll.y();
+  const float angle = axis.norm();
+  if (angle < 1e-9f) return;
+  // side x along = up and along x side = -up (side = along x up): the small-angle model above.
+  const Quat r(Eigen::AngleAxisf(angle, axis / angle));
+  ankle = centre + r * (ankle - centre);
+  q = (r * q).normalized();
 }
 
 }  // namespace
@@ -91,23 +155,15 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<Vec3> contact_pos(n);
   std::vector<Quat> contact_rot(n);
   const int B = std::max(1, options.blend_in);
-  struct Lock {
-    int point, first, last;
-    Vec3 at;       // where the point was put down: ground + clearance under it
-    float settle;  // height it still had over that when it was locked, blended away over B frames
-  };
   for (const Phase& ph : phases) {
-    // Every run of a point being down inside the phase locks that point where it touched down;
-    // the ankle is the weighted mean of what each lock asks for, each lock fading in after its
-    // touch-down and out before its lift, so the foot rolls heel -> ball -> toe without jumps and
-    // a single point down is held exactly.
+    // Every run of a point being down inside the phase locks that point where it touched down.
     std::vector<Lock> locks;
     for (int k = 0; k < P; ++k)
       for (int f = ph.first; f <= ph.last; ++f) {
         if (!leg.down[k][f]) continue;
         int e = f;
         while (e + 1 <= ph.last && leg.down[k][e + 1]) ++e;
-        locks.push_back({k, f, e, Vec3::Zero(), 0.0f});
+        locks.push_back({k, f, e, Vec3::Zero()});
         f = e;
       }
     std::sort(locks.begin(), locks.end(), [](const Lock& a, const Lock& b) { return a.first < b.first; });
@@ -116,40 +172,129 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     Vec3 normal;
     ground_y(ground, p0, options.project, floor.height(p0), &normal);
     const Quat slope = Quat::FromTwoVectors(floor.normal(), normal);  // at contact the foot takes the ground's slope
-    const Vec3 shift = step_clear_shift(leg, s, ph.last, slope, ground, floor, options.project);
+    const Vec3 shift = step_clear_shift(leg, locks, s, ph.last, slope, ground, floor, options.project);
+    // Across: the ankle is the weighted mean of what each lock asks for, each lock fading in
+    // after its touch-down and out before its lift, so the foot rolls heel -> ball -> toe
+    // without jumps and a single point down is held exactly.
     auto weight = [&](const Lock& l, int f) {
       return 1e-3f + smoothstep(float(std::min(f - l.first, l.last - f) + 1) / float(B + 1));
     };
-    auto ankle_from = [&](int f, const Quat& q, size_t count, Vec3& a) {
-      Vec3 sum = Vec3::Zero();
+    // Along the ground the foot is the rigid fit (a turn about the vertical and a shift) of its
+    // locked points onto their locks, so a foot that turns in the input stays planted.
+    auto ankle_from = [&](int f, Quat& q, size_t count, Vec3& a, Vec3& centre) {
+      Vec3 sum = Vec3::Zero(), csum = Vec3::Zero(), psum = Vec3::Zero();
       float wsum = 0.0f, best = 0.0f;
       for (size_t i = 0; i < count; ++i) {
         const Lock& l = locks[i];
         if (f < l.first || f > l.last) continue;
         const float w = weight(l, f);
-        const float settle = l.settle * (1.0f - smoothstep(float(f - l.first) / B));
-        sum += w * (l.at + Vec3(0, settle, 0) - q * leg.point_offset[l.point][f]);
+        sum += w * (l.at - q * leg.point_offset[l.point][f]);
+        csum += w * l.at;
         wsum += w;
         if (w > best) best = w, out.pivot[f] = l.point;
       }
-      if (wsum > 0.0f) a = sum / wsum;
-      return wsum > 0.0f;
+      if (wsum <= 0.0f) return false;
+      a = sum / wsum;
+      centre = csum / wsum;
+      for (size_t i = 0; i < count; ++i) {
+        const Lock& l = locks[i];
+        if (f >= l.first && f <= l.last) psum += weight(l, f) * (a + q * leg.point_offset[l.point][f]);
+      }
+      const Vec3 pc = psum / wsum;
+      float dot = 0.0f, cross = 0.0f;
+      for (size_t i = 0; i < count; ++i) {
+        const Lock& l = locks[i];
+        if (f < l.first || f > l.last) continue;
+        const float w = weight(l, f);
+        const Vec3 u = a + q * leg.point_offset[l.point][f] - pc, v = l.at - centre;
+        dot += w * (v.x() * u.x() + v.z() * u.z());
+        cross += w * (v.x() * u.z() - v.z() * u.x());
+      }
+      const Quat yaw(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
+      Vec3 d = yaw * (a - pc);
+      a = Vec3(centre.x() + d.x(), a.y(), centre.z() + d.z());
+      q = (yaw * q).normalized();
+      return true;
     };
+    std::vector<Vec3> centre(ph.last - s + 1, Vec3::Zero());
     size_t placed = 0;
     for (int f = s; f <= ph.last; ++f) {
-      const Quat q = (slope * leg.ankle_rotation[f]).normalized();
+      const Quat q0 = (slope * leg.ankle_rotation[f]).normalized();
       for (; placed < locks.size() && locks[placed].first == f; ++placed) {
         Lock& l = locks[placed];
-        Vec3 a = leg.ankle_position[f] + shift;
-        const bool follows = ankle_from(f, q, placed, a);
+        Vec3 a = leg.ankle_position[f] + shift, c;
+        Quat q = q0;
+        ankle_from(f, q, placed, a, c);
         const Vec3 p = a + q * leg.point_offset[l.point][f];
         l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
-        l.settle = follows ? p.y() - l.at.y() : 0.0f;
       }
       Vec3 a = leg.ankle_position[f];
-      ankle_from(f, q, placed, a);
+      Quat q = q0;
+      ankle_from(f, q, placed, a, centre[f - s]);
       contact_rot[f] = q;
       contact_pos[f] = a;
+    }
+    if (P < 2) {
+      for (int f = s; f <= ph.last; ++f) contact_pos[f].y() = locks[0].at.y() - (contact_rot[f] * leg.point_offset[locks[0].point][f]).y();
+      continue;
+    }
+    // Height and tilt: the foot plane through the down points at their clearances. While only one
+    // point is down the tilt is free: a point about to touch down joins the fit over B frames
+    // with a target fading from where the foot would hold it to its lock, so the foot tilts onto
+    // it without a jump; after a lift the last tilt correction fades out over B frames.
+    Vec3 held = Vec3::Zero();  // (pitch, roll) correction on the last frame with 2+ points down
+    int held_frame = -1;
+    for (int f = s; f <= ph.last; ++f) {
+      Vec3& a = contact_pos[f];
+      Quat& q = contact_rot[f];
+      std::vector<Vec3> pts;
+      std::vector<float> heights;
+      std::vector<std::pair<const Lock*, float>> ramps;  // lock, share of its target
+      for (const Lock& l : locks) {
+        if (f >= l.first && f <= l.last) {
+          pts.push_back(point_at(l.point, f, a, q));
+          heights.push_back(l.at.y());
+        } else if (f < l.first && f >= l.first - B) {
+          ramps.push_back({&l, smoothstep(float(f - (l.first - B - 1)) / float(B + 1))});
+        }
+      }
+      Vec3 along = point_at(P - 1, f, a, q) - point_at(0, f, a, q);
+      along.y() = 0.0f;
+      if (along.norm() < 1e-4f) continue;
+      along.normalize();
+      const Vec3 side = along.cross(Vec3::UnitY());
+      const Vec3& c = centre[f - s];
+      if (pts.size() == 1 && ramps.empty()) {
+        if (held_frame >= 0 && f - held_frame <= B)
+          turn_foot(held * (1.0f - smoothstep(float(f - held_frame) / float(B + 1))), c, along, side, a, q);
+        for (const Lock& l : locks)
+          if (f >= l.first && f <= l.last) pts[0] = point_at(l.point, f, a, q);
+      }
+      Vec3 total = Vec3::Zero();
+      for (int pass = 0; pass < 2; ++pass) {
+        std::vector<Vec3> all = pts;
+        std::vector<float> target = heights;
+        if (pts.size() == 1 && !ramps.empty()) {  // where the down point alone would put the others
+          Vec3 a1 = a;
+          Quat q1 = q;
+          const Vec3 x = foot_plane_fit(pts, heights, c, along, side);
+          turn_foot(x, c, along, side, a1, q1);
+          a1.y() += x.z();
+          for (const auto& [l, w] : ramps) {
+            const float free = point_at(l->point, f, a1, q1).y();
+            all.push_back(point_at(l->point, f, a, q));
+            target.push_back(free + w * (l->at.y() - free));
+          }
+        }
+        const Vec3 x = foot_plane_fit(all, target, c, along, side);
+        turn_foot(x, c, along, side, a, q);
+        a.y() += x.z();
+        total += Vec3(x.x(), x.y(), 0.0f);
+        size_t i = 0;
+        for (const Lock& l : locks)
+          if (f >= l.first && f <= l.last) pts[i++] = point_at(l.point, f, a, q);
+      }
+      if (pts.size() >= 2) held = total, held_frame = f;
     }
   }
 
@@ -177,13 +322,21 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       const float w_in = has_next && n_in > 0 ? smoothstep(1.0f - float(s - f) / (n_in + 1)) : 0.0f;
       const float keep = (1.0f - w_in) * w_out;
       out.position[f] = leg.ankle_position[f] + keep * d_prev + w_in * d_next;
+      // Height changes across the whole swing, so a foot climbs (or descends) a step while it
+      // travels instead of in the last blend frames.
+      if (has_prev && has_next) {
+        const float v = smoothstep(float(f - e) / float(gap + 1));
+        out.position[f].y() = leg.ankle_position[f].y() + (1.0f - v) * d_prev.y() + v * d_next.y();
+      }
       const Quat r = Quat::Identity().slerp(keep, r_prev).slerp(w_in, r_next);
       out.rotation[f] = (r * leg.ankle_rotation[f]).normalized();
     }
   }
 
-  // Clearance: lift the ankle where a point would go below its floor; the lifts are dilated and
-  // box-averaged over the blend window so they ramp in and out (and still cover every frame).
+  // Clearance: lift the ankle where a point would go below its floor. While the foot is up the
+  // lifts are dilated and box-averaged over the blend window within the swing, and faded in
+  // from each contact, so they ramp in and out without reaching into a contact; every frame
+  // still gets at least its own lift.
   std::vector<float> lift(n, 0.0f);
   for (int f = 0; f < n; ++f)
     for (int k = 0; k < P; ++k) {
@@ -192,14 +345,34 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       lift[f] = std::max(lift[f], floor_of(k, f, p) + extra - p.y());
     }
   const int r = std::max(1, std::max(options.blend_in, options.blend_out) / 2);
-  std::vector<float> dilated(n, 0.0f), smooth(n, 0.0f);
-  for (int f = 0; f < n; ++f)
-    for (int i = std::max(0, f - r); i <= std::min(n - 1, f + r); ++i) dilated[f] = std::max(dilated[f], lift[i]);
+  auto swing_window = [&](int f, int& lo, int& hi) {
+    lo = f, hi = f;
+    while (lo > std::max(0, f - r) && out.pivot[lo - 1] < 0) --lo;
+    while (hi < std::min(n - 1, f + r) && out.pivot[hi + 1] < 0) ++hi;
+  };
+  std::vector<float> dilated(lift), smooth(lift);
   for (int f = 0; f < n; ++f) {
+    if (out.pivot[f] >= 0) continue;
+    int lo, hi;
+    swing_window(f, lo, hi);
+    for (int i = lo; i <= hi; ++i) dilated[f] = std::max(dilated[f], lift[i]);
+  }
+  std::vector<int> to_contact(n, n);  // frames to the nearest contact frame
+  for (int f = 0, last = -n; f < n; ++f) {
+    if (out.pivot[f] >= 0) last = f;
+    to_contact[f] = f - last;
+  }
+  for (int f = n - 1, next = 2 * n; f >= 0; --f) {
+    if (out.pivot[f] >= 0) next = f;
+    to_contact[f] = std::min(to_contact[f], next - f);
+  }
+  for (int f = 0; f < n; ++f) {
+    if (out.pivot[f] >= 0) continue;
+    int lo, hi;
+    swing_window(f, lo, hi);
     float sum = 0.0f;
-    int count = 0;
-    for (int i = std::max(0, f - r); i <= std::min(n - 1, f + r); ++i) sum += dilated[i], ++count;
-    smooth[f] = std::max(sum / count, lift[f]);
+    for (int i = lo; i <= hi; ++i) sum += dilated[i];
+    smooth[f] = std::max(sum / (hi - lo + 1) * smoothstep(float(to_contact[f]) / float(r + 1)), lift[f]);
   }
   for (int f = 0; f < n; ++f) out.position[f].y() += smooth[f];
 }

@@ -6,36 +6,53 @@
 
 namespace rigless {
 
-void balance_offsets(const std::vector<Vec3>& hip, const std::vector<float>& root_offset, const CaptureFloor& floor,
-                     const Ground& ground, const ProjectOptions& project, const std::vector<std::vector<Vec3>>& ankle,
-                     const std::vector<std::vector<int>>& pivot, float gain, float halflife, float fps,
-                     std::vector<Vec3>& out_shift) {
-  const int n = static_cast<int>(hip.size());
-  const int half = std::max(1, static_cast<int>(0.25f * fps));
+Vec3 centre_of_mass_shift(const std::vector<Leg>& legs, const Vec3& d_hip, const std::vector<Vec3>& d_ankle,
+                          const SegmentMasses& m) {
+  const float legs_mass = (m.thigh + m.shank + m.foot) * static_cast<float>(legs.size());
+  Vec3 d = std::max(0.0f, 1.0f - legs_mass) * d_hip;
+  for (size_t l = 0; l < legs.size(); ++l) {
+    const Vec3 d_knee = 0.5f * (d_hip + d_ankle[l]);
+    d += m.thigh * ((1.0f - m.thigh_centre) * d_hip + m.thigh_centre * d_knee);
+    d += m.shank * ((1.0f - m.shank_centre) * d_knee + m.shank_centre * d_ankle[l]);
+    d += m.foot * d_ankle[l];
+  }
+  return d;
+}
+
+void balance_offsets(const BalanceInput& in, std::vector<Vec3>& out_shift) {
+  const int n = static_cast<int>(in.hip.size());
+  const size_t L = in.legs->size();
+  const int half = std::max(1, static_cast<int>(0.25f * in.fps));
+  // The share of the centre of mass one metre of hip shift moves (ankles held).
+  const float follows = centre_of_mass_shift(*in.legs, Vec3::UnitX(), std::vector<Vec3>(L, Vec3::Zero())).x();
   std::vector<float> sx(n, 0.0f), sz(n, 0.0f);
   float held = 0.0f;
+  std::vector<Vec3> d_ankle(L);
   for (int f = 0; f < n; ++f) {
-    float sum = 0.0f;
+    float height = 0.0f;
     int count = 0;
-    for (size_t l = 0; l < ankle.size(); ++l) {
-      if (pivot[l][f] < 0) continue;
-      const Vec3& a = ankle[l][f];
-      const GroundHit h = project_to_ground(ground, a, project);
+    for (size_t l = 0; l < L; ++l) {
+      d_ankle[l] = in.ankle_target[l][f] - in.ankle_input[l][f];
+      if (in.pivot[l][f] < 0) continue;
+      const GroundHit h = project_to_ground(*in.ground, in.ankle_target[l][f], in.project);
       if (!h.hit) continue;
-      sum += h.point.y() - floor.height(a);
+      height += h.point.y() - in.floor.height(in.ankle_target[l][f]);
       ++count;
     }
-    if (count) held = sum / count - root_offset[f];
-    Vec3 v = hip[std::min(n - 1, f + half)] - hip[std::max(0, f - half)];
+    if (count) held = height / count - in.root_offset[f];
+    Vec3 v = in.hip[std::min(n - 1, f + half)] - in.hip[std::max(0, f - half)];
     v.y() = 0.0f;
-    const float speed = v.norm() * fps / (std::min(n - 1, f + half) - std::max(0, f - half) + 1e-6f);
+    const float speed = v.norm() * in.fps / (std::min(n - 1, f + half) - std::max(0, f - half) + 1e-6f);
     const Vec3 heading = speed > 0.1f ? Vec3(v / v.norm()) : Vec3::Zero();
-    sx[f] = gain * held * heading.x();
-    sz[f] = gain * held * heading.z();
+    const Vec3 want = in.gain * held * heading;
+    const Vec3 have = centre_of_mass_shift(*in.legs, in.hip_shift[f], d_ankle);
+    const Vec3 shift = (want - have) / std::max(follows, 0.1f);
+    sx[f] = shift.x();
+    sz[f] = shift.z();
   }
   std::vector<float> fx, fz;
-  spring_filter(sx, halflife, 1.0f / fps, fx);
-  spring_filter(sz, halflife, 1.0f / fps, fz);
+  spring_filter(sx, in.halflife, 1.0f / in.fps, fx);
+  spring_filter(sz, in.halflife, 1.0f / in.fps, fz);
   out_shift.resize(n);
   for (int f = 0; f < n; ++f) out_shift[f] = Vec3(fx[f], 0.0f, fz[f]);
 }

@@ -60,6 +60,29 @@ Leg make_leg(const Skeleton& sk, const std::vector<Mat4>& rest_model, int ankle,
   return leg;
 }
 
+// 'l', 'r' or 0 from a lower-case name: Foot.L, foot_l, LeftFoot, l_foot.
+char side_of(const std::string& s) {
+  if (has(s, "left")) return 'l';
+  if (has(s, "right")) return 'r';
+  const size_t n = s.size();
+  if (n >= 2 && (s[n - 2] == '.' || s[n - 2] == '_' || s[n - 2] == ' ') && (s[n - 1] == 'l' || s[n - 1] == 'r'))
+    return s[n - 1];
+  if (n >= 2 && (s[1] == '.' || s[1] == '_') && (s[0] == 'l' || s[0] == 'r')) return s[0];
+  return 0;
+}
+
+// The lower leg of a detached foot: a same-side joint named as a lower leg that has a parent.
+int detached_knee(const Skeleton& sk, const std::string& foot) {
+  const char side = side_of(foot);
+  if (!side) return -1;
+  for (int j = 0; j < sk.joint_count(); ++j) {
+    const std::string s = plain(sk.names[j]);
+    if (side_of(s) != side || sk.parents[j] < 0) continue;
+    if (has_any(s, {"lowerleg", "lower_leg", "shin", "calf", "knee"})) return j;
+  }
+  return -1;
+}
+
 int lowest_common_ancestor(const Skeleton& sk, int a, int b) {
   while (a != b) {
     if (a < 0 || b < 0) return -1;
@@ -124,12 +147,31 @@ Status map_feet(const Skeleton& sk, const std::vector<FootSpec>& given, FootMap&
       }
       out.legs.push_back(make_leg(sk, rest_model, j, heel, ball, toe));
     }
+    // A "knee" that carries another foot too is no knee: such feet are detached controllers.
+    std::vector<bool> shared(out.legs.size(), false);
+    for (size_t i = 0; i < out.legs.size(); ++i)
+      for (size_t o = 0; o < out.legs.size(); ++o) {
+        const Leg &a = out.legs[i], &b = out.legs[o];
+        if (o != i && (a.knee == b.knee || a.knee == b.upper || a.upper == b.knee)) shared[i] = true;
+      }
+    for (size_t i = 0; i < out.legs.size(); ++i) {
+      Leg& l = out.legs[i];
+      if (!shared[i]) continue;
+      const int knee = detached_knee(sk, plain(sk.names[l.ankle]));
+      if (knee < 0) continue;
+      auto pos = [&](int j) { return Vec3(rest_model[j].block<3, 1>(0, 3)); };
+      l.knee = knee;
+      l.upper = sk.parents[knee];
+      l.length = (pos(l.knee) - pos(l.upper)).norm() + (pos(l.ankle) - pos(l.knee)).norm();
+      l.detached = true;
+      l.shin_end_local = (rest_model[knee].inverse() * pos(l.ankle).homogeneous()).head<3>();
+    }
   }
   if (out.legs.size() < 2)
     return Status::error("feet: found " + std::to_string(out.legs.size()) +
                          " foot (need 2 or more; name them with LeftFoot/RightFoot-style names or give them)");
-  int hip = out.legs[0].ankle;
-  for (const Leg& l : out.legs) hip = lowest_common_ancestor(sk, hip, l.ankle);
+  int hip = out.legs[0].upper;
+  for (const Leg& l : out.legs) hip = lowest_common_ancestor(sk, hip, l.upper < 0 ? l.ankle : l.upper);
   for (const Leg& l : out.legs)
     if (hip < 0 || l.upper < 0 || l.upper <= hip || l.length <= 0.0f)
       return Status::error("feet: the leg of '" + sk.names[l.ankle] + "' has no upper leg and knee below the hips");
@@ -138,6 +180,9 @@ Status map_feet(const Skeleton& sk, const std::vector<FootSpec>& given, FootMap&
     std::string d = "foot '" + sk.names[l.ankle] + "': ";
     for (const FootPoint& p : l.points) d += (p.derived ? "[" + p.name + "] " : p.name + " ");
     out.notes.push_back(d + "(leg " + std::to_string(l.length) + " m)");
+    if (l.detached)
+      out.notes.push_back("foot '" + sk.names[l.ankle] + "' is a controller of its own: leg " + sk.names[l.upper] + " > " +
+                          sk.names[l.knee] + " follows it");
     if (l.points.front().derived)
       out.notes.push_back("foot '" + sk.names[l.ankle] + "' has no heel joint: heel point derived under the ankle");
   }

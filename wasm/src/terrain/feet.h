@@ -24,6 +24,11 @@ struct Leg {
   int ankle = -1;
   std::vector<FootPoint> points;  // heel first, then ball, then toe
   float length = 0.0f;            // rest |knee - upper| + |ankle - knee|, metres
+  // A foot that is a joint of its own, not the knee's child (a foot controller, as Blender IK
+  // rigs export it: Quaternius' Foot.L beside UpperLeg.L > LowerLeg.L). The shin's end is then
+  // the foot's rest position in the knee's frame.
+  bool detached = false;
+  Vec3 shin_end_local = Vec3::Zero();
 };
 
 struct FootMap {
@@ -40,7 +45,8 @@ struct FootSpec {
 // Maps feet from names: CMU MotionBuilder (LeftFoot, LeftToeBase, LeftToeBase_end), 3ds Max
 // (LeftAnkle, LeftToe), DAZ (lFoot, lFoot_end), Mixamo (mixamorig:LeftFoot, LeftToeBase,
 // LeftToe_End), the glTF samples (leg_joint_L_3 / _5, Fox b_LeftFoot01 / 02 and its front
-// feet b_LeftHand), "...Heel" joints. `given` overrides the detection when non-empty.
+// feet b_LeftHand), "...Heel" joints, detached foot controllers (Foot.L with a same-side
+// LowerLeg.L elsewhere). `given` overrides the detection when non-empty.
 // A missing heel gets a derived point under the ankle (see derive_heel_points), noted.
 Status map_feet(const Skeleton& skeleton, const std::vector<FootSpec>& given, FootMap& out);
 

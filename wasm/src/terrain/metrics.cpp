@@ -50,8 +50,15 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
   }
   for (const Leg& leg : in.feet->legs)
     for (int f = in.first; f < n; ++f) {
-      for (auto [p, c] : {std::pair{leg.upper, leg.knee}, std::pair{leg.knee, leg.ankle}}) {
-        const float s = (b.position(f, c) - b.position(f, p)).norm() / (a.position(f, c) - a.position(f, p)).norm();
+      // The lower leg ends at the ankle, or for a detached foot at the shin's own end.
+      auto shin_end = [&](const ClipMotion& c) {
+        return leg.detached ? Vec3((c.at(f, leg.knee) * leg.shin_end_local.homogeneous()).head<3>())
+                            : c.position(f, leg.ankle);
+      };
+      const float thigh = (b.position(f, leg.knee) - b.position(f, leg.upper)).norm() /
+                          (a.position(f, leg.knee) - a.position(f, leg.upper)).norm();
+      const float shin = (shin_end(b) - b.position(f, leg.knee)).norm() / (shin_end(a) - a.position(f, leg.knee)).norm();
+      for (float s : {thigh, shin}) {
         m.bone_scale_min = std::min(m.bone_scale_min, s);
         m.bone_scale_max = std::max(m.bone_scale_max, s);
       }

@@ -18,8 +18,8 @@ struct TerrainParams {
   float clearance = 0.0f;           // m kept over each point's clearance while the foot is up
   float stretch_min = 0.98f;        // leg bones may squash to this times their length
   float stretch_max = 1.03f;        // ...and stretch to this
-  bool balance = true;              // counter-balancing: lean into steps up, back on steps down
-  float balance_gain = 0.5f;        // m of hip shift per m of height between support and root ground
+  bool balance = true;              // counter-balancing by the centre of mass: lean into steps up
+  float balance_gain = 0.5f;        // m the centre of mass leans along the walk per m the support stands over the root ground
   float forward_speed = 0.0f;       // m/s along +Z added to in-place cycles; 0 = see auto_forward
   bool auto_forward = true;         // in-place cycles walk at the speed their supporting foot slides back
   float ray_window_above = 0.5f;    // m: ground casts start this far above a joint...
