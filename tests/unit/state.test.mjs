@@ -17,6 +17,7 @@ function variants() {
     { ...defaultState(), content: { kind: 'local', name: 'my walk.bvh' }, frame: 0.001 },
     { ...defaultState(), content: { kind: 'url', url: 'data/walk.glb' } },
     { ...defaultState(), mode: 'preroll' },
+    { ...defaultState(), mode: 'crowd', crowd: { count: 1000, spacing: 0.75, jitter: 0.5, headingJitter: 180, offsetMax: 600, seed: 2 ** 31 - 1 } },
   ];
 }
 
@@ -24,7 +25,7 @@ describe('app state and link codec', () => {
   it('round-trips every valid state exactly, in a short hash', () => {
     for (const s of variants()) {
       const hash = '#' + encodeState(s);
-      expect(hash.length).toBeLessThan(1200); // every parameter of every group off its default
+      expect(hash.length).toBeLessThan(1400); // every parameter of every group off its default
       expect(decodeHash(hash)).toEqual({ state: s, problems: [], fromLink: true });
     }
   });

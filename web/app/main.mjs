@@ -8,6 +8,7 @@ import { createContactTracks } from '../views/walk/contacts.mjs';
 import { createMetrics } from '../views/walk/metrics.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
 import { createPrerollView } from '../views/preroll/view.mjs';
+import { createCrowdMode } from '../views/crowd/mode.mjs';
 import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
 import { GroundView, attachBrush, buildGround } from '../views/walk/terrain.mjs';
@@ -95,6 +96,7 @@ async function start() {
   // The pre-roll view (issue 5) shares the scene, the camera and the timeline (its frames are the clip).
   const prerollView = createPrerollView(core, view, document.body);
   const inPreroll = () => store.get().mode === 'preroll';
+  const inCrowd = () => store.get().mode === 'crowd';
   const clipOf = () => (inPreroll() ? prerollView.clip() : view.character?.info.clips[store.get().clip] ?? null);
   const timeline = createTimeline($('timeline'), store, clipOf);
   const fileInput = $('file-input');
@@ -109,6 +111,10 @@ async function start() {
     clearTags: () => setTerrain({ tags: [] }),
   });
   prerollView.attach(panel.gui, store, notice, $('scrub'));
+
+  // The crowd mode (issue 7): copies of the shown clip adapted onto the walk view's ground in workers.
+  const crowdMode = createCrowdMode({ core, view, store, notice, gui: panel.gui, overlay: document.body,
+    source: () => ({ character: view.character, content: shownContent, meshGround }) });
 
   // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
   // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
@@ -239,7 +245,7 @@ async function start() {
   });
 
   function frameCharacter() {
-    const framing = inPreroll() && prerollView.cameraFraming();
+    const framing = (inPreroll() && prerollView.cameraFraming()) || (inCrowd() && crowdMode.cameraFraming());
     if (framing) view.setCamera(framing);
     else view.frameCharacter();
     storeCamera();
@@ -322,8 +328,8 @@ async function start() {
     const showAdapted = !!adapted && store.get().terrain.show === 'adapted';
     view.character?.setVisible({ mesh: params['view.showMesh'] && !showAdapted, skeleton: params['view.showSkeleton'] && !showAdapted });
     adapted?.character.setVisible({ mesh: params['view.showMesh'] && showAdapted, skeleton: params['view.showSkeleton'] && showAdapted });
-    if (inPreroll()) for (const c of [view.character, adapted?.character]) c?.setVisible({ mesh: false, skeleton: false });
-    if (groundView.mesh) groundView.mesh.visible = !inPreroll();
+    if (inPreroll() || inCrowd()) for (const c of [view.character, adapted?.character]) c?.setVisible({ mesh: false, skeleton: false });
+    if (groundView.mesh) groundView.mesh.visible = !inPreroll() && !inCrowd();
     prerollView.setVisible(inPreroll());
     document.body.dataset.mode = store.get().mode; // the walk view's overlays give way (preroll.css)
     $('content-label').textContent = inPreroll() ? `pre-roll: ${params['preroll.shape']} sample` : describeContent(store.get().content);
@@ -353,8 +359,9 @@ async function start() {
   }
 
   function applyPose() {
-    if (inPreroll()) {
-      prerollView.show(store.get());
+    if (inPreroll() || inCrowd()) {
+      if (inPreroll()) prerollView.show(store.get());
+      else crowdMode.show();
       poseDirty = false;
       return;
     }
@@ -385,6 +392,7 @@ async function start() {
     if ((changed.has('terrain') || changed.has('params') || changed.has('clip')) && inputsKey(s) !== adaptKey) scheduleReadapt();
     if (changed.has('terrain') && adapted) tracks.update(adapted.report, adapted.character.info.clips[0]?.frames ?? 1, s.terrain.tags);
     if (changed.has('camera') && origin !== 'camera' && s.camera) view.setCamera(s.camera);
+    crowdMode.sync(s, changed);
     if (changed.has('mode') || changed.has('params') || changed.has('preroll')) syncPreroll(s, changed.has('mode'));
     timeline.update(s);
     panel.update(s);
@@ -397,6 +405,7 @@ async function start() {
     notice.error(`This link was made from a local file (${wanted.name}); a link cannot carry a file, so the sample is shown. Open the file to see it.`);
   else await show(wanted);
   if (store.get().mode === 'preroll') startPreroll();
+  if (shown) crowdMode.sync(store.get(), new Set(['mode'])); // a link in crowd mode runs its crowd
   if (shown) {
     const s = store.get();
     const clips = view.character.info.clips;
@@ -460,6 +469,10 @@ async function start() {
     get groundVertices() { return groundView.vertexCount; },
     /** The shown pre-roll frame's deviation numbers (see web/views/preroll/view.mjs), or null. */
     get preroll() { return prerollView.numbers; },
+    /** The crowd run (web/views/crowd/mode.mjs: progress, agents, instances), or null. */
+    get crowd() { return crowdMode.numbers; },
+    /** World joint j of crowd agent i at clip frame f, or null. */
+    crowdJoint: (i, f, j) => crowdMode.joint(i, f, j),
     /** Adapted root (joint 0) height at a frame, or null. */
     rootY: (frame) => adapted?.character.asset.modelMatrices(0, frame)?.[13] ?? null,
   };

@@ -12,10 +12,13 @@
 //   params   { key: value } for every parameter of wasm/js/params.mjs
 //   terrain  the walk view's ground, brush strokes and contact tags (web/views/walk/terrain-state.mjs)
 //   mode     'walk' (the character on the terrain) | 'preroll' (the pre-roll view, web/views/preroll)
+//            | 'crowd' (copies of the clip adapted onto the terrain, web/views/crowd)
 //   preroll  the pre-roll view's alignment, intermediate shapes and pose fixes (web/views/preroll/preroll-state.mjs)
+//   crowd    the crowd mode's seeded layout: count, spacing, jitter, heading jitter, offsets, seed (web/views/crowd/crowd-state.mjs)
 import LZString from 'lz-string';
 import { paramDefaults, validateParams } from '../../wasm/js/params.mjs';
 import { defaultTerrain, validateTerrain } from '../views/walk/terrain-state.mjs';
+import { defaultCrowd, validateCrowd } from '../views/crowd/crowd-state.mjs';
 import { defaultPreroll, validatePreroll } from '../views/preroll/preroll-state.mjs';
 
 export const STATE_VERSION = 1;
@@ -25,12 +28,12 @@ const MAX_JSON_CHARS = 65536;
 const MAX_FRAME = 1e7;
 const MAX_CLIP = 9999;
 const MAX_COORD = 1e6;
-export const MODES = ['walk', 'preroll'];
+export const MODES = ['walk', 'preroll', 'crowd'];
 
 export const defaultContent = () => ({ kind: 'sample', name: 'walk' });
 
 export function defaultState() {
-  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain(), mode: 'walk', preroll: defaultPreroll() };
+  return { v: STATE_VERSION, content: defaultContent(), clip: 0, frame: 0, playing: true, loop: true, camera: null, params: paramDefaults(), terrain: defaultTerrain(), mode: 'walk', preroll: defaultPreroll(), crowd: defaultCrowd() };
 }
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
@@ -116,6 +119,9 @@ export function validateState(raw) {
   const pr = validatePreroll(raw.preroll);
   state.preroll = pr.preroll;
   problems.push(...pr.problems);
+  const cr = validateCrowd(raw.crowd);
+  state.crowd = cr.crowd;
+  problems.push(...cr.problems);
   const known = new Set(Object.keys(state));
   for (const key of Object.keys(raw)) if (!known.has(key)) problems.push(`unknown field '${key.slice(0, 40)}' ignored`);
   return { state, problems };
