@@ -89,7 +89,9 @@ describe('rigless adapt --agents', () => {
       expect(out.info.clips[0].fps).toBeCloseTo(input.info.clips[0].fps, 3);
       const hip = hipTrack(core, out);
       const start = hip.at(hip.first);
-      expect(Math.hypot(start[0] - a.position[0], start[2] - a.position[1])).toBeLessThan(0.01);
+      // The placement is exact (below); the adaptation then moves the hip by its reach and balance
+      // corrections, a centimetre or two, against metres if x and z or the sign were wrong.
+      expect(Math.hypot(start[0] - a.position[0], start[2] - a.position[1])).toBeLessThan(0.02);
       if (a.frames === undefined) expect(angleDiff(headingOf(start, hip.at(frames - 1)), a.heading)).toBeLessThan(1);
       out.dispose();
     }
@@ -102,7 +104,7 @@ describe('rigless adapt --agents', () => {
     const n = now.info.clips[0].frames;
     let worst = 0;
     for (let f = 0; f < n; f++) worst = Math.max(worst, Math.hypot(...a.at(f + 12).map((v, k) => v - b.at(f)[k])));
-    expect(worst).toBeLessThan(0.002); // after adaptation over the same ground
+    expect(worst).toBeLessThan(0.005); // after adaptation over the same ground; one frame off is ~4.7 cm
     let held = 0; // the hold is exact in the placement (below); the hip smoothing may move it by mm
     for (let f = 0; f <= 12; f++) held = Math.max(held, Math.hypot(...a.at(f).map((v, k) => v - a.at(0)[k])));
     expect(held).toBeLessThan(0.005);

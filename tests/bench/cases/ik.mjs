@@ -192,6 +192,12 @@ function generalSolver(ik, joints, options) {
   };
 }
 
+// The machine is shared: every implementation, ours and the peers alike, is timed in ROUNDS runs
+// of ROUND_MS and keeps its fastest, so a burst of other work does not decide a ratio.
+const ROUNDS = 3;
+const ROUND_MS = 400;
+const fastest = (rate) => Math.max(...Array.from({ length: ROUNDS }, rate));
+
 // Mean iterations and error of a per-solve solver over all targets (untimed), then its speed on the same set.
 function measureJs(solver, t, timeIt) {
   let iterations = 0, error = 0, worst = 0;
@@ -203,9 +209,9 @@ function measureJs(solver, t, timeIt) {
     error += r.error;
     worst = Math.max(worst, r.error);
   }
-  const ops = timeIt(() => {
+  const ops = fastest(() => timeIt(() => {
     for (let i = 0; i < n; i++) solver.solve(t[3 * i], t[3 * i + 1], t[3 * i + 2]);
-  }, { minMs: 1000 }) * n;
+  }, { minMs: ROUND_MS })) * n;
   return { ops_per_s: ops, error: error / n, max_error: worst, iterations: iterations / n };
 }
 
@@ -213,15 +219,16 @@ function measureJs(solver, t, timeIt) {
 function measureBatch(fn, t, timeIt) {
   const stats = fn(t);
   if (!stats.ok) throw new Error(stats.error);
-  const ops = timeIt(() => fn(t), { minMs: 1000 }) * (t.length / 3);
+  const ops = fastest(() => timeIt(() => fn(t), { minMs: ROUND_MS })) * (t.length / 3);
   return { ops_per_s: ops, error: stats.meanResidual, max_error: stats.maxResidual, iterations: stats.iterations };
 }
 
 function measureNative(nativeBin, solver, joints, bone, t) {
-  const r = JSON.parse(execFileSync(nativeBin('ik_bench'),
-    [solver, String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), '1000'],
-    { input: Array.from(t).join(' '), encoding: 'utf8' }));
-  return { ops_per_s: r.solves_per_s, error: r.mean_error, max_error: r.max_error, iterations: r.iterations };
+  const runs = Array.from({ length: ROUNDS }, () => JSON.parse(execFileSync(nativeBin('ik_bench'),
+    [solver, String(joints), String(bone), String(TOLERANCE), String(MAX_ITERATIONS), String(ROUND_MS)],
+    { input: Array.from(t).join(' '), encoding: 'utf8' })));
+  const r = runs[0];
+  return { ops_per_s: Math.max(...runs.map((x) => x.solves_per_s)), error: r.mean_error, max_error: r.max_error, iterations: r.iterations };
 }
 
 export async function run({ core, nativeBin, timeIt }) {

@@ -118,7 +118,7 @@ void FabrikChain::place(const Quat& base_local, std::vector<Vec3>& out) const {
 // towards the target, alternating in sign (+s, -s, +2s, ...) as FabrikSolver does.
 void FabrikChain::start_attempt(int attempt, const Vec3& target) {
   if (attempt == 0) {
-    pos_ = start_;
+    std::copy(start_.begin(), start_.end(), pos_.begin());
     return;
   }
   const float angle = static_cast<float>((attempt + 1) / 2) * deadlock_step * (attempt % 2 ? 1.0f : -1.0f);
@@ -179,7 +179,9 @@ Status FabrikChain::validate_settings() const {
 Status FabrikChain::solve(const Vec3& target) {
   if (joints_.empty()) return Status::error("IK chain: not prepared");
   if (!target.allFinite()) return Status::error("IK chain: target is not a finite position");
-  if (Status s = validate_settings(); !s) return s;
+  const bool settings_ok = tolerance > 0 && std::isfinite(tolerance) && max_iterations >= 1 && deadlock_window >= 1 &&
+                           deadlock_step > 0 && deadlock_step <= kTwoPi;
+  if (!settings_ok) return validate_settings();  // its message
   const int last = size() - 1;
   const int window = deadlock_window;
   if (static_cast<int>(history_.size()) != window) history_.assign(window, 0.0f);
@@ -198,7 +200,6 @@ Status FabrikChain::solve(const Vec3& target) {
     }
   }
 
-  const int max_restarts = static_cast<int>(std::ceil(kTwoPi / deadlock_step - 1e-4f)) - 1;
   result_ = FabrikChainResult{};
   result_.residual = INFINITY;
   for (int attempt = 0;; ++attempt) {
@@ -206,7 +207,7 @@ Status FabrikChain::solve(const Vec3& target) {
     float total = (pos_[last] - target).norm();
     if (total < result_.residual) {
       result_.residual = total;
-      best_ = pos_;
+      std::copy(pos_.begin(), pos_.end(), best_.begin());
     }
     bool stuck = false;
     for (int it = 0, h = 0; it < max_iterations && !(total <= tolerance); ++it) {
@@ -216,7 +217,7 @@ Status FabrikChain::solve(const Vec3& target) {
       total = (pos_[last] - target).norm();
       if (total < result_.residual) {
         result_.residual = total;
-        best_ = pos_;
+        std::copy(pos_.begin(), pos_.end(), best_.begin());
       }
       // No progress over the window (the entry written `window` passes ago is next in the ring).
       if (h >= window && history_[h % window] - total < 0.01f * tolerance) {
@@ -224,7 +225,9 @@ Status FabrikChain::solve(const Vec3& target) {
         if (stuck) break;
       }
     }
-    if (total <= tolerance || !stuck || attempt >= max_restarts || !restart_may_help(target)) break;
+    if (total <= tolerance || !stuck) break;
+    const int max_restarts = static_cast<int>(std::ceil(kTwoPi / deadlock_step - 1e-4f)) - 1;
+    if (attempt >= max_restarts || !restart_may_help(target)) break;
     ++result_.deadlock_restarts;
   }
   result_.converged = result_.residual <= tolerance;
