@@ -55,6 +55,7 @@ export function createPrerollView(core, scene, overlay) {
   let mesh = null; // PrerollMesh of shapes.triangles
   let skeleton = null; // SkeletonOverlay of rig.route
   let failedKey = '';
+  let failedShapes = '';
   let shownKey = '';
   let shown = null; // { route, frame, positions } of the frame on screen
   let numbers = null;
@@ -188,8 +189,13 @@ export function createPrerollView(core, scene, overlay) {
       const sk = shapeKey(s.params);
       let nextShapes = shapes;
       if (shapes?.key !== sk) {
+        if (failedShapes === sk) return { ok: true }; // said once; the previous result stays
         const r = sampleShapes(core, s.params, s.preroll.files);
-        if (!r.ok) return { ok: false, error: `Pre-roll: ${r.error}` };
+        if (!r.ok) {
+          failedShapes = sk;
+          return { ok: false, error: `Pre-roll: ${r.error}` };
+        }
+        failedShapes = '';
         nextShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target, targetTriangles: r.targetTriangles };
         if (shapes) dropRig(); // the rig belongs to the previous shapes
       }
