@@ -146,6 +146,36 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
     asset.dispose();
   });
 
+  it.skipIf(!hasData)('detached foot controllers (Quaternius Foot.L beside UpperLeg.L > LowerLeg.L) map to their leg', async () => {
+    const { core, asset } = await load('gltf/Quaternius_robot.glb');
+    const clip = asset.info.clips.findIndex((c) => c.name === 'Robot_Walking');
+    const an = analyse(core, asset, { clip, params: { speedThreshold: 10 } });
+    expect(an.ok).toBe(true);
+    expect(an.hip).toBe('Body');
+    expect(an.legs.map((l) => [l.upper, l.knee, l.ankle])).toEqual([
+      ['UpperLeg.L', 'LowerLeg.L', 'Foot.L'], ['UpperLeg.R', 'LowerLeg.R', 'Foot.R'],
+    ]);
+    expect(an.notes.filter((n) => /is a controller of its own/.test(n)).length).toBe(2);
+    // Each foot is down for about half of its 24-frame cycle.
+    for (const p of an.points) expect(p.ranges.reduce((s, [a, b]) => s + b - a + 1, 0)).toBeGreaterThan(5);
+    asset.dispose();
+  });
+
+  it.skipIf(!hasData)('a figure far from metre size is analysed in metres (Fox: 0.01 m per unit), reported in its units', async () => {
+    const { core, asset } = await load('gltf/Fox.glb');
+    const clip = asset.info.clips.findIndex((c) => c.name === 'Walk');
+    const an = analyse(core, asset, { clip });
+    expect(an.ok).toBe(true);
+    expect(an.legs.length).toBe(4);
+    expect(an.notes.some((n) => /analysed in metres at 0\.01/.test(n))).toBe(true);
+    // The capture floor lies under the paws in file units (the fox stands about 1 unit above y = 0).
+    expect(Math.abs(an.floor.offset)).toBeGreaterThan(0.1);
+    expect(Math.abs(an.floor.offset)).toBeLessThan(5);
+    // Clearances in file units too: every paw within 10 units (10 cm) of the floor in contact.
+    for (const p of an.points) expect(p.clearance).toBeLessThan(10);
+    asset.dispose();
+  });
+
   it('Mixamo names map to ankle, ball and toe', async () => {
     const core = await loadCore();
     const r = core.loadAsset(enc(mixamoBvh()), 'mixamo.bvh', { unitScale: 1 });
