@@ -1,9 +1,11 @@
 // FABRIK on one chain (the path from an effector up to its chain root) with a fixed base and
 // free joint rotations: one drag handle, a limb without rotation limits, the IK benchmark.
 // The same algorithm, settings and results as FabrikSolver with that one effector (bone-length
-// limits included, deadlock recovery included), on flat position arrays: a solve allocates
-// nothing and computes no quaternion. The pose (local rotations that keep the start pose's
-// twist, as FabrikSolver's) is recovered only when asked for.
+// limits included, deadlock recovery included), bit for bit, on flat position arrays: a solve
+// allocates nothing (but the first after a change of deadlock_window) and computes no quaternion
+// (but to turn the chain on a deadlock restart).
+// The pose (local rotations that keep the start pose's twist, as FabrikSolver's) is recovered
+// only when asked for.
 //
 // Use (prepare once, then solve per target):
 //   FabrikChain chain;
