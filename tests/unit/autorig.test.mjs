@@ -6,8 +6,8 @@ import { loadCore } from '../../wasm/js/core.mjs';
 import { AutoRig, riggableMesh, skinAssetMesh } from '../../wasm/js/autorig.mjs';
 import { hasData, readData } from './data.mjs';
 import {
-  GLTF_JOINTS, MATCHED, asymmetry, bboxDiagonal, inverseTranslation, jointErrors, makehumanJoints, makehumanVertices,
-  meanDistance, mul4,
+  GLTF_JOINTS, MATCHED, asymmetry, bboxDiagonal, inverseTranslation, jointErrors, makehumanJoints, makehumanTPose,
+  makehumanVertices, meanDistance, mul4,
 } from './autorig_fixtures.mjs';
 
 let core;
@@ -99,57 +99,44 @@ describe('Skeleton Rest on MakeHuman (A-pose)', () => {
     for (let i = 0; i < a.skeleton.positions.length; i++)
       worst = Math.max(worst, Math.abs(a.skeleton.positions[i] - b.skeleton.positions[i]));
     expect(worst / a.skeleton.height).toBeLessThan(1e-4);
-    // Bone heat works on the welded surface: the copies of one vertex get one set of weights.
+    // Bone heat works on the welded surface: the copies of one vertex get that vertex's weights.
     const w = b.weights();
     expect(w.ok, w.error).toBe(true);
+    const wa = a.weights();
+    let differ = 0;
+    for (let i = 0; i < n; i++)
+      for (let k = 0; k < 4; k++) {
+        const j = 4 * body.indices[i] + k;
+        if (w.joints[4 * i + k] !== wa.joints[j] && wa.weights[j] > 1e-6) differ++;
+        differ += Math.abs(w.weights[4 * i + k] - wa.weights[j]) > 1e-5;
+      }
+    expect(differ).toBe(0);
     a.dispose();
     b.dispose();
   });
 
-  it.skipIf(!hasData)('T-pose made from the A-pose: still within the bar against the rig carried along', () => {
-    const truthA = restTruth;
-    // Raise both arms by their own skinning to horizontal: the posed rig vertices give the truth.
+  // No character in ../shared/data is in a T-pose (RiggedFigure's and CesiumMan's arms hang 28°
+  // below horizontal in their bind poses), so the T-pose is made from the real MakeHuman mesh by
+  // MakeHuman's own skeleton (makehumanTPose), independent of the auto-rig.
+  it.skipIf(!hasData)('T-pose made from the MakeHuman mesh by its own skeleton: within the bar', () => {
+    const { positions, truth } = makehumanTPose(body.positions);
     const a = build(body);
+    const t = build({ positions, indices: body.indices });
     const sk = a.skeleton;
-    const J = sk.names.length;
-    const pose = Float32Array.from(a.restPose());
-    const sh = (n) => sk.names.indexOf(n);
-    const angle = (side) => {
-      const s = 3 * sh(`${side}humerus`);
-      const e = 3 * sh(`${side}radius`);
-      return Math.atan2(-(sk.positions[e + 1] - sk.positions[s + 1]), Math.abs(sk.positions[e] - sk.positions[s]));
-    };
-    const halves = {};
-    for (const side of ['l', 'r']) {
-      const half = (side === 'l' ? 1 : -1) * angle(side) * 0.5; // about +Z (facing): raises the left arm
-      halves[side] = half;
-      pose.set([0, 0, Math.sin(half), Math.cos(half)], sh(`${side}humerus`) * 10 + 3);
-    }
-    const deformed = a.deform(pose, 'dq');
-    expect(deformed.ok, deformed.error).toBe(true);
-    const tpose = { positions: deformed.positions, indices: body.indices };
-    const t = build(tpose);
     const st = t.skeleton;
-    // The arms are up: the fingertips reach 30% wider apart than in the A-pose.
+    const sh = (n) => sk.names.indexOf(n);
+    // The arms are horizontal in the truth, and the fingertips reach 30% wider apart than in the A-pose.
+    for (const side of ['l', 'r']) {
+      const [s, e] = [truth[`${side}humerus`], truth[`${side}radius`]];
+      expect(Math.abs(e[1] - s[1]) / Math.hypot(e[0] - s[0], e[1] - s[1], e[2] - s[2])).toBeLessThan(0.02);
+    }
     const span = (s) => Math.abs(s.tips[3 * sh('lhand')] - s.tips[3 * sh('rhand')]);
     expect(span(st)).toBeGreaterThan(1.3 * span(sk));
-    // Ground truth: the MakeHuman joints (marker cubes, not part of the body mesh) carried as the
-    // skin carried the arms: elbows and wrists turned about the shoulder joint like the upper arm.
-    const truth = { ...truthA };
-    for (const side of ['l', 'r']) {
-      const turn = 2 * halves[side];
-      const c = 3 * sh(`${side}humerus`);
-      const [ox, oy] = [sk.positions[c], sk.positions[c + 1]];
-      for (const n of [`${side}radius`, `${side}wrist`]) {
-        const [x, y, z] = truthA[n];
-        truth[n] = [ox + Math.cos(turn) * (x - ox) - Math.sin(turn) * (y - oy), oy + Math.sin(turn) * (x - ox) + Math.cos(turn) * (y - oy), z];
-      }
-    }
     const e = jointErrors(st, truth, st.height);
     expect(e.mean).toBeLessThan(0.03);
     expect(e.max, `worst joint ${e.worst}`).toBeLessThan(0.06);
     expect(asymmetry(st)).toBeLessThan(0.01);
-    expect(J).toBe(27);
+    expect(st.names).toHaveLength(27);
     a.dispose();
     t.dispose();
   });

@@ -122,3 +122,64 @@ export function meanDistance(a, b) {
   return s / (a.length / 3);
 }
 
+
+/**
+ * A T-pose of the MakeHuman body made with MakeHuman's own skeleton, independent of the auto-rig:
+ * each vertex goes with its nearest mhskel bone (segment distance); vertices of the arm chain
+ * (upper arm to fingertips) turn about the mhskel shoulder joint (upperarm01 head) so that the
+ * shoulder-to-elbow line is horizontal, blended in over the first half of upperarm01 so the
+ * shoulder stays whole. positions  #V*3 body mesh (any vertex order) → { positions, truth } with
+ * truth the MATCHED joints (makehumanJoints) with elbows and wrists turned the same way.
+ */
+export function makehumanTPose(positions, all = makehumanVertices()) {
+  const skel = JSON.parse(new TextDecoder().decode(readData('meshes/makehuman_default.mhskel')));
+  const centre = (joint) => {
+    const list = skel.joints[joint];
+    const p = [0, 0, 0];
+    for (const v of list) for (let k = 0; k < 3; k++) p[k] += all[v][k] / list.length;
+    return p;
+  };
+  const bones = Object.entries(skel.bones).map(([name, b]) => ({ name, a: centre(b.head), b: centre(b.tail) }));
+  const truth = makehumanJoints((v) => all[v]);
+  const out = Float32Array.from(positions);
+  const turns = {};
+  for (const side of ['L', 'R']) {
+    const s = centre(skel.bones[`upperarm01.${side}`].head);
+    const e = centre(skel.bones[`lowerarm01.${side}`].head);
+    const sign = Math.sign(s[0]); // rotation about +Z raises an arm on +X
+    turns[side] = { s, e, angle: -sign * Math.atan2(e[1] - s[1], Math.abs(e[0] - s[0])), sign };
+  }
+  const arm = /^(upperarm|lowerarm|wrist|finger|metacarpal)/;
+  const upper = {};
+  for (const side of ['L', 'R']) upper[side] = bones.find((b) => b.name === `upperarm01.${side}`);
+  const segment = (p, a, b) => {
+    const d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    const len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const t = Math.min(1, Math.max(0, ((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1] + (p[2] - a[2]) * d[2]) / Math.max(len2, 1e-20)));
+    return { t, d: Math.hypot(p[0] - a[0] - t * d[0], p[1] - a[1] - t * d[1], p[2] - a[2] - t * d[2]) };
+  };
+  const turn = (p, s, angle) => {
+    const [c, n] = [Math.cos(angle), Math.sin(angle)];
+    return [s[0] + c * (p[0] - s[0]) - n * (p[1] - s[1]), s[1] + n * (p[0] - s[0]) + c * (p[1] - s[1]), p[2]];
+  };
+  for (let v = 0; v < positions.length / 3; v++) {
+    const p = [positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]];
+    let best = Infinity;
+    let nearest = null;
+    for (const b of bones) {
+      const { d } = segment(p, b.a, b.b);
+      if (d < best) [best, nearest] = [d, b];
+    }
+    const side = nearest.name.slice(-1);
+    if (!arm.test(nearest.name) || !(side in turns)) continue;
+    let w = 1;
+    if (nearest === upper[side]) {
+      const x = Math.min(1, segment(p, nearest.a, nearest.b).t / 0.5);
+      w = x * x * (3 - 2 * x);
+    }
+    out.set(turn(p, turns[side].s, w * turns[side].angle), 3 * v);
+  }
+  for (const side of ['L', 'R'])
+    for (const n of [`${side.toLowerCase()}radius`, `${side.toLowerCase()}wrist`]) truth[n] = turn(truth[n], turns[side].s, turns[side].angle);
+  return { positions: out, truth };
+}

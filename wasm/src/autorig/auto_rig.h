@@ -19,7 +19,9 @@ struct RecordedRing {
 };
 
 struct AutoRig {
-  BodyMesh body;                      // the rest mesh, welded
+  BodyMesh body;                      // the rest mesh, welded; its largest shell only
+  std::vector<uint32_t> shell_nearest;  // #V: per input vertex of a smaller shell (eyes, teeth...)
+                                      // the body vertex whose weights it takes, else kUnused
   BodyFrame frame;                    // facing, up, height (model space)
   Skeleton skeleton;                  // CMU joints; rest_local = offsets, identity rotations
   std::vector<Vec3> joints_model;     // #J rest joint positions, model space

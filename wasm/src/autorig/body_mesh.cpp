@@ -97,6 +97,77 @@ Status weld_mesh(const std::vector<Vec3>& positions, const std::vector<Triangle>
   return Status::success();
 }
 
+float keep_largest_shell(const BodyMesh& all, BodyMesh& main, std::vector<uint32_t>& nearest) {
+  nearest.assign(all.weld.size(), kUnused);
+  main = all;
+  if (all.shell_count <= 1) return 1.0f;
+  // Shells by union-find over the triangles, areas per shell root.
+  const size_t nw = all.positions.size();
+  std::vector<int> parent(nw);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const Triangle& t : all.triangles) {
+    parent[find_root(parent, t[1])] = find_root(parent, t[0]);
+    parent[find_root(parent, t[2])] = find_root(parent, t[0]);
+  }
+  std::vector<double> area(nw, 0.0);
+  double total = 0.0;
+  for (const Triangle& t : all.triangles) {
+    const Vec3& a = all.positions[t[0]];
+    const double A = 0.5 * (all.positions[t[1]] - a).cross(all.positions[t[2]] - a).norm();
+    area[find_root(parent, t[0])] += A;
+    total += A;
+  }
+  const int root = static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
+
+  // The main shell, renumbered.
+  std::vector<uint32_t> remap(nw, kUnused);
+  main.positions.clear();
+  main.triangles.clear();
+  for (const Triangle& t : all.triangles) {
+    if (find_root(parent, t[0]) != root) continue;
+    Triangle m;
+    for (int k = 0; k < 3; ++k) {
+      if (remap[t[k]] == kUnused) {
+        remap[t[k]] = static_cast<uint32_t>(main.positions.size());
+        main.positions.push_back(all.positions[t[k]]);
+      }
+      m[k] = remap[t[k]];
+    }
+    main.triangles.push_back(m);
+  }
+  main.shell_count = 1;
+  std::unordered_map<uint64_t, int> edge_use;
+  for (const Triangle& t : main.triangles)
+    for (int k = 0; k < 3; ++k) ++edge_use[uint64_t(std::min(t[k], t[(k + 1) % 3])) << 32 | std::max(t[k], t[(k + 1) % 3])];
+  main.boundary_edges = 0;
+  for (const auto& e : edge_use) main.boundary_edges += e.second == 1;
+
+  // Nearest main vertex of every other shell's vertex: main vertices sorted along x, each query
+  // scans outwards in x while the x gap alone is below the best distance found.
+  std::vector<uint32_t> order(main.positions.size());
+  std::iota(order.begin(), order.end(), 0u);
+  const std::vector<Vec3>& M = main.positions;
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return M[a].x() < M[b].x(); });
+  std::vector<uint32_t> closest(nw, kUnused);
+  for (size_t i = 0; i < all.weld.size(); ++i) {
+    const uint32_t w = all.weld[i];
+    main.weld[i] = w == kUnused ? kUnused : remap[w];
+    if (w == kUnused || remap[w] != kUnused) continue;
+    if (closest[w] == kUnused) {
+      const Vec3& p = all.positions[w];
+      const ptrdiff_t start =
+          std::lower_bound(order.begin(), order.end(), p.x(), [&](uint32_t b, float x) { return M[b].x() < x; }) - order.begin();
+      float best = std::numeric_limits<float>::max();
+      for (ptrdiff_t k = start; k < static_cast<ptrdiff_t>(order.size()) && M[order[k]].x() - p.x() < best; ++k)
+        if (const float d = (M[order[k]] - p).norm(); d < best) best = d, closest[w] = order[k];
+      for (ptrdiff_t k = start - 1; k >= 0 && p.x() - M[order[k]].x() < best; --k)
+        if (const float d = (M[order[k]] - p).norm(); d < best) best = d, closest[w] = order[k];
+    }
+    nearest[i] = closest[w];
+  }
+  return total > 0 ? static_cast<float>(area[root] / total) : 1.0f;
+}
+
 void welded_positions(const BodyMesh& body, const std::vector<Vec3>& input, std::vector<Vec3>& out) {
   out.assign(body.positions.size(), Vec3::Zero());
   std::vector<int> count(body.positions.size(), 0);

@@ -28,6 +28,13 @@ struct BodyMesh {
 // empty or non-finite mesh.
 Status weld_mesh(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles, BodyMesh& out);
 
+// The largest shell (by area) of a welded mesh as the body the rig is built on: `main` keeps
+// the input numbering, with the other shells' vertices mapped to kUnused (they neither cut rings
+// nor take part in the diffusion); nearest  #V (output): per input vertex of another shell the
+// main shell's welded vertex nearest to it in the rest pose (its skin weights are copied), kUnused
+// for every other input vertex; returns the main shell's share of the total area (1 for one shell).
+float keep_largest_shell(const BodyMesh& all, BodyMesh& main, std::vector<uint32_t>& nearest);
+
 // Welded positions of another shape of the same input topology: the mean of the input vertices
 // that merged into each welded vertex. input  #V; out  #W.
 void welded_positions(const BodyMesh& body, const std::vector<Vec3>& input, std::vector<Vec3>& out);

@@ -148,8 +148,10 @@ Status BoneHeatJob::run(SkinWeights& out) const {
   out.joints.assign(ninput, {0, 0, 0, 0});
   out.weights.assign(ninput, {1, 0, 0, 0});
   for (int i = 0; i < ninput; ++i) {
-    const uint32_t v = r.body.weld[i];
-    if (v == kUnused) continue;  // not part of the surface: follows the root
+    // A smaller shell's vertex takes the weights of its nearest body vertex; a vertex no triangle
+    // uses follows the root.
+    const uint32_t v = r.body.weld[i] != kUnused ? r.body.weld[i] : r.shell_nearest.empty() ? kUnused : r.shell_nearest[i];
+    if (v == kUnused) continue;
     const auto& t = top[v];
     const float sum = t[0].first + t[1].first + t[2].first + t[3].first;
     if (!(sum > 1e-6f)) {

@@ -4,8 +4,9 @@
 // d_i the distance from vertex i to its nearest bone, and p_j(i) = 1 where bone j is that bone.
 // Multiplied by the mass matrix the system is symmetric positive definite, factorised once and
 // solved once per bone. "Nearest" is taken within the vertex's body part (torso, each arm, each
-// leg), grown over the surface from the rings, so a hand hanging by the thigh does not claim it;
-// shells that no ring reaches use the Euclidean nearest bone.
+// leg), grown over the surface from the rings, so a hand hanging by the thigh does not claim it.
+// Only the body (the largest shell) diffuses; vertices of the other shells copy the weights of
+// their nearest body vertex (AutoRig::shell_nearest).
 #pragma once
 #include <array>
 #include <vector>

@@ -96,8 +96,14 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   Status s = validate();
   if (!s) return s;
   // 1. Weld, body frame.
-  s = weld_mesh(positions, triangles, rig.body);
+  BodyMesh welded;
+  s = weld_mesh(positions, triangles, welded);
   if (!s) return Status::error("rest mesh: " + s.message);
+  const float main_share = keep_largest_shell(welded, rig.body, rig.shell_nearest);
+  if (main_share < 0.5f)
+    return Status::error("the mesh has " + std::to_string(welded.shell_count) + " separate shells and the largest holds only " +
+                         std::to_string(std::lround(100 * main_share)) +
+                         "% of the surface: the auto-rig needs one body shell (the Poisson route takes any mesh)");
   s = detect_body_frame(rig.body, rig.frame);
   if (!s) return s;
   Builder b(rig);
@@ -348,7 +354,10 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   }
   for (int j = 0; j < J; ++j)
     if (rig.anchor_rings[j].empty()) return Status::error("joint '" + rig.skeleton.names[j] + "' has no cross-section to follow");
-  if (rig.body.shell_count > 1) rig.notes.push_back("the mesh has " + std::to_string(rig.body.shell_count) + " separate shells");
+  if (welded.shell_count > 1)
+    rig.notes.push_back("the mesh has " + std::to_string(welded.shell_count) + " separate shells: rigged the largest (" +
+                        std::to_string(std::lround(100 * main_share)) +
+                        "% of the surface); the others take the weights of the nearest body vertex");
   if (rig.body.boundary_edges > 0) rig.notes.push_back("the mesh is open (" + std::to_string(rig.body.boundary_edges) + " boundary edges)");
   return rig.skeleton.validate();
 }

@@ -130,6 +130,7 @@ Status PoissonInterpolator::prepare() {
 
   // Gradients of the hat functions on the reference, weighted by area: grad phi_a = n x (c - b) / 2A.
   corner_grad_.resize(static_cast<size_t>(nf));
+  mass_.assign(n_reduced, 0.0);
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<size_t>(nf) * 9);
   for (Eigen::Index f = 0; f < nf; ++f) {
@@ -140,6 +141,7 @@ Status PoissonInterpolator::prepare() {
     Eigen::Matrix3d g;
     for (int c = 0; c < 3; ++c) g.col(c) = n.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / two_area;
     corner_grad_[f] = 0.5 * two_area * g;
+    for (int c = 0; c < 3; ++c) if (reduced_[F(f, c)] >= 0) mass_[reduced_[F(f, c)]] += two_area / 6.0;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         const int ra = reduced_[F(f, a)], rb = reduced_[F(f, b)];
@@ -263,11 +265,12 @@ Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor> PoissonInterpolator::s
   return solver_.permutationPinv() * x;
 }
 
-// min E(x) s.t. V_c(x) = lerp of the keys' V_c (closed components c): x = x0 + lambda_c y on c,
-// where y = L^-1 g is the energy-cheapest direction for the volume gradient g, and lambda_c makes
-// the volume, linearised at x0, meet its goal: lambda_c = (goal - V_c(x0)) / (g(x0)^T y)_c.
-// y comes from the same pass over the factor as x0, so g there is taken from the interpolated
-// face deformations (dV/dp = sum over the corner's faces of (D e1 x D e2) / 6) instead of x0.
+// The least area-weighted displacement that gives each closed component c the linear
+// interpolation of the keys' volumes: x = x0 + lambda_c y on c with y = M^-1 g (M the lumped
+// vertex areas of the reference, g the volume gradient: an even offset along the normals), and
+// lambda_c making the volume, linearised at x0, meet its goal: lambda_c = (goal - V_c(x0)) /
+// (g(x0)^T y)_c. g in y is taken from the interpolated faces (no second solve); L^-1 g (the
+// energy-cheapest direction) measured the same on the tube at 1.6x the time per frame.
 void PoissonInterpolator::keep_volumes(int segment, double t, Eigen::Ref<RowsX3> x0, const RowsX3& y) const {
   auto at = [&](int v) -> Eigen::Vector3d {  // pinned vertices sit at the origin in the solve
     return reduced_[v] >= 0 ? Eigen::Vector3d(x0.row(reduced_[v])) : Eigen::Vector3d::Zero();
@@ -298,11 +301,10 @@ void PoissonInterpolator::evaluate(double u, Vertices& X) const {
   const std::vector<FaceKey>& b = face_keys_[k + 1];
   const std::vector<FaceSegment>& seg = face_segments_[k];
 
-  // Columns 0-2: div of the interpolated gradients; 3-5 (keep_volume): the volume gradient of
-  // the interpolated faces.
+  // rhs: div of the interpolated gradients; normal (keep_volume): the volume gradient of the
+  // interpolated faces, sum over a vertex's faces of (D e1 x D e2) / 6.
   const bool volume = keep_volume && std::find(component_closed_.begin(), component_closed_.end(), 1) != component_closed_.end();
-  using Rows6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
-  Rows6 rhs = Rows6::Zero(solver_.rows(), 6);
+  RowsX3 rhs = RowsX3::Zero(solver_.rows(), 3), normal = RowsX3::Zero(volume ? solver_.rows() : 0, 3);
   const Vertices& X0 = keys[0];
   for (Eigen::Index f = 0; f < nf; ++f) {
     const double h = seg[f].half_angle * t;
@@ -310,20 +312,17 @@ void PoissonInterpolator::evaluate(double u, Vertices& X) const {
     const Eigen::Matrix3d D = q.toRotationMatrix() * ((1.0 - t) * a[f].S + t * b[f].S);
     const Eigen::Matrix3d C = D * corner_grad_[f];
     for (int c = 0; c < 3; ++c)
-      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i).head<3>() += C.col(c).transpose();
+      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i) += C.col(c).transpose();
     if (!volume || !component_closed_[component_[F(f, 0)]]) continue;
     const Eigen::Vector3d e1 = X0.row(F(f, 1)) - X0.row(F(f, 0)), e2 = X0.row(F(f, 2)) - X0.row(F(f, 0));
     const Eigen::Vector3d g = (D * e1).cross(D * e2) / 6.0;
     for (int c = 0; c < 3; ++c)
-      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i).tail<3>() += g.transpose();
+      if (const int i = reduced_[F(f, c)]; i >= 0) normal.row(i) += g.transpose();
   }
-  RowsX3 solved;
+  RowsX3 solved = solve_rows<3>(rhs);
   if (volume) {
-    const Rows6 both = solve_rows<6>(rhs);
-    solved = both.leftCols<3>();
-    keep_volumes(k, t, solved, both.rightCols<3>());
-  } else {
-    solved = solve_rows<3>(rhs.leftCols<3>());
+    for (Eigen::Index i = 0; i < normal.rows(); ++i) normal.row(i) /= mass_[i];
+    keep_volumes(k, t, solved, normal);
   }
 
   X.resize(nv, 3);

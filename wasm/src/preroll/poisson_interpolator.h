@@ -11,14 +11,13 @@
 // key the solution therefore equals the key exactly (up to round-off). Vertices that no triangle
 // uses are blended linearly.
 //
-// Volume (keep_volume): the Poisson energy is minimised subject to each closed component's
-// enclosed volume following the linear interpolation of the keys' volumes (one Lagrange
-// multiplier per component, the volume linearised at the unconstrained solution; its direction
-// L^-1 g costs three more columns in the same pass over the factor). Without it the integrated
-// shape swells where the interpolated stretches are incompatible: by 3.1% on the tube bent 120
-// degrees and twisted 90 degrees, whose sheared faces turn past pi on their true path (the
-// shortest arcs send 33 of them the wrong way, which happens to offset the swelling: 1.8%).
-// At a key the correction is zero.
+// Volume (keep_volume): after the Poisson solve each closed component is offset along its
+// normals by the least area-weighted displacement that gives it the linear interpolation of the
+// keys' volumes (one multiplier per component, the volume linearised at the Poisson solution; no
+// second solve). Without it the integrated shape swells where the interpolated stretches are
+// incompatible: by 3.1% on the tube bent 120 degrees and twisted 90 degrees, whose sheared faces
+// turn past pi on their true path (the shortest arcs send 33 of them the wrong way, which happens
+// to offset the swelling: the paper's 1.8%). At a key the correction is zero.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -83,6 +82,7 @@ struct PoissonInterpolator {
   std::vector<std::vector<FaceKey>> face_keys_;          // #K x #F
   std::vector<std::vector<FaceSegment>> face_segments_;  // (#K-1) x #F
   std::vector<Eigen::Matrix3d> corner_grad_;             // #F: columns A_f * grad phi of corners 0,1,2
+  std::vector<double> mass_;                             // #reduced: lumped reference vertex areas
   std::vector<int> reduced_;                             // #V: index in the solve, -1 pinned/unused
   std::vector<int> component_;                           // #V: component id, -1 for unused vertices
   int component_count_ = 0;
