@@ -1,6 +1,7 @@
 // Native twin of the WASM pre-roll benchmark: preroll_bench TRIANGLES [FRAMES]
 // Poisson pre-roll of the generated tube (bend 120°, twist 90°) with about TRIANGLES triangles.
-// Prints {"triangles", "factor_s", "frames_per_s", "area_p95"} as JSON.
+// Default job (sign-consistent paths, volume kept). Prints {"triangles", "factor_s", "prepare_s",
+// "frames_per_s", "area_p95", "volume_deviation"} as JSON.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,9 +32,9 @@ int main(int argc, char** argv) {
   }
   const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PrerollSequence seq;
-  evaluate_sequence(job, PrerollMethod::poisson, seq);
-  std::printf("{\"triangles\": %ld, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f}\n",
+  evaluate_sequence(job, PrerollMethod::poisson, seq, false);
+  std::printf("{\"triangles\": %ld, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f, \"volume_deviation\": %.6f}\n",
               static_cast<long>(job.F.rows()), job.poisson.factor_seconds, prepare_s, 1.0 / seq.seconds_per_frame,
-              seq.area_p95);
+              seq.area_p95, seq.volume_deviation_max);
   return 0;
 }
