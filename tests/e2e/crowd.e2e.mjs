@@ -2,6 +2,7 @@
 // stairs in a pool of Web Workers, drawn with level of detail. Numbers come from the page's run
 // (window.__rigless.crowd), pictures from the canvas.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import { loadCore } from '../../wasm/js/core.mjs';
 import { defaultState, encodeState } from '../../web/app/state.mjs';
 import { defaultCrowd } from '../../web/views/crowd/crowd-state.mjs';
 import { canvasStats, launch, openPage, settled } from './browser.mjs';
@@ -113,5 +114,36 @@ describe('crowd mode', () => {
     await finished(again.page);
     await page.close();
     await again.page.close();
+  });
+
+  it('a loaded clip on a loaded ground: the workers get both, and the agents walk on that ground', async () => {
+    const core = await loadCore();
+    const walk = core.sample('walk').asset;
+    const bvh = walk.export('bvh', 0);
+    const frames = walk.info.clips[0].frames;
+    walk.dispose();
+    const { page } = await open();
+    await page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: Buffer.from(bvh.bytes) });
+    await expect.poll(() => page.locator('#content-label').innerText()).toContain('walk.bvh');
+    // A level ground 0.3 m up, as a loaded OBJ (two triangles, 60 m across).
+    const obj = 'v -30 0.3 -30\nv 30 0.3 -30\nv 30 0.3 30\nv -30 0.3 30\nf 1 3 2\nf 1 4 3\n';
+    await page.setInputFiles('#ground-input', { name: 'raised.obj', mimeType: 'text/plain', buffer: Buffer.from(obj) });
+    await expect.poll(async () => (await settled(page)).terrain.kind).toBe('mesh');
+    await page.selectOption('[data-control="mode"] select', 'crowd');
+    await page.locator('[data-crowd="count"] input').last().fill('6');
+    await page.locator('[data-crowd="count"] input').last().press('Enter');
+    await expect.poll(async () => (await run(page))?.total, { timeout: 30_000 }).toBe(6);
+    await finished(page);
+    expect(await errors(page)).toEqual([]);
+    const r = await run(page);
+    expect(r).toMatchObject({ done: 6, failed: 0, drawn: 6 });
+    // Every agent's lowest joint at mid-walk is on the raised ground (the input walks at y = 0).
+    const lowest = await page.evaluate((f) => __rigless.crowd.agents.map((_, i) => {
+      let y = Infinity;
+      for (let j = 0; __rigless.crowdJoint(i, f, j); ++j) y = Math.min(y, __rigless.crowdJoint(i, f, j)[1]);
+      return y;
+    }), Math.floor(frames / 2));
+    for (const y of lowest) expect(Math.abs(y - 0.3)).toBeLessThan(0.05);
+    await page.close();
   });
 });

@@ -114,6 +114,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     run.status = status;
     run.seconds = (performance.now() - run.t0) / 1000;
     progress.update(run);
+    redraw();
   }
 
   /** Starts the pool on the agents not yet adapted. */
@@ -150,6 +151,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       if (end.error) notice.error(`Crowd: ${end.error}. The agents done so far stay.`);
       if (r.failed) notice.error(`Crowd: ${r.failed} of ${r.total} agents could not be adapted (${r.firstError}).`);
       progress.update(r);
+      redraw(); // the last agents are drawn when the run says it is done
     });
   }
 
@@ -235,9 +237,9 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
     joint(i, f, j) {
-      const p = drawing?.joints[i];
-      if (!p) return null;
-      const k = (f * plan.skeleton.parents.length + j) * 3;
+      const p = drawing?.joints[i], J = plan?.skeleton.parents.length;
+      if (!p || !(j >= 0 && j < J && f >= 0 && f < plan.skeleton.frames)) return null;
+      const k = (f * J + j) * 3;
       return [p[k], p[k + 1], p[k + 2]];
     },
   };
