@@ -83,6 +83,32 @@ describe('pre-roll rig route and edits', () => {
     await page.close();
   });
 
+  it('side by side: the rig route beside the Poisson route (compare in the link), and off again', async () => {
+    const alone = await open(link({ frame: 12 }, mannequin()));
+    const alonePicture = await picture(alone.page);
+    await alone.page.close();
+    const { page, state } = await open(link({ frame: 12 }, mannequin({ 'preroll.compare': 'rig' })));
+    expect(state).toBe('ready');
+    expect(await errors(page)).toEqual([]);
+    const n = await numbers(page);
+    expect(n).toMatchObject({ method: 'poisson', compared: 'rig' });
+    expect((await settled(page)).params['preroll.compare']).toBe('rig');
+    const meshes = await page.evaluate(() => ['pre-roll mesh', 'pre-roll compared mesh'].map((name) => {
+      const o = window.rigless.view.scene.getObjectByName(name);
+      o.geometry.computeBoundingBox();
+      return { visible: o.visible, x: o.position.x, box: [o.geometry.boundingBox.min.x, o.geometry.boundingBox.max.x] };
+    }));
+    expect(meshes.map((m) => m.visible)).toEqual([true, true]);
+    // The compared mesh stands to the right of the shown one, not over it.
+    expect(meshes[1].box[0] + meshes[1].x).toBeGreaterThan(meshes[0].box[1]);
+    const both = await picture(page);
+    expect(both.checksum).not.toBe(alonePicture.checksum);
+    await page.selectOption('[data-param="preroll.compare"] select', 'none');
+    await expect.poll(async () => (await numbers(page)).compared).toBeNull();
+    expect(await page.evaluate(() => window.rigless.view.scene.getObjectByName('pre-roll compared mesh').visible)).toBe(false);
+    await page.close();
+  });
+
   it('Pose Fix: turning a joint of a key pose moves the mesh there, the fix is in the link, reset undoes it', async () => {
     const { page, state } = await open(link({ frame: 12 }, mannequin({ 'preroll.method': 'rig' })));
     expect(state).toBe('ready');

@@ -9,6 +9,7 @@ export default {
     { name: 'frames', default: 24, min: 2, max: 240, step: 1, unit: 'frames', help: 'Pre-roll length N: frame 0 is the aligned neutral, frame N the target' },
     { name: 'shape', default: 'tube', options: ['tube', 'mannequin', 'file'], help: 'Shapes: the tube straight into bent and twisted, the mannequin from its rest pose into the first frame of its walk, or a neutral and a target loaded from files (not carried by a link)' },
     { name: 'method', default: 'poisson', options: ['poisson', 'linear', 'rig'], help: 'Route: Poisson shape interpolation, linear vertex blending to compare, or the auto-rig route (skeleton from the neutral, key poses, skinning; human shapes only)' },
+    { name: 'compare', default: 'none', options: ['none', 'poisson', 'linear', 'rig'], help: 'Show a second route beside the first (+X), same frame and colour scale' },
     { name: 'ease', default: 'smooth', options: ['smooth', 'linear'], help: 'Timing from the neutral to the target: ease in/out or constant speed' },
     { name: 'hold', default: 0, min: 0, max: 120, step: 1, unit: 'frames', help: 'Frames the neutral is held at the start (must stay below N)' },
     { name: 'align', default: 'auto', options: ['auto', 'none', 'manual'], help: 'Rigidly align the neutral to the target first (Procrustes), not at all, or by the manual rotate / move / scale of the Pre-roll edits' },

@@ -20,7 +20,7 @@ export const PREROLL_FPS = 24; // the timeline's rate for pre-roll frames
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(1, 0.35, 0.9).normalize();
 
-const usesRig = (s) => s.params['preroll.method'] === 'rig' || s.preroll.via.some((v) => v.source === 'rig');
+const usesRig = (s) => s.params['preroll.method'] === 'rig' || s.params['preroll.compare'] === 'rig' || s.preroll.via.some((v) => v.source === 'rig');
 const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align : s.params['preroll.align']);
 /** The inputs of the Poisson route without its intermediate shapes. */
 const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
@@ -53,6 +53,7 @@ export function createPrerollView(core, scene, overlay) {
   let plain = null; // { key, preroll } or { key, error }: the Poisson route without intermediates (proposals)
   let rig = null; // { key, route } or { key, error }
   let mesh = null; // PrerollMesh of shapes.triangles
+  let beside = null; // PrerollMesh of the compared route, beside the shown one (preroll.compare)
   let skeleton = null; // SkeletonOverlay of rig.route
   let failedKey = '';
   let failedShapes = '';
@@ -157,6 +158,15 @@ export function createPrerollView(core, scene, overlay) {
       ' — pre-align or add an intermediate shape (Propose).';
   }
 
+  /** Frame f of a route → { ok, positions, deviation, frameP95 } (rig: the rig route must be built). */
+  function routeFrame(route, f) {
+    if (route === 'rig') return { ok: true, positions: rig.route.meshes[f], deviation: rig.route.figures.faceDeviation[f], frameP95: rig.route.figures.frameP95[f] };
+    const r = poisson.preroll.frame(f, route);
+    return r.ok ? { ok: true, positions: r.positions, deviation: r.faceDeviation, frameP95: r.measures.areaP95 } : r;
+  }
+  /** The compared route stands one and a quarter sequence widths to the right (+X). */
+  const besideOffset = () => 1.25 * Math.max(poisson.box.max.x - poisson.box.min.x, 0.5 * poisson.box.getSize(new THREE.Vector3()).length());
+
   /** The in-between frames of a route whose triangles cross (the core's check; cloth and hair break there). */
   function crossingWarning(route) {
     const frames = (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame);
@@ -222,8 +232,11 @@ export function createPrerollView(core, scene, overlay) {
           poisson = { key, ...r };
           if (nextShapes !== shapes || !mesh) {
             mesh?.dispose();
+            beside?.dispose();
             mesh = new PrerollMesh(nextShapes.triangles);
-            scene.scene.add(mesh.object);
+            beside = new PrerollMesh(nextShapes.triangles);
+            beside.object.name = 'pre-roll compared mesh';
+            scene.scene.add(mesh.object, beside.object);
           }
           shapes = nextShapes;
           shownKey = '';
@@ -245,22 +258,23 @@ export function createPrerollView(core, scene, overlay) {
       const f = Math.min(poisson.frames, Math.max(0, Math.round(s.frame)));
       const sel = controls?.selection;
       pickedJoint = rigShown && sel ? rig.route.names.indexOf(sel.joint) : -1;
-      const key = JSON.stringify([poisson.key, rigShown && rig.route.fixKey, route, f, pickedJoint, sel]);
+      const rigReady = rig?.route && rig.key === rigKey(s.params) && rig.route.frames === poisson.frames;
+      const wanted = s.params['preroll.compare'];
+      const compared = wanted !== 'none' && wanted !== route && (wanted !== 'rig' || rigReady) ? wanted : null;
+      const key = JSON.stringify([poisson.key, rigReady && rig.route.fixKey, route, compared, f, pickedJoint, sel]);
       if (key !== shownKey) {
-        let positions, deviation, frameP95;
-        if (rigShown) {
-          positions = rig.route.meshes[f];
-          deviation = rig.route.figures.faceDeviation[f];
-          frameP95 = rig.route.figures.frameP95[f];
-          skeleton.show(rig.route.joints[f], pickedJoint);
-        } else {
-          const r = poisson.preroll.frame(f, route);
-          if (!r.ok) return;
-          ({ positions, faceDeviation: deviation } = r);
-          frameP95 = r.measures.areaP95;
-        }
+        const r = routeFrame(route, f);
+        if (!r.ok) return;
+        const { positions, deviation, frameP95 } = r;
+        if (rigShown) skeleton.show(rig.route.joints[f], pickedJoint);
         mesh.show(positions, deviation);
         if (skeleton) skeleton.object.visible = visible && !!rigShown;
+        const other = compared && routeFrame(compared, f);
+        beside.object.visible = visible && !!other?.ok;
+        if (other?.ok) {
+          beside.show(other.positions, other.deviation);
+          beside.object.position.x = besideOffset();
+        }
         shown = { route, frame: f, positions };
         shownKey = key;
         const figures = (m) => ({ p95: sequenceOf(m).areaP95, volumeDeviationMax: sequenceOf(m).volumeDeviationMax });
@@ -273,7 +287,7 @@ export function createPrerollView(core, scene, overlay) {
         const centroid = [0, 1, 2].map((k) => positions.reduce((sum, x, i) => (i % 3 === k ? sum + x : sum), 0) / (positions.length / 3));
         numbers = {
           method: route, frame: f, frameP95, p95: mine.p95, volumeDeviationMax: mine.volumeDeviationMax, routes, centroid,
-          keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length,
+          keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length, compared: other?.ok ? compared : null,
           crossingFrames: route === 'rig' ? null : (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame),
           rig: rig ? (rig.route ? { joints: rig.route.names.length, keyFrames: rig.route.keys.map((k) => k.frame), targetError: rig.route.targetError } : { error: rig.error }) : null,
         };
@@ -289,14 +303,17 @@ export function createPrerollView(core, scene, overlay) {
     /** A camera { position, target } that frames the neutral and the target, or null. */
     cameraFraming() {
       if (!poisson) return null;
-      const center = poisson.box.getCenter(new THREE.Vector3());
-      const radius = Math.max(poisson.box.getSize(new THREE.Vector3()).length() / 2, 1e-3);
+      const box = poisson.box.clone();
+      if (store && store.get().params['preroll.compare'] !== 'none') box.union(poisson.box.clone().translate(new THREE.Vector3(besideOffset(), 0, 0)));
+      const center = box.getCenter(new THREE.Vector3());
+      const radius = Math.max(box.getSize(new THREE.Vector3()).length() / 2, 1e-3);
       const distance = (radius / Math.sin(THREE.MathUtils.degToRad(FOV / 2))) * 1.05;
       return { target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() };
     },
     setVisible(v) {
       visible = v;
       if (mesh) mesh.object.visible = v;
+      if (beside && !v) beside.object.visible = false;
       if (skeleton) skeleton.object.visible = v && shown?.route === 'rig';
       legend.setVisible(v && !!poisson);
       strip?.setVisible(v && !!poisson);
