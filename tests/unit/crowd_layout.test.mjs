@@ -4,6 +4,9 @@
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { placeClip } from '../../wasm/js/crowd/place.mjs';
+import { placePreset } from '../../wasm/js/terrain.mjs';
+import { crowdGround, crowdPreset } from '../../web/views/crowd/ground.mjs';
+import { defaultTerrain, presetOf } from '../../web/views/walk/terrain-state.mjs';
 import { MAX_AGENTS, defaultCrowd, validateCrowd } from '../../web/views/crowd/crowd-state.mjs';
 import { agentFrame, agentPoint, boundsOf, crowdBounds, layoutCrowd, unitRandom } from '../../web/views/crowd/layout.mjs';
 
@@ -159,6 +162,39 @@ describe('layout and the core agree on placement', () => {
     }
     expect(worst).toBeLessThan(1e-4);
     placed.asset.dispose();
+    input.dispose();
+  });
+});
+
+describe("the crowd's ground", () => {
+  it('is the walk view preset over the whole crowd, plus the brush strokes where they were painted', async () => {
+    const core = await loadCore();
+    const input = core.sample('walk').asset;
+    const terrain = { ...defaultTerrain(), kind: 'stairsUp' };
+    const placed = placePreset(core, input, presetOf(terrain), { clip: 0, ahead: terrain.ahead }).preset;
+    const b = { x0: -20, x1: 15, z0: -30, z1: 8 };
+    const preset = crowdPreset(placed, b, 600);
+    for (const [x, z] of [[b.x0, b.z0], [b.x1, b.z1], [b.x0, b.z1]]) expect(Math.hypot(x - placed.origin[0], z - placed.origin[2])).toBeLessThan(preset.extent);
+    const probe = (g, points) => g.project(new Float32Array(points.flatMap(([x, z]) => [x, 0, z])), { above: 50, below: 50 });
+    const stairs = crowdGround(core, terrain, placed, b, null, 600);
+    expect(stairs.ok).toBe(true);
+    // Far corners of the crowd have ground: the flat before the stairs, and the top of the stairs.
+    const top = 8 * terrain.riser;
+    const far = probe(stairs.ground, [[-19, -29], [14, 7.5]]);
+    expect(Array.from(far.hit)).toEqual([1, 1]);
+    expect(far.points[1]).toBeCloseTo(0, 3);
+    expect(far.points[4]).toBeCloseTo(top, 3);
+    // A stroke 3 m behind the start raises the ground by its strength at its centre, nothing 2 m away.
+    const stroke = { x: 0, z: -3, radius: 1, strength: 0.25 };
+    const painted = crowdGround(core, { ...terrain, strokes: [stroke] }, placed, b, null, 600);
+    const h = probe(painted.ground, [[0, -3], [2, -3], [14, 7.5]]);
+    expect(h.points[1]).toBeCloseTo(0.25, 2);
+    expect(h.points[4]).toBeCloseTo(0, 3);
+    expect(h.points[7]).toBeCloseTo(top, 1); // resampled: a cell from the riser at most
+    // Wide bumps get coarser, never more than the samples asked for.
+    const bumps = crowdPreset({ ...placed, kind: 'bumps', spacing: 0.1 }, { x0: -60, x1: 60, z0: -60, z1: 60 }, 600);
+    expect((2 * bumps.extent) / bumps.spacing).toBeLessThanOrEqual(600);
+    for (const g of [stairs, painted]) g.ground.dispose();
     input.dispose();
   });
 });
