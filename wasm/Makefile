@@ -53,8 +53,10 @@ $(BUILD)/native/%.o: %.cpp $(INCLUDE)/.stamp
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(NATIVE_FLAGS) -MMD -MP -c $< -o $@
 
+# Archives are made afresh: `ar rcs` on an old one keeps members of deleted sources (a stale
+# scaffold gltf.o once shadowed the real export_glb in native tools).
 $(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS))
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/native/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/native/librigless.a
 	@mkdir -p $(dir $@)
@@ -65,7 +67,7 @@ $(BUILD)/asan/%.o: %.cpp $(INCLUDE)/.stamp
 	$(NATIVE_CXX) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS))
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/asan/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/asan/librigless.a
 	@mkdir -p $(dir $@)
@@ -86,7 +88,7 @@ $(BUILD)/fuzz/%.o: %.cpp $(INCLUDE)/.stamp
 	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 
 $(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS))
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/fuzz/bin/%: $(FUZZ_DIR)/%.cpp $(FUZZ_DIR)/fuzz_load.h $(BUILD)/fuzz/librigless_io.a
 	@mkdir -p $(dir $@)

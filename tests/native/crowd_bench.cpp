@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
         st = export_glb(placed, 0, glb);
       }
       if (!st) {
-        ++failed;
+        if (failed++ == 0) std::fprintf(stderr, "crowd_bench: agent %d: %s\n", i, st.message.c_str());
         continue;
       }
       frames += placed.clips[0].frame_count;

@@ -198,6 +198,10 @@ describe('rigless adapt --agents', () => {
     expect(r.stderr.trim()).toBe("rigless: error: --workers must be a whole number in 1..256, got '0'");
     const c = rigless('adapt', 'sample:walk', '--agents', path, '--terrain', 'flat', '--out', join(tmp, 'x'));
     expect(c.stderr.trim()).toBe(`rigless: error: adapt --agents takes no CLIP (got 'sample:walk'): the clips are in ${path}`);
-    expect([r.status, c.status]).toEqual([2, 2]);
+    const g = rigless('adapt', '--agents', path, '--terrain', 'bumps:spacing=0.001', '--out', join(tmp, 'x'));
+    expect(g.stderr.trim()).toBe(
+      'rigless: error: --terrain bumps:spacing=0.001: ground preset bumps: need a positive wavelength, a finite amplitude and spacing >= 0.01 m');
+    expect([r.status, c.status, g.status]).toEqual([2, 2, 2]);
+    expect(existsSync(join(tmp, 'x'))).toBe(false);
   });
 });

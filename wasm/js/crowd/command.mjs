@@ -75,7 +75,7 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
   try {
     run = await runCrowd({ agents, ground, params, clip, unitScale, outDir, workers });
   } catch (e) {
-    ctx.fail(`--terrain ${flags.terrain}: ${e.message}`);
+    ctx.fail(e.ground ? `--terrain ${flags.terrain}: ${e.message}` : `adapt --agents: ${e.message}`);
   }
 
   const failed = run.results.map((r, i) => ({ ...r, index: i })).filter((r) => !r.ok);

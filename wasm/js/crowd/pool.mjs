@@ -11,7 +11,8 @@ export const defaultWorkers = () => availableParallelism();
  * params: terrain parameters { 'terrain.x': v }; clip: clip index in every agent's file;
  * outDir: where agent-NNNN.glb go (write false: export only, for benchmarks).
  * Resolves { results: [per agent, by index: { ok, file, ... } or { ok: false, error }],
- * workers, wallMs, triangles }; rejects when the ground cannot be built (nothing adapted).
+ * workers, wallMs, triangles }; rejects when the ground cannot be built (error.ground) or a worker
+ * dies (nothing more is adapted).
  * One agent failing never stops the others.
  */
 export function runCrowd({ agents, ground, params = {}, clip = 0, unitScale = 0, outDir = '.', write = true, workers = defaultWorkers(), onResult }) {
@@ -23,11 +24,11 @@ export function runCrowd({ agents, ground, params = {}, clip = 0, unitScale = 0,
   return new Promise((resolve, reject) => {
     const pool = [];
     let done = 0, triangles = 0, finished = false;
-    const finish = (error) => {
+    const finish = (error, ground = false) => {
       if (finished) return;
       finished = true;
       for (const w of pool) w.terminate();
-      if (error) reject(new Error(error));
+      if (error) reject(Object.assign(new Error(error), { ground }));
       else resolve({ results, workers: count, wallMs: performance.now() - t0, triangles });
     };
     const next = (w) => {
@@ -38,7 +39,7 @@ export function runCrowd({ agents, ground, params = {}, clip = 0, unitScale = 0,
       const w = new Worker(new URL('./worker.mjs', import.meta.url), { workerData: { ground, params, clip, unitScale, outDir, write } });
       pool[i] = w;
       w.on('message', (m) => {
-        if (m.type === 'failed') return finish(m.error);
+        if (m.type === 'failed') return finish(m.error, true);
         if (m.type === 'ready') {
           triangles = m.triangles;
           return next(w);
