@@ -26,13 +26,13 @@ const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filte
 /**
  * core, view (the WalkScene), store, notice: the page's; gui: the panel's lil-gui; overlay: the
  * element the progress bar goes in; source(): { character, content, meshGround } of the walk view.
- * Returns { sync(state, changed), show(state), setVisible(bool), cameraFraming(), numbers }.
+ * Returns { sync(state, changed), show(), setVisible(bool), cameraFraming(), numbers, joint(i, f, j) }.
  */
 export function createCrowdMode({ core, view, store, notice, gui, overlay, source }) {
   const groundView = new GroundView(view.scene);
   const progress = createProgress(overlay, { cancel: () => stop('cancelled'), resume: () => launch() });
   const panel = createCrowdPanel(gui, store, { run: () => start(store.get(), true) });
-  let plan = null; // { key, agents, bounds, setup, skeleton, ground } of the crowd shown
+  let plan = null; // { key, agents, bounds, setup, skeleton } of the crowd shown
   let drawing = null;
   let run = null; // { total, done, failed, status, seconds, workers, pool, firstError }
   let failedKey = '';
@@ -69,24 +69,26 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     for (let i = 0; i < p.length; i += J * 3) roots.push([p[i], p[i + 2]]);
     const agents = layoutCrowd(s.crowd, walk);
     const bounds = crowdBounds(agents, walk, boundsOf(roots, WALK_MARGIN));
-    if (s.terrain.kind === 'mesh' && !meshGround) return { ok: false, error: `the ground file '${s.terrain.meshName}' is not in this browser: load it again` };
+    const ground = crowdGround(core, s.terrain, placed.preset, bounds, meshGround, DISPLAY_SAMPLES);
+    if (!ground.ok) return ground;
     // The workers make the clip again: a sample by name, anything else from its GLB (that clip only).
     let sourceMessage, sourceClip = s.clip;
     if (content?.kind === 'sample') sourceMessage = { sample: content.name };
     else {
       const e = asset.export('glb', s.clip);
-      if (!e.ok) return e;
+      if (!e.ok) {
+        if (!ground.shared) ground.ground.dispose();
+        return e;
+      }
       sourceMessage = { bytes: e.bytes, name: 'crowd-clip.glb' };
       sourceClip = 0;
     }
-    const ground = crowdGround(core, s.terrain, placed.preset, bounds, meshGround, DISPLAY_SAMPLES);
-    if (!ground.ok) return ground;
     const setup = {
       type: 'setup', source: sourceMessage, clip: sourceClip, terrain: s.terrain, params: terrainParamsOf(s), placed: placed.preset,
       bounds, mesh: s.terrain.kind === 'mesh' ? meshGround.mesh() : null,
     };
     const skeleton = { parents: character.info.parents, frames: clip.frames, figureHeight: character.info.figureHeight };
-    return { ok: true, plan: { key, agents, bounds, setup, skeleton, ground } };
+    return { ok: true, plan: { key, agents, bounds, setup, skeleton }, ground };
   }
 
   function redraw() {
@@ -177,9 +179,9 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       }
       failedKey = '';
       drawing?.dispose();
-      if (plan && !plan.ground.shared) plan.ground.ground.dispose(); // a shared one is the walk view's loaded ground
+      groundView.set(r.ground.ground); // a copy of its triangles: the core's ground is not needed after
+      if (!r.ground.shared) r.ground.ground.dispose(); // a shared one is the walk view's loaded ground
       plan = r.plan;
-      groundView.set(plan.ground.ground);
       drawing = new CrowdDrawing(view.scene, plan.skeleton, plan.agents.length);
       sinks = new Array(plan.agents.length).fill(null);
       setVisible(visible);
