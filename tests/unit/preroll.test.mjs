@@ -121,6 +121,10 @@ describe('why the default keeps the volume (bend 120° + twist 90°)', () => {
     expect(s.volumeDeviationMax).toBeLessThanOrEqual(upTo(table[2].poissonVol, 0.01));
     expect(s.selfIntersections.length).toBeGreaterThan(0);
     expect(c.selfIntersections).toEqual([]);
+    // The check can be left out; the frames are the same.
+    const quick = shortest.sequence('poisson', { crossings: false });
+    expect(quick.selfIntersections).toEqual([]);
+    expect(quick.areaP95).toBe(s.areaP95);
     consistent.dispose();
     shortest.dispose();
   });

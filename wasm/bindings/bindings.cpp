@@ -774,12 +774,12 @@ class PrerollHandle {
   }
 
   // { ok, positions: Float32Array (N+1)*#V*3, measures: [...], areaP95, volumeDeviationMax, stepRatio, secondsPerFrame,
-  //   selfIntersections: [{ frame, pairs, faces: Uint32Array, centre: Float32Array 3 }] }
-  val sequence(const std::string& method) const {
+  //   selfIntersections: [{ frame, pairs, faces: Uint32Array, centre: Float32Array 3 }] (when crossings) }
+  val sequence(const std::string& method, bool crossings) const {
     pr::PrerollMethod m;
     if (Status s = check(0, method, m); !s) return error_value(s.message);
     pr::PrerollSequence seq;
-    pr::evaluate_sequence(*job_, m, seq);
+    pr::evaluate_sequence(*job_, m, seq, crossings);
     std::vector<float> all;
     all.reserve(seq.frames.size() * static_cast<size_t>(job_->neutral.size()));
     for (const Vertices& X : seq.frames)

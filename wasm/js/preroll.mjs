@@ -37,10 +37,11 @@ export class Preroll {
    * areaP95 (pooled over in-between frames), volumeDeviationMax, stepRatio (largest / median
    * per-frame max vertex step), secondsPerFrame, selfIntersections: [{ frame, pairs, faces:
    * Uint32Array, centre: Float32Array 3 }] (in-between frames whose triangles cross where the keys
-   * around them do not; triangles sharing a vertex or a rest position never count) }.
+   * around them do not; triangles sharing a vertex or a rest position never count; empty when
+   * options.crossings is false, which saves a grid pass per frame) }.
    */
-  sequence(method = 'poisson') {
-    return guarded(this.#core, () => this.#handle.sequence(method));
+  sequence(method = 'poisson', { crossings = true } = {}) {
+    return guarded(this.#core, () => this.#handle.sequence(method, crossings));
   }
   /** A proposed intermediate shape for key segment s (sign-consistent path) → { ok, frame, positions }. */
   propose(segment) {

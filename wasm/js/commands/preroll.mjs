@@ -193,7 +193,7 @@ export async function run(argv, ctx) {
     );
 
     if (flags.report) {
-      const baseline = method === 'linear' ? seq : preroll.sequence('linear');
+      const baseline = method === 'linear' ? seq : preroll.sequence('linear', { crossings: false });
       const summaryOf = (s) => ({ areaP95: s.areaP95, volumeDeviationMax: s.volumeDeviationMax, stepRatio: s.stepRatio });
       const report = {
         method,
