@@ -2,11 +2,9 @@
 // lays it, or the loaded ground, plus the brush strokes) made large enough for the whole crowd.
 // Core calls only, no three.js: the workers build it too. Returns { ok, ground, shared } or
 // { ok: false, error }; shared: it is the walk view's loaded ground (the caller must not dispose it).
-import { groundFromHeightField, groundFromPreset } from '../../../wasm/js/terrain.mjs';
-import { strokeFalloff } from '../walk/terrain-state.mjs';
+import { groundFromPreset } from '../../../wasm/js/terrain.mjs';
+import { paintedGround } from '../walk/painted-ground.mjs';
 
-const CELL = 0.05; // finest height field spacing (m), as the walk view's painted ground
-const PROBE_HEIGHT = 50; // rays sampling a ground start this far above and end this far below y = 0
 export const WORKER_SAMPLES = 600; // per side: the grounds the workers adapt on…
 export const DISPLAY_SAMPLES = 250; // … and the one the page draws (it must not stall the page)
 
@@ -21,24 +19,6 @@ export function crowdPreset(placed, b, samples) {
   return preset;
 }
 
-/** `base` plus the strokes, sampled over the bounds b (at most `samples` a side) as a height field. */
-function painted(core, base, strokes, b, samples) {
-  const cell = Math.max(CELL, (b.x1 - b.x0) / (samples - 1), (b.z1 - b.z0) / (samples - 1));
-  const nx = Math.ceil((b.x1 - b.x0) / cell) + 1, nz = Math.ceil((b.z1 - b.z0) / cell) + 1;
-  const dx = (b.x1 - b.x0) / (nx - 1), dz = (b.z1 - b.z0) / (nz - 1);
-  const points = new Float32Array(nx * nz * 3);
-  for (let iz = 0; iz < nz; ++iz)
-    for (let ix = 0; ix < nx; ++ix) points.set([b.x0 + ix * dx, 0, b.z0 + iz * dz], (iz * nx + ix) * 3);
-  const hits = base.project(points, { above: PROBE_HEIGHT, below: PROBE_HEIGHT });
-  const heights = new Float32Array(nx * nz);
-  for (let i = 0; i < nx * nz; ++i) {
-    let h = hits.hit[i] ? hits.points[i * 3 + 1] : 0; // no ground there: 0, as the walk view's
-    for (const s of strokes) h += s.strength * strokeFalloff(Math.hypot(points[i * 3] - s.x, points[i * 3 + 2] - s.z), s.radius);
-    heights[i] = h;
-  }
-  return groundFromHeightField(core, heights, nx, nz, b.x0, b.z0, dx, dz);
-}
-
 /**
  * The crowd's world ground over the bounds b: the preset `placed` (or, for kind 'mesh', the loaded
  * ground `meshGround`), and with brush strokes that ground plus the strokes as a height field.
@@ -51,7 +31,7 @@ export function crowdGround(core, terrain, placed, b, meshGround, samples) {
     base = { ok: true, ground: meshGround, shared: true };
   } else base = groundFromPreset(core, crowdPreset(placed, b, samples));
   if (!base.ok || !terrain.strokes.length) return base;
-  const r = painted(core, base.ground, terrain.strokes, b, samples);
+  const r = paintedGround(core, base.ground, terrain.strokes, b, samples);
   if (!base.shared) base.ground.dispose();
   return r;
 }

@@ -1,12 +1,12 @@
 // The walk view's ground: built from the state's terrain (a preset laid along the walk, or a loaded
 // mesh, plus brush strokes as a height field), drawn as a mesh, and painted on with the mouse.
 import * as THREE from 'three';
-import { groundFromHeightField, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
-import { MAX_STROKES, presetOf, strokeFalloff } from './terrain-state.mjs';
+import { groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
+import { paintedGround } from './painted-ground.mjs';
+import { MAX_STROKES, presetOf } from './terrain-state.mjs';
 
-const CELL = 0.05; // height field spacing (m) once strokes are painted
 const MARGIN = 2; // metres of ground around the walk's root path
-const PROBE_HEIGHT = 50; // rays sampling a ground for the height field start this far up
+const PAINT_SAMPLES = 400; // at most this many height-field samples a side once strokes are painted
 
 /** xz bounds of the root path of `clip`, padded: { x0, x1, z0, z1 }. */
 function walkBounds(asset, clip, margin = MARGIN) {
@@ -18,27 +18,6 @@ function walkBounds(asset, clip, margin = MARGIN) {
     z0 = Math.min(z0, p[i + 2]); z1 = Math.max(z1, p[i + 2]);
   }
   return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
-}
-
-/** A ground sampled on a grid over `b`, plus the strokes → groundFromHeightField result. */
-function paintedGround(core, base, b, strokes) {
-  const nx = Math.min(400, Math.ceil((b.x1 - b.x0) / CELL) + 1), nz = Math.min(400, Math.ceil((b.z1 - b.z0) / CELL) + 1);
-  const dx = (b.x1 - b.x0) / (nx - 1), dz = (b.z1 - b.z0) / (nz - 1);
-  const points = new Float32Array(nx * nz * 3);
-  for (let iz = 0; iz < nz; ++iz)
-    for (let ix = 0; ix < nx; ++ix) points.set([b.x0 + ix * dx, 0, b.z0 + iz * dz], (iz * nx + ix) * 3);
-  const hits = base.project(points, { above: PROBE_HEIGHT, below: PROBE_HEIGHT });
-  const heights = new Float32Array(nx * nz);
-  for (let i = 0; i < nx * nz; ++i) heights[i] = hits.hit[i] ? hits.points[i * 3 + 1] : 0;
-  for (const s of strokes) {
-    const r = s.radius;
-    const ix0 = Math.max(0, Math.floor((s.x - r - b.x0) / dx)), ix1 = Math.min(nx - 1, Math.ceil((s.x + r - b.x0) / dx));
-    const iz0 = Math.max(0, Math.floor((s.z - r - b.z0) / dz)), iz1 = Math.min(nz - 1, Math.ceil((s.z + r - b.z0) / dz));
-    for (let iz = iz0; iz <= iz1; ++iz)
-      for (let ix = ix0; ix <= ix1; ++ix)
-        heights[iz * nx + ix] += s.strength * strokeFalloff(Math.hypot(b.x0 + ix * dx - s.x, b.z0 + iz * dz - s.z), r);
-  }
-  return groundFromHeightField(core, heights, nx, nz, b.x0, b.z0, dx, dz);
 }
 
 /**
@@ -63,7 +42,7 @@ export function buildGround(core, asset, clip, terrain, meshGround) {
     if (!r.ok || !terrain.strokes.length) return r;
     base = r.ground;
   }
-  const r = paintedGround(core, base, walkBounds(asset, clip), terrain.strokes);
+  const r = paintedGround(core, base, terrain.strokes, walkBounds(asset, clip), PAINT_SAMPLES);
   if (base !== meshGround) base.dispose();
   return r;
 }
