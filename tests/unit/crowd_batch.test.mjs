@@ -72,7 +72,7 @@ describe('rigless adapt --agents', () => {
       expect(Number.isFinite(a.metrics.maxDrift)).toBe(true);
     }
     expect(report.agentFrames).toBe(report.agents.reduce((n, a) => n + a.frames, 0));
-    expect(report.inputs.agents).toMatch(/^[0-9a-f]{64}$/);
+    expect(report.inputs[0]).toMatchObject({ path: join(tmp, 'agents.json'), sha256: expect.stringMatching(/^[0-9a-f]{64}$/) });
   });
 
   it('writes GLBs with the input joints and frames, placed at position along heading, that validate', async () => {

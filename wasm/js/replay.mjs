@@ -25,7 +25,7 @@ export const inputPath = (path) => (path.startsWith('sample:') ? path : resolve(
 
 /**
  * A CLI context that records what a run reads and writes:
- * ctx.io = { inputs: [{ path, absolute, size, sha256 } or { path, builtin: true }], outputs: [{ path, size, sha256 }] }.
+ * ctx.io = { inputs: [{ path, absolute, size, sha256 } or { path, builtin: true }], outputs: [{ path, size, sha256, side? }] }.
  */
 export function recording(ctx) {
   const io = { inputs: [], outputs: [] };
@@ -45,11 +45,18 @@ export function recording(ctx) {
         io.inputs.push({ path, builtin: true });
         seen.add(path);
       }
-      return ctx.loadAsset.call(rec, path, options);
+      return ctx.loadAsset.call(this, path, options); // this: the outermost recording, so each one sees the read
     },
-    writeOutput(path, data) {
-      ctx.writeOutput(path, data);
-      io.outputs.push({ path, size: typeof data === 'string' ? Buffer.byteLength(data) : data.length, sha256: sha256(data) });
+    /** options.side: a file that is not an output of the run (a report), left out of the replay's check. */
+    writeOutput(path, data, options) {
+      ctx.writeOutput(path, data, options);
+      const size = typeof data === 'string' ? Buffer.byteLength(data) : data.length;
+      io.outputs.push({ path, size, sha256: sha256(data), ...(options?.side && { side: true }) });
+    },
+    /** A file another thread wrote (a crowd worker), { path, size, sha256 }: recorded as if written here. */
+    recordOutput(output) {
+      ctx.recordOutput?.(output);
+      io.outputs.push(output);
     },
   };
   return rec;
@@ -122,7 +129,7 @@ export async function replay(ctx, command, { positional, flags }, run) {
   if (flags.report) argv.push('--report', flags.report);
   const rec = recording(ctx);
   const code = await run(argv, rec);
-  const made = rec.io.outputs.filter((o) => o.path !== flags.report);
+  const made = rec.io.outputs.filter((o) => o.path !== flags.report && !o.side);
   const i = made.findIndex((o, k) => o.sha256 !== expected[k]?.sha256);
   const what = made.length !== expected.length
     ? `wrote ${made.length} file(s), the report has ${expected.length}`

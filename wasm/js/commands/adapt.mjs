@@ -22,10 +22,12 @@ export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [
   --tags T.json   manual contacts: [{ "point": "LeftToeBase" or index, "first": 10, "last": 40, "down": true }]
   --clip N        clip of CLIP to adapt (default 0)
 
-   or: rigless adapt --replay REPORT.json [--out OUT.glb] [--report R2.json] [--force]
+   or: rigless adapt --replay REPORT.json [--out OUT.glb|DIR] [--report R2.json] [--force]
   --replay R.json re-run the report's adaptation from the report alone (its inputs, checked by SHA-256,
                   and every parameter) and check the GLB has the recorded bytes; --out defaults to the
-                  recorded path; a missing or changed input is refused unless --force
+                  recorded path; a missing or changed input is refused unless --force (which needs a new
+                  --out); a crowd's DIR/crowd-report.json re-runs the crowd (the AGENTS.json, every clip
+                  and the ground checked) and checks every agent GLB (the same bytes on any --workers)
 
 ${agentsUsage}
 

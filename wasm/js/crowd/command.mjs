@@ -1,9 +1,13 @@
 // `rigless adapt --agents AGENTS.json --terrain GROUND --out DIR`: a crowd, each agent's clip
 // placed (place.mjs), adapted over the one ground on a worker pool (pool.mjs), one GLB per agent
-// in DIR and a report. Called by commands/adapt.mjs, which owns the flags.
-import { createHash } from 'node:crypto';
+// in DIR and a report that `rigless adapt --replay` repeats (replay.mjs): every input's SHA-256 (the
+// AGENTS.json, each clip file, a ground mesh), every parameter written out, and each GLB's SHA-256.
+// The bytes do not depend on --workers (each agent is adapted alone), so the replay leaves it out.
+// Called by commands/adapt.mjs, which owns the flags.
 import { join, resolve } from 'node:path';
 import { parseSetting } from '../params.mjs';
+import { inputPath, recording, reproducibility } from '../replay.mjs';
+import { terrainParams } from '../terrain.mjs';
 import { parseAgents } from './agents.mjs';
 import { defaultWorkers, runCrowd } from './pool.mjs';
 
@@ -14,13 +18,13 @@ export const usage = `   or: rigless adapt --agents AGENTS.json --terrain GROUND
                   turns to heading (0 = +Z, 90 = +X), and it holds its first pose for offset frames before it
                   moves; frames (optional) sets the output length (default: the clip's frames + offset).
                   Clip paths are relative to A.json. DIR gets agent-0000.glb ... and crowd-report.json
-                  (or --report); a preset GROUND lies at the origin along +Z. Exit 1 if any agent failed.
+                  (or --report; rigless adapt --replay takes it); a preset GROUND lies at the origin along +Z.
+                  Exit 1 if any agent failed.
   --workers N     worker threads, one WASM core each (default: the cores available, ${defaultWorkers()} here)`;
-
-const sha256 = (bytes) => createHash('sha256').update(bytes).digest('hex');
 
 /** flags: as commands/adapt.mjs parsed them; parsePreset: its --terrain preset parser. */
 export async function runAgents(positional, flags, ctx, parsePreset) {
+  ctx = recording(ctx);
   if (positional.length) ctx.fail(`adapt --agents takes no CLIP (got '${positional[0]}'): the clips are in ${flags.agents}`);
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
   if (!flags.out) ctx.fail('adapt --agents needs --out DIR');
@@ -39,17 +43,19 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
     if (!r.key.startsWith('terrain.')) ctx.fail(`--set ${s}: '${r.key}' is not a terrain parameter`);
     params[r.key] = r.value;
   }
+  const all = Object.fromEntries(Object.entries(terrainParams(params).params).map(([k, v]) => [`terrain.${k}`, v]));
 
   const agentsBytes = ctx.readInput(flags.agents);
   const parsed = parseAgents(new TextDecoder().decode(agentsBytes), flags.agents);
   if (!parsed.ok) ctx.fail(parsed.error);
   const { agents } = parsed;
 
-  // Every distinct clip is read and parsed here once, so a bad one stops the run before any work.
+  // Every distinct clip is read (and recorded) and parsed here once, so a bad one stops the run before any work.
   const maxFrames = ctx.core.limits().frames;
-  const clipSums = {};
+  const checked = new Set();
   for (const a of agents) {
-    if (a.path in clipSums) continue;
+    if (checked.has(a.path)) continue;
+    checked.add(a.path);
     const where = `${flags.agents}: agent ${a.index}: clip ${a.clip}`;
     let asset;
     try {
@@ -64,7 +70,6 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
     for (const b of agents)
       if (b.path === a.path && (b.frames < 0 ? frames + b.offset : b.frames) > maxFrames)
         ctx.fail(`${flags.agents}: agent ${b.index}: ${frames + b.offset} frames is over the limit of ${maxFrames}`);
-    clipSums[a.path] = a.path.startsWith('sample:') ? a.path : sha256(ctx.readInput(a.path));
   }
 
   const preset = parsePreset(flags.terrain, ctx.fail);
@@ -73,7 +78,7 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
   const outDir = resolve(flags.out);
   let run;
   try {
-    run = await runCrowd({ agents, ground, params, clip, unitScale, outDir, workers });
+    run = await runCrowd({ agents, ground, params: all, clip, unitScale, outDir, workers });
   } catch (e) {
     ctx.fail(e.ground ? `--terrain ${flags.terrain}: ${e.message}` : `adapt --agents: ${e.message}`);
   }
@@ -81,12 +86,15 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
   const failed = run.results.map((r, i) => ({ ...r, index: i })).filter((r) => !r.ok);
   const adaptedFrames = run.results.reduce((n, r) => n + (r.ok ? r.frames : 0), 0);
   const perCore = adaptedFrames / (run.wallMs / 1000) / run.workers;
+  for (const r of run.results) if (r.ok) ctx.recordOutput({ path: join(outDir, r.file), size: r.bytes, sha256: r.sha256 });
+  const argv = ['--agents', inputPath(flags.agents), '--terrain', preset ? flags.terrain : inputPath(flags.terrain), '--clip', String(clip),
+    '--unit-scale', String(unitScale), ...Object.entries(all).flatMap(([k, v]) => ['--set', `${k}=${v}`])];
+  const parameters = { agents: inputPath(flags.agents), terrain: flags.terrain, ground, clip, unitScale, params: all };
   const report = {
     agentsFile: flags.agents,
     terrain: flags.terrain,
     ground: { ...ground, triangles: run.triangles },
-    inputs: { agents: sha256(agentsBytes), terrain: preset ? flags.terrain : sha256(ctx.readInput(flags.terrain)), clips: clipSums },
-    params,
+    params: all,
     clip,
     workers: run.workers,
     wallMs: run.wallMs,
@@ -94,9 +102,10 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
     agentFramesPerSecondPerCore: perCore,
     failed: failed.length,
     agents: agents.map((a, i) => ({ index: i, clip: a.clip, position: [a.x, a.z], heading: a.heading, offset: a.offset, ...run.results[i] })),
+    ...reproducibility(ctx, { command: 'adapt', argv, out: flags.out, parameters }),
   };
   const reportPath = flags.report ?? join(outDir, 'crowd-report.json');
-  ctx.writeOutput(reportPath, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'));
+  ctx.writeOutput(reportPath, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'), { side: true });
   ctx.log(
     `adapted ${agents.length - failed.length} of ${agents.length} agents (${adaptedFrames} agent-frames) over ${flags.terrain} ` +
       `in ${(run.wallMs / 1000).toFixed(2)} s on ${run.workers} worker(s): ${perCore.toFixed(0)} agent-frames/s per core; ` +

@@ -4,6 +4,7 @@ import { parentPort, workerData } from 'node:worker_threads';
 import { join } from 'node:path';
 import { makeContext } from '../cli-context.mjs';
 import { loadCore } from '../core.mjs';
+import { sha256 } from '../replay.mjs';
 import { adapt, groundFromAsset, groundFromPreset } from '../terrain.mjs';
 import { placeClip } from './place.mjs';
 
@@ -38,7 +39,7 @@ function clipAsset(path) {
   return asset;
 }
 
-/** One agent → { ok, file, bytes, frames, fps, placement, metrics, notes, ms } or { ok: false, error }. */
+/** One agent → { ok, file, bytes, sha256 (of the GLB written), frames, fps, placement, metrics, notes, ms } or { ok: false, error }. */
 function runAgent(agent, ground) {
   const t0 = performance.now();
   const input = clipAsset(agent.path);
@@ -57,6 +58,7 @@ function runAgent(agent, ground) {
       ok: true,
       file: agent.file,
       bytes: glb.bytes.length,
+      ...(write && { sha256: sha256(glb.bytes) }), // for the report; a benchmark (no write) does not pay for it
       frames: info.frames,
       fps: info.fps,
       placement,
