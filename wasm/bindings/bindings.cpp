@@ -661,7 +661,7 @@ class PrerollHandle {
   // options: { neutral, triangles, target, targetTriangles?, via: [{ name, positions, triangles?, frame }],
   //            frames, hold, ease: 'linear'|'smooth', align: 'auto'|'similarity'|'none'|'matrix',
   //            matrix (16 column-major, model space), path: 'consistent'|'shortest', volume: 'keep'|'free',
-  //            nearPiDegrees }
+  //            nearPiDegrees, shotNext?, shotNextTriangles?, shotStep = 1, matchFrames = 8 }
   val setup(const val& o) {
     job_ = std::make_unique<pr::PrerollJob>();
     ready_ = false;
@@ -722,6 +722,14 @@ class PrerollHandle {
     if (volume != "keep" && volume != "free") return error_value("volume must be keep or free, got '" + volume + "'");
     job_->keep_volume = volume == "keep";
     if (!o["nearPiDegrees"].isUndefined()) job_->near_pi_degrees = o["nearPiDegrees"].as<double>();
+    if (!o["shotNext"].isUndefined() && !o["shotNext"].isNull()) {  // the shot's frame after the target
+      if (!preroll_shape(o["shotNext"], "the shot's next frame", job_->shot_next, error)) return error_value(error);
+      if (!o["shotNextTriangles"].isUndefined() && !o["shotNextTriangles"].isNull())
+        if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->shot_next, preroll_faces(o["shotNextTriangles"]), "the shot's next frame"); !s)
+          return error_value(s.message);
+      if (!o["shotStep"].isUndefined()) job_->shot_step = o["shotStep"].isNumber() ? o["shotStep"].as<double>() : -1.0;
+      if (!integer("matchFrames", 8, job_->match_frames)) return error_value(error);
+    }
     if (Status s = job_->prepare(); !s) return error_value(s.message);
     ready_ = true;
     return preroll_ok();
@@ -738,6 +746,7 @@ class PrerollHandle {
     for (int f : job_->key_frames) frames.call<void>("push", f);
     out.set("keyFrames", frames);
     out.set("closed", job_->closed);
+    out.set("matchFrames", job_->match_window);
     out.set("vertices", static_cast<int>(job_->neutral.rows()));
     out.set("triangles", static_cast<int>(job_->F.rows()));
     val near = val::array();

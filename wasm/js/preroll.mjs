@@ -18,6 +18,7 @@ export class Preroll {
   /**
    * { alignment: Float32Array 16 (column-major matrix applied to the neutral), factorSeconds,
    *   keyFrames: [frame of each key: neutral (= hold), intermediates, target (= N)], closed,
+ *   matchFrames (frames of the velocity match with options.shotNext, else 0),
    *   vertices, triangles, nearPi: [{ segment, fromFrame, toFrame, nearPiFaces, longWayFaces,
    *   maxAngleDegrees, centre: Float32Array 3, faces: Uint32Array }] }
    */
@@ -78,7 +79,11 @@ export class Preroll {
  *   frames (N), hold = 0, ease = 'linear' | 'smooth', align = 'auto' | 'similarity' | 'none' | 'matrix',
  *   matrix?: 16 numbers column-major, path = 'consistent' | 'shortest', nearPiDegrees = 165,
  *   volume = 'keep' (each closed shell's enclosed volume follows the linear interpolation of the
- *   keys' volumes: a constrained Poisson solve) | 'free' (the paper's unconstrained solve) }
+ *   keys' volumes: a constrained Poisson solve) | 'free' (the paper's unconstrained solve),
+ *   shotNext?: Float32Array #V*3, the shot's frame after the target (then the last matchFrames = 8
+ *   frames blend in the shot's per-vertex velocity (shotNext - target) * shotStep, so the pre-roll
+ *   meets the shot moving instead of stopping; the last step equals it exactly), shotNextTriangles?,
+ *   shotStep = 1 (pre-roll fps / shot fps) }
  * → { ok, preroll: Preroll } or { ok: false, error } (mismatched topology, degenerate triangles,
  *   bad frame numbers are errors naming the shape).
  */

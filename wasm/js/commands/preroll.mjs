@@ -27,6 +27,10 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
                      interpolation of the keys' volumes) or free (the paper's unconstrained solve)
   --ease E           linear (default) or smooth (ease in and out)
   --hold H           frames held on the neutral at the start (default 0)
+  --shot NEXT        the shot's frame after the target (same topology): the last frames take on
+                     the shot's per-vertex velocity instead of stopping at the target
+  --shot-fps F       frames per second of the shot (default --fps)
+  --match-frames W   frames before the target over which the velocity is blended in (default 8)
   --mesh NAME        the mesh to use in each file (default: the first)
   --unit-scale M     metres per file unit for OBJ (default: keep)
   --propose FILE     write a proposed intermediate shape (OBJ) for the first segment with
@@ -55,6 +59,9 @@ const spec = {
   propose: 'string',
   report: 'string',
   keys: 'string',
+  shot: 'string',
+  'shot-fps': 'string',
+  'match-frames': 'string',
   replay: 'string',
   force: 'boolean',
 };
@@ -127,6 +134,10 @@ export async function run(argv, ctx) {
     const s = loadShape(ctx, v.slice(0, at), flags.mesh, unitScale);
     return { name: v.slice(0, at), positions: s.positions, triangles: s.triangles, frame };
   });
+  const shot = flags.shot === undefined ? null : loadShape(ctx, flags.shot, flags.mesh, unitScale);
+  const shotFps = flags['shot-fps'] === undefined ? fps : Number(flags['shot-fps']);
+  if (!(shotFps > 0 && shotFps <= 1000)) ctx.fail(`--shot-fps must be a number in (0, 1000], got '${flags['shot-fps']}'`);
+  const matchFrames = flags['match-frames'] === undefined ? 8 : wholeNumber(ctx, 'match-frames', flags['match-frames']);
 
   const r = createPreroll(ctx.core, {
     neutral: neutral.positions,
@@ -140,12 +151,14 @@ export async function run(argv, ctx) {
     path: flags.path ?? 'consistent',
     volume: flags.volume ?? 'keep',
     ...parseAlign(ctx, flags.align),
+    ...(shot && { shotNext: shot.positions, shotNextTriangles: shot.triangles, shotStep: fps / shotFps, matchFrames }),
   });
   if (!r.ok) ctx.fail(r.error);
   const { preroll } = r;
   try {
     const { info } = preroll;
     ctx.log(`${info.vertices} vertices, ${info.triangles} triangles; factorised in ${(info.factorSeconds * 1000).toFixed(1)} ms`);
+    if (shot) ctx.log(`the last ${info.matchFrames} frames take on the velocity of ${flags.shot} (shot at ${shotFps} fps)`);
     for (const n of info.nearPi) {
       const where = Array.from(n.centre, (x) => x.toFixed(3)).join(', ');
       ctx.log(
@@ -208,6 +221,7 @@ export async function run(argv, ctx) {
         perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
         selfIntersections: seq.selfIntersections.map((c) => ({ ...c, centre: Array.from(c.centre), faces: Array.from(c.faces) })),
+        ...(shot && { velocityMatch: { shot: flags.shot, shotFps, frames: info.matchFrames, lastStepMismatch: lastStepMismatch(seq.positions, target.positions, shot.positions, fps / shotFps) } }),
         ...prerollReplay(ctx, flags, method),
       };
       ctx.writeOutput(flags.report, new TextEncoder().encode(`${JSON.stringify(report, null, 2)}\n`));
@@ -217,6 +231,20 @@ export async function run(argv, ctx) {
     preroll.dispose();
   }
   return 0;
+}
+
+// Largest per-vertex distance between the last pre-roll step and the shot's first step (scaled to
+// pre-roll frames), over the largest shot step: 0 when the velocity is met.
+function lastStepMismatch(positions, target, shot, shotStep) {
+  const n = target.length, last = positions.length - n;
+  let worst = 0, scale = 0;
+  for (let i = 0; i < n; i += 3) {
+    const d = [0, 1, 2].map((c) => (shot[i + c] - target[i + c]) * shotStep);
+    const e = [0, 1, 2].map((c) => positions[last + i + c] - positions[last - n + i + c] - d[c]);
+    worst = Math.max(worst, Math.hypot(...e));
+    scale = Math.max(scale, Math.hypot(...d));
+  }
+  return scale > 0 ? worst / scale : 0;
 }
 
 // The report's replay section: every flag that shapes the output with its default written out,
@@ -236,6 +264,9 @@ function prerollReplay(ctx, flags, method) {
     fps: flags.fps ?? '30',
     ease: flags.ease ?? 'linear',
     keys: method === 'rig' ? flags.keys ?? '2' : undefined,
+    shot: flags.shot === undefined ? undefined : inputPath(flags.shot),
+    'shot-fps': flags.shot === undefined ? undefined : flags['shot-fps'] ?? flags.fps ?? '30',
+    'match-frames': flags.shot === undefined ? undefined : flags['match-frames'] ?? '8',
     'unit-scale': flags['unit-scale'] ?? '0',
     out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
   };
@@ -243,6 +274,8 @@ function prerollReplay(ctx, flags, method) {
     method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path, volume: values.volume ?? null,
     ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
     keys: values.keys === undefined ? null : Number(values.keys), fps: Number(flags.fps ?? 30),
+    shot: flags.shot ?? null, shotFps: values.shot ? Number(values['shot-fps']) : null,
+    matchFrames: values.shot ? Number(values['match-frames']) : null,
   };
   return reproducibility(ctx, { command: 'preroll', argv: argvOf(spec, values), out: flags.out, parameters, side: [flags.propose] });
 }

@@ -37,6 +37,12 @@ Status PrerollJob::validate() const {
   }
   if (!(near_pi_degrees > 0 && near_pi_degrees <= 180))
     return Status::error("near_pi_degrees must be in (0, 180]");
+  if (shot_next.size()) {
+    if (Status s = check_same_topology(neutral, F, shot_next, Faces(), "the shot's next frame"); !s) return s;
+    if (!(shot_step > 0 && std::isfinite(shot_step)))
+      return Status::error("the shot step (pre-roll fps / shot fps) must be a positive number");
+    if (match_frames < 2) return Status::error("match_frames must be at least 2 (got " + std::to_string(match_frames) + ")");
+  }
   return Status::success();
 }
 
@@ -123,10 +129,39 @@ Status PrerollJob::prepare() {
     r.centre /= static_cast<double>(r.faces.size());
     near_pi.push_back(std::move(r));
   }
+
+  // 6. Velocity match: the window ends at the target and starts no earlier than the last key before it.
+  match_window = 0;
+  if (shot_next.size()) {
+    const int n = timing.frames, before = key_frames[key_frames.size() - 2];
+    match_window = std::min(match_frames, n - before);
+    if (match_window < 2)
+      return Status::error("matching the shot's velocity needs at least 2 frames between frame " + std::to_string(before) +
+                           " (the last key before the target) and the target at frame " + std::to_string(n));
+    const Vertices velocity = (shot_next - target) * shot_step;
+    Vertices X;
+    raw_frame(n - 1, PrerollMethod::poisson, X);
+    match_poisson_ = velocity - (target - X);
+    raw_frame(n - 1, PrerollMethod::linear, X);
+    match_linear_ = velocity - (target - X);
+  }
   return Status::success();
 }
 
 void PrerollJob::frame(int f, PrerollMethod method, Vertices& X) const {
+  raw_frame(f, method, X);
+  match_velocity(f, method, X);
+}
+
+void PrerollJob::match_velocity(int f, PrerollMethod method, Vertices& X) const {
+  const int n = timing.frames, w = match_window;
+  if (w < 2 || f <= n - w || f >= n) return;
+  const double s = (f - (n - w)) / static_cast<double>(w), last = 1.0 - 1.0 / w;
+  const double k = s * s * (s - 1.0) * w / (last * last);
+  X += k * (method == PrerollMethod::poisson ? match_poisson_ : match_linear_);
+}
+
+void PrerollJob::raw_frame(int f, PrerollMethod method, Vertices& X) const {
   const double u = timing.parameter(f);
   if (method == PrerollMethod::linear) {
     linear_blend(keys, key_times, u, X);

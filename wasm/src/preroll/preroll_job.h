@@ -5,7 +5,8 @@
 //   3. keys: aligned neutral at u = 0, the intermediate shapes at the parameters of their frames
 //      (section 5.3.4.2), the target at u = 1; timing maps frames to u (hold, ease);
 //   4. Poisson interpolation through the keys (factorised once), or the linear baseline;
-//   5. diagnostics: faces whose rotation nears pi per segment, with a proposed intermediate shape.
+//   5. diagnostics: faces whose rotation nears pi per segment, with a proposed intermediate shape;
+//   6. with the shot's next frame: the last frames take on the shot's velocity (match_velocity).
 #pragma once
 #include <Eigen/Geometry>
 #include <string>
@@ -69,6 +70,11 @@ struct PrerollJob {
   RotationPath path = RotationPath::consistent;
   bool keep_volume = true;          // closed components keep the interpolated volume (PoissonInterpolator)
   double near_pi_degrees = 165.0;   // rotation above which a face is reported
+  // The shot's frame after the target (#V by 3; empty: none). The pre-roll then meets the target
+  // with the shot's per-vertex velocity (shot_next - target) * shot_step instead of a stop.
+  Vertices shot_next;
+  double shot_step = 1.0;           // pre-roll frames per shot frame (pre-roll fps / shot fps)
+  int match_frames = 8;             // frames before the target over which the velocity is blended in
 
   Status validate() const;
   Status prepare();  // steps 1-5 up to the factorisation; frames are then evaluated on demand
@@ -81,6 +87,7 @@ struct PrerollJob {
   PoissonInterpolator poisson;
   std::vector<NearPiReport> near_pi;  // one per segment with flagged faces
   bool closed = false;              // the neutral, its seams welded, is closed (volume is meaningful)
+  int match_window = 0;             // frames of the velocity match (0: no shot_next)
 
   // f in 0..N; X  #V by 3 (output).
   void frame(int f, PrerollMethod method, Vertices& X) const;
@@ -99,6 +106,15 @@ struct PrerollJob {
   std::vector<int> weld_;                        // #V: vertex ids merged by position in every key
   Faces welded_F_;                               // #F by 3: F over weld_, what the solve sees
   std::vector<std::vector<uint64_t>> key_pairs_; // #K: crossing pairs already in each key
+  Vertices match_poisson_, match_linear_;        // #V by 3: shot velocity minus the last step, per method
+
+  void raw_frame(int f, PrerollMethod method, Vertices& X) const;
+  // Adds to frame f the velocity correction dv * h(s) * W / (1 - 1/W)^2 with h(s) = s^2 (s - 1), the
+  // Hermite basis of zero value and slope at the window's start and zero value, unit slope at the
+  // target (s = 1): it vanishes at both ends (keys stay exact) and makes the last step, X(N) - X(N-1),
+  // equal to the shot's step exactly. On the vertex result rather than the gradients because the
+  // velocity to match is per vertex and the correction is smooth and small against the motion.
+  void match_velocity(int f, PrerollMethod method, Vertices& X) const;
 };
 
 }  // namespace rigless::preroll
