@@ -2,7 +2,7 @@
 // message for the user; nothing here throws.
 const MAX_FILE_BYTES = 512 * 1024 * 1024;
 
-const baseName = (path) => decodeURIComponent(path.split(/[?#]/)[0].split('/').pop() || 'download');
+export const baseName = (path) => decodeURIComponent(path.split(/[?#]/)[0].split('/').pop() || 'download');
 
 async function fetchBytes(url) {
   let response;

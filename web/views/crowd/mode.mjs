@@ -5,8 +5,10 @@
 import * as THREE from 'three';
 import { placeClip } from '../../../wasm/js/crowd/place.mjs';
 import { placePreset } from '../../../wasm/js/terrain.mjs';
+import { download } from '../preroll/controls.mjs';
 import { GroundView } from '../walk/terrain.mjs';
 import { presetOf } from '../walk/terrain-state.mjs';
+import { agentsJson, clipPathOf } from './agents-file.mjs';
 import { validateCrowd } from './crowd-state.mjs';
 import { CrowdDrawing } from './draw.mjs';
 import { DISPLAY_SAMPLES, crowdGround } from './ground.mjs';
@@ -31,8 +33,8 @@ const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filte
 export function createCrowdMode({ core, view, store, notice, gui, overlay, source }) {
   const groundView = new GroundView(view.scene);
   const progress = createProgress(overlay, { cancel: () => stop('cancelled'), resume: () => launch() });
-  const panel = createCrowdPanel(gui, store, { run: () => start(store.get(), true) });
-  let plan = null; // { key, agents, bounds, setup, skeleton } of the crowd shown
+  const panel = createCrowdPanel(gui, store, { run: () => start(store.get(), true), downloadAgents });
+  let plan = null; // { key, agents, bounds, setup, skeleton, clipPath, clip } of the crowd shown
   let drawing = null;
   let run = null; // { total, done, failed, status, seconds, workers, pool, firstError }
   let failedKey = '';
@@ -88,7 +90,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       bounds, mesh: s.terrain.kind === 'mesh' ? meshGround.mesh() : null,
     };
     const skeleton = { parents: character.info.parents, frames: clip.frames, figureHeight: character.info.figureHeight };
-    return { ok: true, plan: { key, agents, bounds, setup, skeleton }, ground };
+    return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip }, ground };
   }
 
   function redraw() {
@@ -108,6 +110,14 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     });
   };
   view.controls.addEventListener('change', queueRedraw); // the level of detail follows the camera
+
+  /** The shown crowd as AGENTS.json, for `rigless adapt --agents` (agents-file.mjs). */
+  function downloadAgents() {
+    if (!plan) return notice.error('Crowd: there is no crowd to download yet.');
+    download(new TextEncoder().encode(agentsJson(plan.agents, plan.clipPath)), 'AGENTS.json', 'application/json');
+    notice.info(`Crowd: AGENTS.json has ${plan.agents.length} agents on ${plan.clipPath}; headless: rigless adapt --agents AGENTS.json ` +
+      `--terrain GROUND --out DIR${plan.clip ? ` --clip ${plan.clip}` : ''}.`);
+  }
 
   /** Stops a running pool; status 'cancelled' (the user's) or 'paused' (left the mode: resumes on return). */
   function stop(status) {

@@ -11,10 +11,10 @@ const CONTROLS = [
 ];
 const SEED_SLIDER_MAX = 9999; // the slider's range; a link may hold any seed up to 2^31 - 1
 
-/** gui: the panel's lil-gui; actions: { run() }. Returns { update(state) }. */
+/** gui: the panel's lil-gui; actions: { run(), downloadAgents() }. Returns { update(state) }. */
 export function createCrowdPanel(gui, store, actions) {
   const folder = gui.addFolder('Crowd');
-  const values = { run: actions.run };
+  const values = { run: actions.run, downloadAgents: actions.downloadAgents };
   const ctls = CONTROLS.map(([key, name, step]) => {
     const r = CROWD_RANGES[key];
     values[key] = r.min;
@@ -24,6 +24,7 @@ export function createCrowdPanel(gui, store, actions) {
     return c;
   });
   folder.add(values, 'run').name('Adapt again');
+  folder.add(values, 'downloadAgents').name('Download AGENTS.json').domElement.dataset.crowd = 'download-agents';
   folder.hide();
   let shownMode = null;
   return {
