@@ -15,7 +15,7 @@ beforeAll(async () => {
 
 const edits = {
   align: { rotate: [10, -20, 35], translate: [0.5, -1, 2], scale: 1.25 },
-  via: [{ source: 'proposed', frame: 12 }, { source: 'rig', at: 7, frame: 9 }],
+  via: [{ source: 'proposed', frame: 12 }, { source: 'rig', at: 7, frame: 9 }, { source: 'file', name: 'arm up.obj', frame: 5 }],
   fixes: [{ key: 1, joint: 'lhumerus', rotate: [0, 0, -60] }, { key: 2, joint: 'rradius', rotate: [45, 0, 0] }],
   files: { neutral: 'rest pose.obj', target: 'shot_0001.glb' },
 };
@@ -33,7 +33,7 @@ describe('pre-roll edits in the link', () => {
   it('bad parts fall back, bad entries are dropped, each with a problem', () => {
     const r = validatePreroll({
       align: { rotate: [0, 0, 500], translate: [0, 0, 0], scale: 1 },
-      via: [{ source: 'proposed', frame: 3 }, { source: 'file', frame: 2 }, { source: 'rig', frame: 4 }, { source: 'proposed', frame: 1.5 }],
+      via: [{ source: 'proposed', frame: 3 }, { source: 'file', frame: 2 }, { source: 'file', name: '', frame: 2 }, { source: 'rig', frame: 4 }, { source: 'proposed', frame: 1.5 }],
       fixes: [{ key: 0, joint: 'lfemur', rotate: [1, 2, 3] }, { key: 0, joint: '<script>', rotate: [0, 0, 0] }, { key: 99, joint: 'head', rotate: [0, 0, 0] }],
       files: { neutral: 7 },
       extra: 1,

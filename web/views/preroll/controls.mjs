@@ -3,7 +3,11 @@
 // move, remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write
 // state.preroll (preroll-state.mjs); what is selected for editing is not part of the result, so it
 // stays here.
+import { GIZMO_MODES } from './gizmo.mjs';
 import { MAX_VIA, setFix } from './preroll-state.mjs';
+
+/** What an intermediate shape is, for labels: 'rig frame 6', 'file arm.obj', 'proposed'. */
+export const viaLabel = (v) => (v.source === 'rig' ? `rig frame ${v.at}` : v.source === 'file' ? `file ${v.name}` : 'proposed');
 
 export function download(bytes, name, type) {
   const url = URL.createObjectURL(new Blob([bytes], { type }));
@@ -16,7 +20,7 @@ export function download(bytes, name, type) {
 
 /**
  * gui: the panel's lil-gui; store: the app store; view: the pre-roll view (proposal, rigNames,
- * rigKeyCount, loadShape, exportGlb, exportObj); notice: the page's notice.
+ * rigKeyCount, loadShape, loadIntermediate, gizmo, exportGlb, exportObj); notice: the page's notice.
  * Returns { update(state), select({ joint?, key?, via? }) }.
  */
 export function createPrerollControls(gui, store, view, notice) {
@@ -56,9 +60,11 @@ export function createPrerollControls(gui, store, view, notice) {
     ['tx', 'move X (m)', -5, 5, 0.01], ['ty', 'move Y (m)', -5, 5, 0.01], ['tz', 'move Z (m)', -5, 5, 0.01],
     ['scale', 'scale', 0.1, 10, 0.01],
   ].map(([k, name, lo, hi, step]) => tag(alignFolder.add(align, k, lo, hi, step).name(name).onChange(writeAlign), `align.${k}`));
+  const gizmo = { mode: 'translate' }; // the TransformControls' handle on the neutral: what a drag does
+  tag(alignFolder.add(gizmo, 'mode', GIZMO_MODES).name('gizmo').onChange((m) => view.gizmo?.setMode(m)), 'align.gizmo');
 
   // ---- intermediate shapes of the Poisson route ---------------------------------------------------
-  const via = { selected: -1, frame: 1, propose, fromRig, remove };
+  const via = { selected: -1, frame: 1, propose, fromRig, fromFile: () => viaInput.click(), remove };
   const viaFolder = folder.addFolder('Intermediate shapes (Poisson)');
   function addVia(entry, extra) {
     const list = get().via;
@@ -79,6 +85,22 @@ export function createPrerollControls(gui, store, view, notice) {
     addVia({ source: 'rig', at: f, frame: f }, { params: { 'preroll.method': 'poisson' } });
     notice.info(`Rig-route frame ${f} is now an intermediate shape of the Poisson route (shown).`);
   }
+  // A local file's mesh of the neutral's topology, at the current frame.
+  const viaInput = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.glb,.gltf', hidden: true, id: 'preroll-via-input' });
+  document.body.append(viaInput);
+  viaInput.addEventListener('change', async () => {
+    const file = viaInput.files[0];
+    viaInput.value = '';
+    if (!file) return;
+    const s = store.get();
+    const f = Math.round(s.frame);
+    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return notice.error(`Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`);
+    if (get().via.some((v) => v.frame === f)) return notice.error(`Frame ${f} has an intermediate shape already: move or remove it first.`);
+    const r = view.loadIntermediate(new Uint8Array(await file.arrayBuffer()), file.name);
+    if (!r.ok) return notice.error(`Intermediate shape ${file.name}: ${r.error}. The previous result stays.`);
+    addVia({ source: 'file', name: file.name, frame: f });
+    notice.info(`${file.name} is an intermediate shape at frame ${f}. A link cannot carry this local file: whoever opens it is told to load it.`);
+  });
   function remove() {
     const list = get().via;
     if (!(via.selected >= 0 && via.selected < list.length)) return;
@@ -87,6 +109,7 @@ export function createPrerollControls(gui, store, view, notice) {
   }
   tag(viaFolder.add(via, 'propose').name('Propose intermediate shape'), 'via.propose');
   tag(viaFolder.add(via, 'fromRig').name('Use this rig frame'), 'via.fromRig');
+  tag(viaFolder.add(via, 'fromFile').name('Add intermediate from file…'), 'via.fromFile');
   let viaSelect = tag(viaFolder.add(via, 'selected', { '-': -1 }).name('selected'), 'via.selected');
   const viaFrame = tag(viaFolder.add(via, 'frame', 1, 239, 1).name('frame of selected'), 'via.frame').onChange((frame) => {
     const list = get().via;
@@ -133,7 +156,7 @@ export function createPrerollControls(gui, store, view, notice) {
   function update(s) {
     // The toolbar's flag: what is shown cannot be carried by a link (as for a dropped file).
     const flag = document.getElementById('local-flag');
-    if (flag) flag.hidden = s.mode === 'preroll' ? s.params['preroll.shape'] !== 'file' : s.content.kind !== 'local';
+    if (flag) flag.hidden = s.mode === 'preroll' ? s.params['preroll.shape'] !== 'file' && !s.preroll.via.some((v) => v.source === 'file') : s.content.kind !== 'local';
     folder.show(s.mode === 'preroll');
     if (s.mode !== 'preroll') return;
     alignFolder.show(s.params['preroll.align'] === 'manual');
@@ -145,7 +168,7 @@ export function createPrerollControls(gui, store, view, notice) {
 
     const list = s.preroll.via;
     if (via.selected >= list.length) via.selected = list.length - 1;
-    const options = Object.fromEntries([['-', -1], ...list.map((v, i) => [`${i + 1}: ${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'} @ ${v.frame}`, i])]);
+    const options = Object.fromEntries([['-', -1], ...list.map((v, i) => [`${i + 1}: ${viaLabel(v)} @ ${v.frame}`, i])]);
     if (JSON.stringify(options) !== viaOptions) {
       viaOptions = JSON.stringify(options);
       viaSelect = tag(viaSelect.options(options).name('selected'), 'via.selected').onChange(() => update(store.get()));

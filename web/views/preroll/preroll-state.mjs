@@ -5,10 +5,11 @@
 //
 // preroll  { align: { rotate: [x, y, z] degrees (applied X then Y then Z), translate: [x, y, z] metres,
 //                     scale }                the neutral's matrix when preroll.align is 'manual'
-//            via: [{ source: 'proposed' | 'rig', at (rig only), frame }]
+//            via: [{ source: 'proposed' | 'rig' | 'file', at (rig only), name (file only), frame }]
 //                 intermediate shapes of the Poisson route, each at `frame`: 'proposed' is the core's
 //                 proposal (sign-consistent path) for the pre-roll without intermediates; 'rig' is
-//                 frame `at` of the rig route (with its pose fixes)
+//                 frame `at` of the rig route (with its pose fixes); 'file' a local file's mesh of the
+//                 neutral's topology (a link only names it, as for preroll.files)
 //            fixes: [{ key, joint, rotate: [x, y, z] }]
 //                 Pose Fix of the rig route: key pose `key` turns CMU joint `joint` by the rotation
 //                 vector `rotate` (degrees, in the joint's own frame)
@@ -16,7 +17,7 @@
 //                 cannot carry the files, only says which they were }
 export const MAX_VIA = 8;
 export const MAX_FIXES = 64;
-export const VIA_SOURCES = ['proposed', 'rig'];
+export const VIA_SOURCES = ['proposed', 'rig', 'file'];
 const MAX_FRAME = 240; // preroll.frames' maximum
 const MAX_KEY = 15;
 const RANGES = { rotate: [-180, 180], translate: [-100, 100], scale: [0.01, 100] };
@@ -43,9 +44,11 @@ export function validatePreroll(raw) {
   }
   if (raw.via !== undefined) {
     const list = Array.isArray(raw.via) ? raw.via : [];
-    const ok = (v) => isObject(v) && VIA_SOURCES.includes(v.source) && frameOk(v.frame) && (v.source !== 'rig' || frameOk(v.at));
+    const named = (v) => typeof v.name === 'string' && v.name.length > 0 && v.name.length <= 256;
+    const ok = (v) => isObject(v) && VIA_SOURCES.includes(v.source) && frameOk(v.frame) && (v.source !== 'rig' || frameOk(v.at)) && (v.source !== 'file' || named(v));
     const good = list.slice(0, MAX_VIA).filter(ok);
-    preroll.via = good.map((v) => (v.source === 'rig' ? { source: 'rig', at: v.at, frame: v.frame } : { source: 'proposed', frame: v.frame }));
+    const entry = { rig: (v) => ({ source: 'rig', at: v.at, frame: v.frame }), file: (v) => ({ source: 'file', name: v.name, frame: v.frame }), proposed: (v) => ({ source: 'proposed', frame: v.frame }) };
+    preroll.via = good.map((v) => entry[v.source](v));
     if (!Array.isArray(raw.via) || good.length !== list.length) problems.push(`preroll.via: bad or extra intermediate shapes dropped (at most ${MAX_VIA})`);
   }
   if (raw.fixes !== undefined) {

@@ -38,6 +38,27 @@ export function loadShape(core, which, bytes, name) {
   return { ok: true, name };
 }
 
+/** Intermediate shapes from local files: name → positions #V*3; version counts the loads. */
+export const fileIntermediates = { shapes: new Map(), version: 0 };
+
+/**
+ * Imports a local file's first mesh as an intermediate shape of `of` ({ neutral, triangles }): it must
+ * have the neutral's vertex count and triangles → { ok, name } or { ok: false, error } (nothing kept).
+ */
+export function loadIntermediate(core, bytes, name, of) {
+  const r = core.loadAsset(bytes, name);
+  if (!r.ok) return r;
+  const s = shapeOfAsset(r.asset, name);
+  r.asset.dispose();
+  if (!s.ok) return s;
+  const [v, f, nv, nf] = [s.positions.length / 3, s.triangles.length / 3, of.neutral.length / 3, of.triangles.length / 3];
+  if (v !== nv || f !== nf || s.triangles.some((x, i) => x !== of.triangles[i]))
+    return { ok: false, error: `${v} vertices and ${f} triangles${v === nv && f === nf ? ' in another order' : ''}, the neutral has ${nv} and ${nf}: an intermediate shape must share the neutral's topology` };
+  fileIntermediates.shapes.set(name, s.positions);
+  fileIntermediates.version++;
+  return { ok: true, name };
+}
+
 /**
  * params: the state's parameters; files: state.preroll.files (the names a link recorded)
  * → { ok, neutral #V*3, triangles #F*3, target #V*3, targetTriangles? } or { ok: false, error }.

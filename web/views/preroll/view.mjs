@@ -7,13 +7,14 @@
 // result and reports the error; a rig route that fails (not a human shape) leaves the Poisson route.
 import * as THREE from 'three';
 import { createPreroll } from '../../../wasm/js/preroll.mjs';
-import { createPrerollControls } from './controls.mjs';
+import { createPrerollControls, viaLabel } from './controls.mjs';
+import { createAlignGizmo } from './gizmo.mjs';
 import { createKeyStrip } from './keys.mjs';
 import { createLegend } from './legend.mjs';
 import { PrerollMesh } from './mesh.mjs';
 import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
-import { loadShape, sampleShapes, shapeKey } from './shapes.mjs';
+import { fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
 
 export const PREROLL_FPS = 24; // the timeline's rate for pre-roll frames
@@ -25,7 +26,8 @@ const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align
 /** The inputs of the Poisson route without its intermediate shapes. */
 const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
 /** … and with them (a rig-route shape depends on the rig and its fixes). */
-const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null]);
+const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null,
+  s.preroll.via.some((v) => v.source === 'file') ? fileIntermediates.version : null]);
 
 function prerollOptions(s, shapes, via = []) {
   const p = s.params;
@@ -47,6 +49,7 @@ export function createPrerollView(core, scene, overlay) {
   const legend = createLegend(overlay);
   let strip = null;
   let controls = null;
+  let gizmo = null; // TransformControls on the neutral for manual alignment (gizmo.mjs)
   let store = null;
   let shapes = null; // { key, neutral, triangles, target }
   let poisson = null; // { key, preroll, frames, box, sequences: { method: sequence result } }
@@ -96,9 +99,12 @@ export function createPrerollView(core, scene, overlay) {
   function viaShapes(s, forShapes) {
     const via = [];
     for (const [i, v] of s.preroll.via.entries()) {
-      const name = `intermediate ${i + 1} (${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'})`;
+      const name = `intermediate ${i + 1} (${viaLabel(v)})`;
       let positions;
-      if (v.source === 'rig') {
+      if (v.source === 'file') {
+        positions = fileIntermediates.shapes.get(v.name);
+        if (!positions) return { ok: false, error: `${name}: a link cannot carry files, load ${v.name} again (Add intermediate from file…) or remove it` };
+      } else if (v.source === 'rig') {
         if (!rig?.route) return { ok: false, error: `${name}: the rig route is not available${rig?.error ? ` (${rig.error})` : ''}` };
         positions = rig.route.meshes[v.at];
         if (!positions) return { ok: false, error: `${name}: the rig route has frames 0..${rig.route.frames}` };
@@ -145,7 +151,7 @@ export function createPrerollView(core, scene, overlay) {
       if (i > 0 && i < all.length - 1) return;
       out.push({ kind: 'key', frame, index: i, label: i === 0 ? `frame ${frame}: the aligned neutral` : `frame ${frame}: the target`, selected: false });
     });
-    via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${v.frame} (${v.source === 'rig' ? `rig frame ${v.at}` : 'proposed'})`, selected: sel.via === i }));
+    via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${v.frame} (${viaLabel(v)})`, selected: sel.via === i }));
     if (rig?.route && s.params['preroll.method'] === 'rig')
       rig.route.keys.forEach((k, i) => out.push({ kind: 'pose', frame: k.frame, index: i, label: `key pose ${i} at frame ${+k.frame.toFixed(2)} (Pose Fix)`, selected: sel.key === i }));
     return out;
@@ -317,12 +323,16 @@ export function createPrerollView(core, scene, overlay) {
       if (skeleton) skeleton.object.visible = v && shown?.route === 'rig';
       legend.setVisible(v && !!poisson);
       strip?.setVisible(v && !!poisson);
-      if (store) controls.update(store.get());
+      if (store) {
+        controls.update(store.get());
+        gizmo.update(store.get());
+      }
       scene.needsRender = true;
     },
     /** Adds the editing controls to the panel's gui and the key strip over the timeline's scrub bar. */
     attach(gui, appStore, notice, scrub) {
       store = appStore;
+      gizmo = createAlignGizmo(scene, store);
       controls = createPrerollControls(gui, store, view, notice);
       strip = createKeyStrip(overlay, scrub, (m) => {
         if (m.kind === 'via') controls.select({ via: m.index });
@@ -331,9 +341,13 @@ export function createPrerollView(core, scene, overlay) {
         shownKey = '';
       });
       store.subscribe((s, changed) => {
-        if (changed.has('preroll') || changed.has('params') || changed.has('mode')) controls.update(s);
+        if (changed.has('preroll') || changed.has('params') || changed.has('mode')) {
+          controls.update(s);
+          gizmo.update(s);
+        }
       });
       controls.update(store.get());
+      gizmo.update(store.get());
       strip.setVisible(visible && !!poisson);
     },
     /** The shown frame's deviation numbers and every route's figures, or null. */
@@ -354,6 +368,15 @@ export function createPrerollView(core, scene, overlay) {
       if (!p.preroll) return { ok: false, error: p.error };
       const r = p.preroll.propose(0);
       return r.ok ? { ok: true, frame: r.frame } : r;
+    },
+    /** The manual alignment's gizmo ({ update, setMode, controls }), once attached. */
+    get gizmo() {
+      return gizmo;
+    },
+    /** Loads a local file's first mesh as an intermediate shape (the shown neutral's topology) → { ok, name } or { ok: false, error }. */
+    loadIntermediate(bytes, name) {
+      if (!shapes) return { ok: false, error: 'no pre-roll is shown' };
+      return loadIntermediate(core, bytes, name, shapes);
     },
     /** Loads a local file's first mesh as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
     loadShape(which, bytes, name) {
