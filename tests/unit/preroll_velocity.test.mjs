@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import * as command from '../../wasm/js/commands/preroll.mjs';
+import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
 import { quietContext, writeTubeObjs } from './run_fixtures.mjs';
 import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
 import { bboxDiagonal, maxDistance } from './geometry.mjs';
@@ -117,5 +118,37 @@ describe('rigless preroll --shot', () => {
     expect(mismatch(lastStep, shotStep)).toBeLessThan(0.03);
     expect(await command.run(['--replay', report, '--out', join(dir, 'again', 'p.%02d.obj')], quietContext(core))).toBe(0);
     expect(Buffer.compare(readFileSync(join(dir, 'again', 'p.11.obj')), readFileSync(join(dir, 'seq', 'p.11.obj')))).toBe(0);
+  });
+});
+
+describe('velocity match on the mannequin walk', () => {
+  // The walk's fastest vertex (a foot) moves 12 cm per frame: the last step is that by design, so the
+  // continuity rule holds for a pre-roll whose own steps are not far below it (12 frames: ratio 1.9;
+  // 24 frames: 3.6, the shot's foot outpaces the pre-roll's median step more than 3 times).
+  it('the rest pose meets walk frame 0 moving as from frame 0 to frame 1', () => {
+    const s = core.sample('walk');
+    const fps = s.asset.info.clips[0].fps;
+    const mesh = s.asset.mesh(0);
+    const [f0, f1] = [0, 1].map((f) => skinAssetMesh(core, s.asset, 0, 0, f).positions);
+    s.asset.dispose();
+    const options = { neutral: mesh.positions, triangles: mesh.indices, target: f0, frames: 12, ease: 'smooth' };
+    const sequence = (extra) => {
+      const r = createPreroll(core, { ...options, ...extra });
+      if (!r.ok) throw new Error(r.error);
+      const seq = r.preroll.sequence('poisson', { crossings: false });
+      r.preroll.dispose();
+      return seq;
+    };
+    const shot = f1.map((x, i) => x - f0[i]); // the pre-roll at the walk's fps: one shot frame per step
+    const plain = sequence({});
+    const matched = sequence({ shotNext: f1, shotStep: 1 });
+    const count = f0.length;
+    const before = mismatch(step(plain.positions, 12, count), shot);
+    const after = mismatch(step(matched.positions, 12, count), shot);
+    console.log(`mannequin walk at ${fps} fps: last-step mismatch ${(before * 100).toFixed(1)}% -> ${(after * 100).toFixed(2)}%, step ratio ${plain.stepRatio.toFixed(2)} -> ${matched.stepRatio.toFixed(2)}`);
+    expect(before).toBeGreaterThan(0.5);
+    expect(after).toBeLessThan(0.03);
+    expect(maxDistance(matched.positions.subarray(12 * count), f0)).toBeLessThan(1e-5 * bboxDiagonal(f0));
+    expect(matched.stepRatio).toBeLessThanOrEqual(3);
   });
 });
