@@ -124,6 +124,50 @@ describe('walk view', () => {
     await page.close();
   });
 
+  it('an edit is adapted in the worker with its stage shown; quick edits end on the last one', async () => {
+    const { page } = await open();
+    expect(await page.evaluate(() => __rigless.worker)).toBe(true);
+    const before = await probe(page);
+    await page.evaluate(() => {
+      window.__stages = [];
+      const el = document.getElementById('adapt-status');
+      new MutationObserver(() => el.dataset.stage && __stages.push(el.dataset.stage)).observe(el, { attributes: true });
+    });
+    await page.selectOption('[data-terrain="kind"] select', 'slope');
+    const slope = await adaptedAfter(page, before.adapts);
+    expect(Math.abs(slope.rootY - before.rootY)).toBeGreaterThan(0.05);
+    expect(await page.evaluate(() => __stages)).toEqual(expect.arrayContaining(['waiting', 'ground', 'adapting', 'exporting']));
+    expect(await page.locator('#adapt-status').isHidden()).toBe(true);
+    // A second edit while the first one is in the worker: the result shown is the last edit's.
+    const seen = await page.evaluate(() => __stages.length);
+    await page.selectOption('[data-terrain="kind"] select', 'stairsDown');
+    await expect.poll(() => page.evaluate((n) => __stages.slice(n).includes('ground'), seen)).toBe(true);
+    await page.selectOption('[data-terrain="kind"] select', 'flat');
+    await expect.poll(() => page.evaluate(() => __rigless.pending), { timeout: 20_000 }).toBe(false);
+    const last = await probe(page);
+    await expect.poll(async () => (await terrainOf(page)).kind).toBe('flat');
+    const again = await open(await page.evaluate(() => location.hash));
+    const reopened = await probe(again.page); // adapted on the page at load: the same numbers
+    expect(reopened.metrics).toEqual(last.metrics);
+    expect(reopened.rootY).toBe(last.rootY);
+    expect(reopened.vertices).toBe(last.vertices);
+    expect(await errors(page)).toEqual([]);
+    await page.close();
+    await again.page.close();
+  });
+
+  it('without the worker (its script cannot load) edits are adapted on the page', async () => {
+    const { page: p2, state } = await openPage(browser, inject('baseUrl'), { before: (pg) => pg.route(/adapt-worker[^/]*\.js/, (route) => route.abort()) });
+    expect(state).toBe('ready');
+    const before = await probe(p2);
+    await p2.selectOption('[data-terrain="kind"] select', 'flat');
+    const flat = await adaptedAfter(p2, before.adapts);
+    expect(await p2.evaluate(() => __rigless.worker)).toBe(false);
+    expect(before.rootY - flat.rootY).toBeGreaterThan(0.3);
+    expect(await errors(p2)).toEqual([]);
+    await p2.close();
+  });
+
   it('a bad ground file gives a notice and keeps the previous result', async () => {
     const { page } = await open();
     const before = await probe(page);

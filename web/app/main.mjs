@@ -2,7 +2,7 @@
 // Order of a page load: read the link → load the core → show the content → apply the link's view
 // → draw one frame → body[data-state] = 'ready' (or 'error' when nothing can be shown).
 import { loadCore } from '../../wasm/js/core.mjs';
-import { adapt, analyse, groundFromAsset } from '../../wasm/js/terrain.mjs';
+import { groundFromAsset } from '../../wasm/js/terrain.mjs';
 import { Character } from '../views/walk/character.mjs';
 import { createContactTracks } from '../views/walk/contacts.mjs';
 import { createMetrics } from '../views/walk/metrics.mjs';
@@ -11,7 +11,10 @@ import { createPrerollView } from '../views/preroll/view.mjs';
 import { createCrowdMode } from '../views/crowd/mode.mjs';
 import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
-import { GroundView, attachBrush, buildGround } from '../views/walk/terrain.mjs';
+import { adaptWalk } from '../views/walk/adapt-job.mjs';
+import { startAdaptWorker } from '../views/walk/adapt-client.mjs';
+import { createAdaptStatus } from '../views/walk/adapt-status.mjs';
+import { GroundView, attachBrush } from '../views/walk/terrain.mjs';
 import { MAX_STROKES, MAX_TAGS } from '../views/walk/terrain-state.mjs';
 import { describeContent, loadContent } from './content.mjs';
 import { createNotice } from './notice.mjs';
@@ -133,19 +136,10 @@ async function start() {
   const inputsKey = (s) => JSON.stringify([s.clip, { ...s.terrain, brush: 0, show: 0 }, Object.entries(s.params).filter(([k]) => k.startsWith('terrain.'))]);
   const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filter(([k]) => k.startsWith('terrain.')));
 
-  /** The state's tags (by foot joint name, as links keep them) → the core's (by point index). */
-  function coreTags(asset, s) {
-    if (!s.terrain.tags.length) return [];
-    const an = analyse(core, asset, { clip: s.clip, params: terrainParamsOf(s) });
-    const index = new Map((an.ok ? an.points : []).map((p, i) => [p.name, i]));
-    return s.terrain.tags.filter((t) => index.has(t.point)).map((t) => ({ ...t, point: index.get(t.point) }));
-  }
-
   function clearAdapted() {
     if (adapted) {
       view.scene.remove(adapted.character.group);
       adapted.character.dispose();
-      if (adapted.ground !== meshGround) adapted.ground.dispose();
     }
     adapted = null;
     groundView.clear();
@@ -153,50 +147,108 @@ async function start() {
     metrics.update(null);
   }
 
+  /** An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }. */
+  function showAdapted(s, { glb, report, groundMesh }) {
+    const loaded = core.loadAsset(glb, 'adapted.glb');
+    if (!loaded.ok) return { ok: false, error: `The adapted clip could not be read back: ${loaded.error}` };
+    clearAdapted();
+    const character = new Character(loaded.asset);
+    view.scene.add(character.group);
+    adapted = { character, report };
+    groundView.setMesh(groundMesh);
+    adaptKey = inputsKey(s);
+    adapts++;
+    tracks.update(report, character.info.clips[0]?.frames ?? 1, store.get().terrain.tags);
+    metrics.update(report);
+    applyParams(store.get().params);
+    poseDirty = true;
+    return { ok: true };
+  }
+
   /**
-   * Adapts the shown clip onto the state's terrain (with `ground` as the loaded ground file).
-   * On success the result replaces the shown one; on failure nothing changes. → { ok, error }.
+   * Adapts the shown clip onto the state's terrain (with `ground` as the loaded ground file) on
+   * this thread. On success the result replaces the shown one; on failure nothing changes. → { ok, error }.
    */
   function adaptNow(s = store.get(), ground = meshGround) {
+    adaptWorker?.drop(); // a result still coming from the worker is older than this one
+    adaptStatus.hide();
     const original = view.character;
     const clip = original?.info.clips[s.clip];
     if (!clip || clip.frames < 2) {
       clearAdapted();
       return { ok: true };
     }
-    const g = buildGround(core, original.asset, s.clip, s.terrain, ground);
-    if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
-    const r = adapt(core, original.asset, g.ground, { clip: s.clip, params: terrainParamsOf(s), tags: coreTags(original.asset, s) });
-    if (!r.ok) {
-      if (!g.shared) g.ground.dispose();
-      return { ok: false, error: `Adapting to the terrain failed: ${r.error}` };
-    }
-    const previousMesh = meshGround;
+    const r = adaptWalk(core, original.asset, { clip: s.clip, terrain: s.terrain, params: terrainParamsOf(s) }, ground);
+    if (!r.ok) return r;
+    const shown = showAdapted(s, r);
+    if (!shown.ok) return shown;
+    if (meshGround && meshGround !== ground) meshGround.dispose();
     meshGround = ground;
-    clearAdapted();
-    if (previousMesh && previousMesh !== ground) previousMesh.dispose();
-    const character = new Character(r.asset);
-    view.scene.add(character.group);
-    adapted = { character, report: r.report, ground: g.ground };
-    groundView.set(g.ground);
-    adaptKey = inputsKey(s);
-    adapts++;
-    tracks.update(r.report, character.info.clips[0]?.frames ?? 1, s.terrain.tags);
-    metrics.update(r.report);
-    applyParams(s.params);
-    poseDirty = true;
-    return { ok: true };
+    return shown;
   }
+
+  // Edits are adapted in a Web Worker (adapt-worker.mjs); a new content, a loaded ground file and
+  // browsers without module workers use adaptNow. The worker gets the sample by name, else the
+  // shown clip as GLB (exported once per content and clip), and the loaded ground file's bytes.
+  const failedAdapt = (s, error) => {
+    notice.error(`${error} The previous result stays.`);
+    adaptKey = inputsKey(s); // not retried until the inputs change again
+  };
+  let adaptWorker = null, wantedKey = '', clipSource = null, clipKeys = 0, meshFile = null, groundKeys = 0;
+  const adaptStatus = createAdaptStatus(document.body);
+  adaptWorker = startAdaptWorker({
+    stage: (stage) => adaptStatus.show(stage),
+    done: (m, s) => {
+      adaptStatus.hide();
+      const r = showAdapted(s, m);
+      if (!r.ok) failedAdapt(s, r.error);
+    },
+    failed: (error, s) => {
+      adaptStatus.hide();
+      failedAdapt(s, error);
+    },
+    dead: (error) => {
+      adaptWorker = null;
+      adaptStatus.hide();
+      console.warn(`Rigless: adapting on the page instead of a worker (${error})`);
+      wantedKey = '';
+      readapt();
+    },
+  });
+  const workerSource = (s) => {
+    const content = shownContent, character = view.character;
+    if (content?.kind === 'sample') return { key: `sample:${content.name}`, sample: content.name, clip: s.clip };
+    if (clipSource?.character !== character || clipSource.clip !== s.clip) {
+      const e = character.asset.export('glb', s.clip);
+      if (!e.ok) return null;
+      clipSource = { character, clip: s.clip, key: `clip:${++clipKeys}`, bytes: e.bytes };
+    }
+    return { key: clipSource.key, bytes: clipSource.bytes, name: 'walk-clip.glb', clip: 0 };
+  };
+
   function readapt() {
     clearTimeout(adaptTimer);
     adaptTimer = null;
     const s = store.get();
-    if (inputsKey(s) === adaptKey) return;
-    const r = adaptNow(s);
-    if (!r.ok) {
-      notice.error(`${r.error} The previous result stays.`);
-      adaptKey = inputsKey(s); // not retried until the inputs change again
+    const key = inputsKey(s);
+    if (key === adaptKey) {
+      adaptWorker?.drop();
+      adaptStatus.hide();
+      wantedKey = '';
+      return;
     }
+    const clip = view.character?.info.clips[s.clip];
+    const source = adaptWorker && clip && clip.frames >= 2 && (s.terrain.kind !== 'mesh' || meshFile) ? workerSource(s) : null;
+    if (source) {
+      if (key === wantedKey && adaptWorker.busy) return;
+      wantedKey = key;
+      adaptStatus.show('waiting');
+      const { clip: workerClip, ...src } = source;
+      adaptWorker.run({ source: src, mesh: s.terrain.kind === 'mesh' ? meshFile : null, clip: workerClip, terrain: s.terrain, params: terrainParamsOf(s) }, s);
+      return;
+    }
+    const r = adaptNow(s);
+    if (!r.ok) failedAdapt(s, r.error);
   }
   const scheduleReadapt = () => {
     clearTimeout(adaptTimer);
@@ -222,7 +274,8 @@ async function start() {
     const file = groundInput.files[0];
     groundInput.value = '';
     if (!file) return;
-    const loaded = core.loadAsset(new Uint8Array(await file.arrayBuffer()), file.name);
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    const loaded = core.loadAsset(bytes, file.name);
     if (!loaded.ok) return notice.error(`Ground ${file.name}: ${loaded.error}. The previous ground stays.`);
     const g = groundFromAsset(core, loaded.asset, file.name);
     loaded.asset.dispose();
@@ -234,6 +287,7 @@ async function start() {
       g.ground.dispose();
       return notice.error(`Ground ${file.name}: ${r.error}. The previous ground stays.`);
     }
+    meshFile = { key: `ground:${++groundKeys}`, bytes, name: file.name }; // for the worker
     setTerrain(next.terrain, 'loaded');
     adaptKey = inputsKey(store.get());
   });
@@ -463,7 +517,9 @@ async function start() {
   // The adapted result in numbers, for the browser tests: kept to what they read.
   window.__rigless = {
     get adapts() { return adapts; },
-    get pending() { return adaptTimer !== null; },
+    get pending() { return adaptTimer !== null || !!adaptWorker?.busy; },
+    /** The adapt worker is running (false: edits are adapted on the page). */
+    get worker() { return adaptWorker !== null; },
     get metrics() { return adapted?.report.metrics ?? null; },
     get ranges() { return adapted ? Object.fromEntries(adapted.report.points.map((p) => [p.name, p.ranges])) : null; },
     get groundVertices() { return groundView.vertexCount; },

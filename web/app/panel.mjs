@@ -2,7 +2,7 @@
 // wasm/js/params.mjs; controls only write the state, update() shows it.
 import GUI from 'lil-gui';
 import { paramGroups } from '../../wasm/js/params.mjs';
-import { TERRAIN_KINDS } from '../views/walk/terrain-state.mjs';
+import { BRUSH_MODES, TERRAIN_KINDS } from '../views/walk/terrain-state.mjs';
 import { MODES } from './state.mjs';
 
 /**
@@ -47,9 +47,9 @@ export function createPanel(store, samples, actions) {
     terrainFolder.add(terrain, 'amplitude', 0, 0.5, 0.005).name('bump amplitude (m)').onChange((amplitude) => setTerrain({ amplitude })),
     terrainFolder.add(terrain, 'wavelength', 0.2, 10, 0.1).name('bump wavelength (m)').onChange((wavelength) => setTerrain({ wavelength })),
     terrainFolder.add(terrain, 'ahead', -5, 10, 0.1).name('feature ahead (m)').onChange((ahead) => setTerrain({ ahead })),
-    terrainFolder.add(terrain, 'mode', ['off', 'raise', 'lower']).name('brush').onChange((mode) => brushSet({ mode })),
+    terrainFolder.add(terrain, 'mode', BRUSH_MODES).name('brush').onChange((mode) => brushSet({ mode })),
     terrainFolder.add(terrain, 'radius', 0.05, 3, 0.05).name('brush radius (m)').onChange((radius) => brushSet({ radius })),
-    terrainFolder.add(terrain, 'strength', 0.005, 0.5, 0.005).name('brush strength (m)').onChange((strength) => brushSet({ strength })),
+    terrainFolder.add(terrain, 'strength', 0.005, 1, 0.005).name('brush strength (m; smooth/flatten: fraction)').onChange((strength) => brushSet({ strength })),
   ];
   for (const c of terrainCtls) c.domElement.dataset.terrain = c.property;
   terrainFolder.add(terrain, 'loadGround').name('Load ground…');

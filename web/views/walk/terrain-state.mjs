@@ -3,9 +3,11 @@
 // link codec validates it here (untrusted input, never throws), terrain.mjs turns it into a ground.
 //
 // terrain  { kind, riser, tread, count, slopeDegrees, amplitude, wavelength, ahead, meshName,
-//            strokes: [{ x, z, radius, strength }]   world metres; strength = height change at the centre
+//            strokes: [{ x, z, radius, strength, mode? }]   world metres, applied in order (painted-ground.mjs);
+//                     no mode: strength = height added at the centre (raise/lower); mode 'smooth' | 'flatten':
+//                     strength = fraction in [0, 1] moved toward a local mean | the centre's height
 //            tags: [{ point, first, last, down }]      manual contacts, win over detection
-//            brush: { mode: 'off'|'raise'|'lower', radius, strength }
+//            brush: { mode: BRUSH_MODES, radius, strength }
 //            show: 'adapted' | 'original' }
 export const TERRAIN_KINDS = ['flat', 'stairsUp', 'stairsDown', 'slope', 'bumps', 'mesh'];
 export const MAX_STROKES = 400;
@@ -22,8 +24,17 @@ const NUMBERS = {
   wavelength: [1.2, 0.2, 10],
   ahead: [0.8, -5, 10],
 };
+export const BRUSH_MODES = ['off', 'raise', 'lower', 'smooth', 'flatten'];
+const STROKE_MODES = ['smooth', 'flatten']; // a stroke without a mode adds its strength (raise/lower)
 const STROKE = { x: [-1e4, 1e4], z: [-1e4, 1e4], radius: [0.05, 3], strength: [-1, 1] };
-const BRUSH = { radius: [0.4, 0.05, 3], strength: [0.08, 0.005, 0.5] };
+const BRUSH = { radius: [0.4, 0.05, 3], strength: [0.08, 0.005, 1] };
+
+/** The stroke a brush dab at (x, z) records. */
+export function strokeOf(brush, x, z) {
+  const { mode, radius, strength } = brush;
+  if (STROKE_MODES.includes(mode)) return { x, z, radius, strength, mode };
+  return { x, z, radius, strength: mode === 'lower' ? -strength : strength };
+}
 
 export function defaultTerrain() {
   const t = { kind: 'stairsUp' };
@@ -34,6 +45,8 @@ export function defaultTerrain() {
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
 const finite = (v) => typeof v === 'number' && Number.isFinite(v);
 const inRange = (v, [lo, hi]) => finite(v) && v >= lo && v <= hi;
+const goodStroke = (s) => isObject(s) && Object.entries(STROKE).every(([k, r]) => inRange(s[k], r)) &&
+  (s.mode === undefined || (STROKE_MODES.includes(s.mode) && s.strength >= 0));
 
 /** Untrusted value → { terrain, problems }; bad fields fall back to defaults (numbers are clamped). */
 export function validateTerrain(raw) {
@@ -61,8 +74,8 @@ export function validateTerrain(raw) {
   }
   if (raw.strokes !== undefined) {
     const list = Array.isArray(raw.strokes) ? raw.strokes : [];
-    const good = list.slice(0, MAX_STROKES).filter((s) => isObject(s) && Object.entries(STROKE).every(([k, r]) => inRange(s[k], r)));
-    terrain.strokes = good.map(({ x, z, radius, strength }) => ({ x, z, radius, strength }));
+    const good = list.slice(0, MAX_STROKES).filter(goodStroke);
+    terrain.strokes = good.map(({ x, z, radius, strength, mode }) => (mode ? { x, z, radius, strength, mode } : { x, z, radius, strength }));
     if (!Array.isArray(raw.strokes) || good.length !== list.length)
       problems.push(`terrain.strokes: ${list.length - good.length || 'the'} bad or extra brush strokes dropped (at most ${MAX_STROKES})`);
   }
@@ -76,7 +89,7 @@ export function validateTerrain(raw) {
   }
   if (raw.brush !== undefined) {
     const b = isObject(raw.brush) ? raw.brush : {};
-    if (['off', 'raise', 'lower'].includes(b.mode)) terrain.brush.mode = b.mode;
+    if (BRUSH_MODES.includes(b.mode)) terrain.brush.mode = b.mode;
     for (const [k, [, lo, hi]] of Object.entries(BRUSH)) if (inRange(b[k], [lo, hi])) terrain.brush[k] = b[k];
     if (!isObject(raw.brush) || (b.mode !== undefined && terrain.brush.mode !== b.mode)) problems.push('terrain.brush: bad brush settings, using defaults');
   }

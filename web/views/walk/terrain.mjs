@@ -1,51 +1,6 @@
-// The walk view's ground: built from the state's terrain (a preset laid along the walk, or a loaded
-// mesh, plus brush strokes as a height field), drawn as a mesh, and painted on with the mouse.
+// The walk view's ground (built by adapt-job.mjs) drawn as a mesh, and painted on with the mouse.
 import * as THREE from 'three';
-import { groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
-import { paintedGround } from './painted-ground.mjs';
-import { MAX_STROKES, presetOf } from './terrain-state.mjs';
-
-const MARGIN = 2; // metres of ground around the walk's root path
-const PAINT_SAMPLES = 400; // at most this many height-field samples a side once strokes are painted
-
-/** xz bounds of the root path of `clip`, padded: { x0, x1, z0, z1 }. */
-function walkBounds(asset, clip, margin = MARGIN) {
-  const p = asset.modelPositions(clip);
-  const J = asset.info.parents.length;
-  let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-  for (let i = 0; i < p.length; i += J * 3) {
-    x0 = Math.min(x0, p[i]); x1 = Math.max(x1, p[i]);
-    z0 = Math.min(z0, p[i + 2]); z1 = Math.max(z1, p[i + 2]);
-  }
-  return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
-}
-
-/**
- * The ground for a terrain state: { ok, ground } or { ok: false, error }.
- * asset/clip: the walk the preset is laid along; meshGround: the loaded ground (kind 'mesh') or null.
- */
-export function buildGround(core, asset, clip, terrain, meshGround) {
-  let base;
-  if (terrain.kind === 'mesh') {
-    if (!meshGround) return { ok: false, error: `the ground file '${terrain.meshName}' is not in this browser: load it again` };
-    if (!terrain.strokes.length) return { ok: true, ground: meshGround, shared: true };
-    base = meshGround;
-  } else {
-    const placed = placePreset(core, asset, presetOf(terrain), { clip, ahead: terrain.ahead });
-    if (!placed.ok) return placed;
-    // Just the walk's ground: a preset is square about its origin, and a smaller one leaves the
-    // figure against the sky (readable) rather than against ground far behind it.
-    const b = walkBounds(asset, clip, 1);
-    const [ox, , oz] = placed.preset.origin;
-    const extent = Math.max(2, ...[[b.x0, b.z0], [b.x0, b.z1], [b.x1, b.z0], [b.x1, b.z1]].map(([x, z]) => Math.max(Math.abs(x - ox), Math.abs(z - oz))));
-    const r = groundFromPreset(core, { ...placed.preset, extent });
-    if (!r.ok || !terrain.strokes.length) return r;
-    base = r.ground;
-  }
-  const r = paintedGround(core, base, terrain.strokes, walkBounds(asset, clip), PAINT_SAMPLES);
-  if (base !== meshGround) base.dispose();
-  return r;
-}
+import { MAX_STROKES, strokeOf } from './terrain-state.mjs';
 
 // A dark surface just off the background, lit a little (walls darker), with 0.5 m grid lines and
 // 5 cm height contours on slopes: the shape reads from the lines, and the figure stands out against the ground as
@@ -93,9 +48,12 @@ export class GroundView {
     this.vertexCount = 0;
   }
   set(ground) {
+    this.setMesh(ground ? ground.mesh() : null);
+  }
+  /** m: a ground's mesh() ({ positions, indices }) or null. */
+  setMesh(m) {
     this.clear();
-    if (!ground) return;
-    const m = ground.mesh();
+    if (!m) return;
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
     g.setIndex(new THREE.BufferAttribute(m.indices, 1));
@@ -133,7 +91,7 @@ export function attachBrush(view, groundView, brush, onStroke) {
     const last = dabs.at(-1);
     if (last && Math.hypot(p.x - last.x, p.z - last.z) < b.radius / 2) return;
     if (dabs.length >= MAX_STROKES) return;
-    dabs.push({ x: +p.x.toFixed(3), z: +p.z.toFixed(3), radius: b.radius, strength: b.mode === 'lower' ? -b.strength : b.strength });
+    dabs.push(strokeOf(b, +p.x.toFixed(3), +p.z.toFixed(3)));
   };
   // Capture phase, so the orbit controls never see a drag that paints.
   el.addEventListener('pointerdown', (e) => {

@@ -1,0 +1,80 @@
+// The walk view's adapt: the state's terrain built as a ground (a preset laid along the walk, or a
+// loaded mesh, plus brush strokes as a height field), the clip adapted onto it, the result as GLB
+// bytes. Core calls only (no three.js, no DOM): the page runs it in a Web Worker (adapt-worker.mjs)
+// and on the main thread where no worker can start; both show the GLB, so both show the same result.
+import { adapt, analyse, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
+import { paintedGround } from './painted-ground.mjs';
+import { presetOf } from './terrain-state.mjs';
+
+const MARGIN = 2; // metres of ground around the walk's root path
+const PAINT_SAMPLES = 400; // at most this many height-field samples a side once strokes are painted
+
+/** xz bounds of the root path of `clip`, padded: { x0, x1, z0, z1 }. */
+function walkBounds(asset, clip, margin = MARGIN) {
+  const p = asset.modelPositions(clip);
+  const J = asset.info.parents.length;
+  let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+  for (let i = 0; i < p.length; i += J * 3) {
+    x0 = Math.min(x0, p[i]); x1 = Math.max(x1, p[i]);
+    z0 = Math.min(z0, p[i + 2]); z1 = Math.max(z1, p[i + 2]);
+  }
+  return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
+}
+
+/**
+ * The ground for a terrain state: { ok, ground, shared? } or { ok: false, error }.
+ * asset/clip: the walk the preset is laid along; meshGround: the loaded ground (kind 'mesh') or null;
+ * shared: the ground is meshGround itself (the caller must not dispose it).
+ */
+export function buildGround(core, asset, clip, terrain, meshGround) {
+  let base;
+  if (terrain.kind === 'mesh') {
+    if (!meshGround) return { ok: false, error: `the ground file '${terrain.meshName}' is not in this browser: load it again` };
+    if (!terrain.strokes.length) return { ok: true, ground: meshGround, shared: true };
+    base = meshGround;
+  } else {
+    const placed = placePreset(core, asset, presetOf(terrain), { clip, ahead: terrain.ahead });
+    if (!placed.ok) return placed;
+    // Just the walk's ground: a preset is square about its origin, and a smaller one leaves the
+    // figure against the sky (readable) rather than against ground far behind it.
+    const b = walkBounds(asset, clip, 1);
+    const [ox, , oz] = placed.preset.origin;
+    const extent = Math.max(2, ...[[b.x0, b.z0], [b.x0, b.z1], [b.x1, b.z0], [b.x1, b.z1]].map(([x, z]) => Math.max(Math.abs(x - ox), Math.abs(z - oz))));
+    const r = groundFromPreset(core, { ...placed.preset, extent });
+    if (!r.ok || !terrain.strokes.length) return r;
+    base = r.ground;
+  }
+  const r = paintedGround(core, base, terrain.strokes, walkBounds(asset, clip), PAINT_SAMPLES);
+  if (base !== meshGround) base.dispose();
+  return r;
+}
+
+/** The state's tags (by foot joint name, as links keep them) → the core's (by point index). */
+function coreTags(core, asset, clip, params, tags) {
+  if (!tags.length) return [];
+  const an = analyse(core, asset, { clip, params });
+  const index = new Map((an.ok ? an.points : []).map((p, i) => [p.name, i]));
+  return tags.filter((t) => index.has(t.point)).map((t) => ({ ...t, point: index.get(t.point) }));
+}
+
+/**
+ * Adapts clip `clip` of `asset` onto the terrain state `terrain` with the terrain parameters
+ * `params` ({ 'terrain.x': v }) → { ok, glb: Uint8Array (the adapted asset), report,
+ * groundMesh: { positions, indices } } or { ok: false, error }. stage(name) is called as each
+ * stage starts ('ground', 'adapting', 'exporting').
+ */
+export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, stage = () => {}) {
+  stage('ground');
+  const g = buildGround(core, asset, clip, terrain, meshGround);
+  if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
+  const groundMesh = g.ground.mesh();
+  stage('adapting');
+  const r = adapt(core, asset, g.ground, { clip, params, tags: coreTags(core, asset, clip, params, terrain.tags) });
+  if (!g.shared) g.ground.dispose();
+  if (!r.ok) return { ok: false, error: `Adapting to the terrain failed: ${r.error}` };
+  stage('exporting');
+  const e = r.asset.export('glb');
+  r.asset.dispose();
+  if (!e.ok) return { ok: false, error: `The adapted clip could not be exported: ${e.error}` };
+  return { ok: true, glb: e.bytes, report: r.report, groundMesh };
+}
