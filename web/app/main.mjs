@@ -215,15 +215,16 @@ async function start() {
       readapt();
     },
   });
+  /** The worker's clip for state s: { clip, source } (null: the shown clip cannot be exported). */
   const workerSource = (s) => {
     const content = shownContent, character = view.character;
-    if (content?.kind === 'sample') return { key: `sample:${content.name}`, sample: content.name, clip: s.clip };
+    if (content?.kind === 'sample') return { clip: s.clip, source: { key: `sample:${content.name}`, sample: content.name } };
     if (clipSource?.character !== character || clipSource.clip !== s.clip) {
       const e = character.asset.export('glb', s.clip);
       if (!e.ok) return null;
       clipSource = { character, clip: s.clip, key: `clip:${++clipKeys}`, bytes: e.bytes };
     }
-    return { key: clipSource.key, bytes: clipSource.bytes, name: 'walk-clip.glb', clip: 0 };
+    return { clip: 0, source: { key: clipSource.key, bytes: clipSource.bytes, name: 'walk-clip.glb' } };
   };
 
   function readapt() {
@@ -238,13 +239,12 @@ async function start() {
       return;
     }
     const clip = view.character?.info.clips[s.clip];
-    const source = adaptWorker && clip && clip.frames >= 2 && (s.terrain.kind !== 'mesh' || meshFile) ? workerSource(s) : null;
-    if (source) {
+    const job = adaptWorker && clip && clip.frames >= 2 && (s.terrain.kind !== 'mesh' || meshFile) ? workerSource(s) : null;
+    if (job) {
       if (key === wantedKey && adaptWorker.busy) return;
       wantedKey = key;
       adaptStatus.show('waiting');
-      const { clip: workerClip, ...src } = source;
-      adaptWorker.run({ source: src, mesh: s.terrain.kind === 'mesh' ? meshFile : null, clip: workerClip, terrain: s.terrain, params: terrainParamsOf(s) }, s);
+      adaptWorker.run({ ...job, mesh: s.terrain.kind === 'mesh' ? meshFile : null, terrain: s.terrain, params: terrainParamsOf(s) }, s);
       return;
     }
     const r = adaptNow(s);
@@ -261,6 +261,9 @@ async function start() {
     const s = store.get();
     const r = adaptNow(s);
     adaptKey = inputsKey(s);
+    const clip = view.character?.info.clips[s.clip];
+    const job = adaptWorker && clip?.frames >= 2 ? workerSource(s) : null;
+    if (job) adaptWorker.prepare(job.source); // the first edit then waits for nothing
     if (r.ok) return;
     if (s.terrain.kind === 'mesh' && !meshGround) {
       notice.error(`${r.error}; showing the stairs instead.`);

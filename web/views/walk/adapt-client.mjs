@@ -4,7 +4,7 @@
  * handlers: { stage(name), done(message, tag), failed(error, tag), dead(error, tag) } where tag is
  * the caller's value given with the job; dead: the worker could not start or died (tag: the job it
  * had or the one waiting, or null); after dead nothing more is called.
- * Returns { run(message, tag), drop(), busy } or null when this browser cannot start a module worker.
+ * Returns { run(message, tag), prepare(source), drop(), busy } or null when this browser cannot start a module worker.
  */
 export function startAdaptWorker(handlers) {
   let worker;
@@ -49,6 +49,10 @@ export function startAdaptWorker(handlers) {
       if (dead) return;
       if (running) waiting = { message, tag };
       else send({ message, tag });
+    },
+    /** Has the worker load the clip `source` (adapt-worker.mjs) ahead of the first job. */
+    prepare(source) {
+      if (!dead) worker.postMessage({ prepare: true, source });
     },
     /** Forget the running and waiting jobs (the shown result is what is wanted again). */
     drop() {

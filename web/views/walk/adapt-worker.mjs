@@ -3,6 +3,7 @@
 // job adapt-job.mjs's adaptWalk, the page's own code path.
 //
 // → { id, source: { key, sample } | { key, bytes, name }, mesh: { key, bytes, name } | null, clip, terrain, params }
+// → { prepare: true, source }: only loads the clip (and the core), so the first edit does not wait for them
 // ← { id, type: 'progress', stage } … then { id, type: 'done', glb, report, groundMesh } | { id, type: 'failed', error }
 import { loadCore } from '../../../wasm/js/core.mjs';
 import { groundFromAsset } from '../../../wasm/js/terrain.mjs';
@@ -45,6 +46,7 @@ async function run(m) {
 }
 
 self.onmessage = async ({ data: m }) => {
+  if (m.prepare) return sourceAsset(await corePromise, m.source);
   const r = await run(m).catch((e) => ({ ok: false, error: String(e?.message ?? e) }));
   if (!r.ok) return self.postMessage({ id: m.id, type: 'failed', error: r.error });
   const { glb, report, groundMesh } = r;
