@@ -38,6 +38,15 @@ val error_value(const std::string& message) {
   return out;
 }
 
+val ok_value() {
+  val out = val::object();
+  out.set("ok", true);
+  return out;
+}
+
+/** { ok: true } or { ok: false, error: message }. */
+val status_value(const Status& s) { return s ? ok_value() : error_value(s.message); }
+
 void push_transform(std::vector<float>& out, const Transform& t) {
   out.insert(out.end(), {t.translation.x(), t.translation.y(), t.translation.z(), t.rotation.x(), t.rotation.y(),
                          t.rotation.z(), t.rotation.w(), t.scale.x(), t.scale.y(), t.scale.z()});
@@ -50,10 +59,10 @@ class AssetHandle {
   val load(const val& bytes, const std::string& file_name, float unit_scale) {
     LoadOptions options;
     options.unit_scale = unit_scale;
-    return result(load_asset(bytes_from_js(bytes), file_name, options, asset_));
+    return status_value(load_asset(bytes_from_js(bytes), file_name, options, asset_));
   }
 
-  val makeSample(const std::string& name) { return result(make_sample(name, asset_)); }
+  val makeSample(const std::string& name) { return status_value(make_sample(name, asset_)); }
 
   val info() const {
     val out = val::object();
@@ -205,8 +214,7 @@ class AssetHandle {
     }
     if (!s) return error_value(s.message);
     if (!text.empty()) bytes.assign(text.begin(), text.end());
-    val out = val::object();
-    out.set("ok", true);
+    val out = ok_value();
     out.set("bytes", to_js("Uint8Array", bytes.data(), bytes.size()));
     return out;
   }
@@ -215,12 +223,6 @@ class AssetHandle {
   void set_asset(Asset a) { asset_ = std::move(a); }  // for jobs that make a new asset (terrain)
 
  private:
-  static val result(const Status& s) {
-    if (!s) return error_value(s.message);
-    val out = val::object();
-    out.set("ok", true);
-    return out;
-  }
   bool has_clip(int clip) const { return clip >= 0 && clip < static_cast<int>(asset_.clips.size()); }
   Asset asset_;
 };
@@ -346,8 +348,7 @@ class IkHandle {
     if (!s) return error_value(s.message);
     std::vector<float> local;
     for (const Transform& t : result_.local) push_transform(local, t);
-    val out = val::object();
-    out.set("ok", true);
+    val out = ok_value();
     out.set("local", floats(local));
     out.set("modelPositions", to_js("Float32Array", result_.model_positions[0].data(), result_.model_positions.size() * 3));
     out.set("residuals", floats(result_.residuals));
@@ -377,8 +378,7 @@ class IkHandle {
       sum += result_.residuals[0];
       worst = std::max(worst, static_cast<double>(result_.residuals[0]));
     }
-    val out = val::object();
-    out.set("ok", true);
+    val out = ok_value();
     out.set("solves", static_cast<double>(count));
     out.set("iterations", count ? iterations / count : 0);
     out.set("meanResidual", count ? sum / count : 0);
@@ -417,13 +417,6 @@ class IkHandle {
   }
 
  private:
-  static val status_value(const Status& s) {
-    if (!s) return error_value(s.message);
-    val out = val::object();
-    out.set("ok", true);
-    return out;
-  }
-
   Status parse_effectors(const val& effectors_js, const val& targets_js, const val& orientations_js,
                          const val& roots_js, FabrikSolver& job) const {
     const std::vector<int> joints = emscripten::convertJSArrayToNumberVector<int>(effectors_js);
@@ -479,8 +472,7 @@ class IkChainHandle {
     }
     if (s) s = chain_.validate_settings();
     if (!s) return error_value(s.message);
-    val out = val::object();
-    out.set("ok", true);
+    val out = ok_value();
     out.set("joints", to_js("Int32Array", chain_.joints().data(), chain_.joints().size()));
     return out;
   }
@@ -620,8 +612,7 @@ val preroll_positions(const Vertices& V) {
   return floats(out);
 }
 val preroll_ok() {
-  val out = val::object();
-  out.set("ok", true);
+  val out = ok_value();
   return out;
 }
 bool preroll_method(const std::string& name, pr::PrerollMethod& out) {
@@ -1082,17 +1073,17 @@ GroundPreset ground_preset(const val& o) {
 class GroundHandle {
  public:
   val fromAsset(const AssetHandle& asset, const std::string& what) {
-    return status_result(make_ground(asset.asset().meshes, what, ground_));
+    return status_value(make_ground(asset.asset().meshes, what, ground_));
   }
   val fromPreset(const val& preset) {
     Mesh m;
     Status s = make_preset_ground(ground_preset(preset), m);
     if (s) s = make_ground({m}, "ground preset " + m.name, ground_);
-    return status_result(s);
+    return status_value(s);
   }
   // heights: Float32Array #nx*#nz, row-major along x.
   val fromHeightField(const val& heights, int nx, int nz, float x0, float z0, float dx, float dz) {
-    return status_result(make_height_field_ground(float_array(heights), nx, nz, x0, z0, dx, dz, ground_));
+    return status_value(make_height_field_ground(float_array(heights), nx, nz, x0, z0, dx, dz, ground_));
   }
   int triangleCount() const { return static_cast<int>(ground_.triangles.size()); }
   int nodeCount() const { return static_cast<int>(ground_.tree.nodes.size()); }
@@ -1131,20 +1122,13 @@ class GroundHandle {
   const Ground& ground() const { return ground_; }
 
  private:
-  static val status_result(const Status& s) {
-    if (!s) return error_value(s.message);
-    val out = val::object();
-    out.set("ok", true);
-    return out;
-  }
   Ground ground_;
 };
 
 const char* role_name(FootRole r) { return r == FootRole::heel ? "heel" : r == FootRole::ball ? "ball" : "toe"; }
 
 val analysis_js(const Skeleton& sk, const TerrainAnalysis& an) {
-  val out = val::object();
-  out.set("ok", true);
+  val out = ok_value();
   out.set("firstFrame", an.first_frame);
   val floor = val::object();
   floor.set("slopeX", an.floor.slope_x);
@@ -1230,8 +1214,7 @@ val terrainRootOffsets(const AssetHandle& asset, int clip, const GroundHandle& g
   o.window_below = p.ray_window_below;
   std::vector<float> offsets;
   root_offsets(hip, an.floor, ground.ground(), o, p.root_halflife, c->fps, offsets);
-  val out = val::object();
-  out.set("ok", true);
+  val out = ok_value();
   out.set("offsets", floats(offsets));
   out.set("hip", vec3s_js(hip));
   return out;
@@ -1271,8 +1254,7 @@ val terrainPlacePreset(const AssetHandle& asset, int clip, const val& preset, fl
   for (int f = 0; f < m.frames; ++f) hip[f] = m.position(f, an.feet.hip);
   GroundPreset p = ground_preset(preset);
   place_preset_along_walk(hip, an.first_frame, an.floor, ahead, p);
-  val out = val::object();
-  out.set("ok", true);
+  val out = ok_value();
   out.set("origin", vec3_js(p.origin));
   out.set("heading", p.heading);
   return out;
@@ -1402,12 +1384,12 @@ class AutoRigHandle {
     weights_ = {};
     const Status s = job.run(rig_);
     built_ = s.ok;
-    return s ? val_ok() : error_value(s.message);
+    return status_value(s);
   }
 
   // { names, parents, positions #J*3, tips #J*3, restLocal #J*10, up, facing, left, height, notes }
   val skeleton() const {
-    val out = val_ok();
+    val out = ok_value();
     val names = val::array(), parents = val::array(), notes = val::array();
     for (int j = 0; j < rig_.skeleton.joint_count(); ++j) {
       names.call<void>("push", rig_.skeleton.names[j]);
@@ -1453,7 +1435,7 @@ class AutoRigHandle {
     ar::PosedSkeleton posed;
     const Status s = job.run(posed);
     if (!s) return error_value(s.message);
-    val out = val_ok();
+    val out = ok_value();
     out.set("local", autorig_pose_js(posed.local));
     out.set("positions", autorig_floats(posed.joints_model));
     return out;
@@ -1463,7 +1445,7 @@ class AutoRigHandle {
   val weights() {
     const Status s = ensure_weights();
     if (!s) return error_value(s.message);
-    val out = val_ok();
+    val out = ok_value();
     out.set("joints", to_js("Uint16Array", weights_.joints[0].data(), weights_.joints.size() * 4));
     out.set("weights", to_js("Float32Array", weights_.weights[0].data(), weights_.weights.size() * 4));
     return out;
@@ -1482,7 +1464,7 @@ class AutoRigHandle {
     ar::skin_matrices(rig_.skeleton, pose, skin);
     ar::skin_mesh(rest_, weights_, skin, method == "dq" ? ar::SkinMethod::dual_quaternion : ar::SkinMethod::linear,
                   out_positions);
-    val out = val_ok();
+    val out = ok_value();
     out.set("positions", autorig_floats(out_positions));
     return out;
   }
@@ -1499,7 +1481,7 @@ class AutoRigHandle {
     std::vector<float> f;
     for (const ar::KeyPose& k : keys)
       for (const Transform& t : k.local) push_transform(f, t);
-    val out = val_ok();
+    val out = ok_value();
     out.set("poses", floats(f));
     return out;
   }
@@ -1517,7 +1499,7 @@ class AutoRigHandle {
     }
     std::vector<Transform> out_pose;
     ar::sample_key_poses(keys, frame, out_pose);
-    val out = val_ok();
+    val out = ok_value();
     out.set("local", autorig_pose_js(out_pose));
     return out;
   }
@@ -1532,7 +1514,7 @@ class AutoRigHandle {
     const Quat q = Quat(w, x, y, z);
     if (!q.coeffs().allFinite() || q.norm() < 1e-6f) return error_value("the rotation is not a quaternion");
     ar::pose_fix(pose, j, q.normalized());
-    val out = val_ok();
+    val out = ok_value();
     out.set("local", autorig_pose_js(pose));
     return out;
   }
@@ -1575,17 +1557,12 @@ class AutoRigHandle {
     std::vector<uint8_t> bytes;
     if (v) v = export_glb(asset, -1, bytes);
     if (!v) return error_value(v.message);
-    val out = val_ok();
+    val out = ok_value();
     out.set("bytes", to_js("Uint8Array", bytes.data(), bytes.size()));
     return out;
   }
 
  private:
-  static val val_ok() {
-    val out = val::object();
-    out.set("ok", true);
-    return out;
-  }
   Status ensure_weights() {
     if (!built_) return Status::error("no rest skeleton yet (build first)");
     if (!weights_.joints.empty()) return Status::success();
@@ -1623,8 +1600,7 @@ val autorigSkin(const val& positions, const val& joints, const val& weights, con
   for (size_t j = 0; j < nj; ++j) m[j] = Eigen::Map<const Mat4>(ms.data() + 16 * j);
   std::vector<Vec3> out_positions;
   ar::skin_mesh(rest, w, m, method == "dq" ? ar::SkinMethod::dual_quaternion : ar::SkinMethod::linear, out_positions);
-  val out = val::object();
-  out.set("ok", true);
+  val out = ok_value();
   out.set("positions", autorig_floats(out_positions));
   return out;
 }
