@@ -28,7 +28,9 @@ struct Lock {
 // others) is moved along its own length, by the least of up to 30 cm, until every point that
 // is down stands on one level, 3 cm clear of an edge, and no point that is up would be below
 // the ground there; zero when it already does or no move helps. Down points are sampled at
-// the start, middle and end of each lock, up points every 4 frames of the phase.
+// the start, middle and end of each lock, up points every 4 frames of the phase and on the
+// frames just before and after it (a toe that sweeps forward as it lifts off must not go into
+// the riser ahead), each with a margin around it.
 Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int first, int last, const Quat& slope,
                       const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project) {
   const int P = static_cast<int>(leg.point_offset.size());
@@ -44,30 +46,39 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
   std::vector<Up> up;
   for (const Lock& l : locks)
     for (int f : {l.first, (l.first + l.last) / 2, l.last}) down.push_back(at(l.point, f));
-  for (int f = first; f <= last; f += 4)
+  const int n = static_cast<int>(leg.ankle_position.size());
+  auto add_up = [&](int f) {
     for (int k = 0; k < P; ++k)
       if (!leg.down[k][f]) up.push_back({at(k, f), leg.input_height[k][f] - leg.clearance[k]});
+  };
+  if (first > 0) add_up(first - 1);
+  for (int f = first; f <= last; f += 4) add_up(f);
+  if (last + 1 < n) add_up(last + 1);
   Vec3 along = at(P - 1, first) - at(0, first);
   along.y() = 0.0f;
   if (along.norm() < 1e-3f) return Vec3::Zero();
   along.normalize();
-  // Each down point is tested a margin to either side along the foot as well, so that a foot
-  // moved off an edge clears it (a point just over the edge flips between the levels).
+  // Each down point is tested a margin to either side along and across the foot as well, so
+  // that a foot moved off an edge clears it (a point just over the edge flips between the
+  // levels), also an edge the foot crosses at a slant.
   const float margin = 0.015f;
+  const Vec3 side = along.cross(Vec3::UnitY());
+  const Vec3 around[] = {Vec3::Zero(), along * margin, -along * margin, side * margin, -side * margin};
   auto fits = [&](const Vec3& shift, float& spread) {
     float lo = 1e30f, hi = -1e30f;
     for (const Vec3& x : down)
-      for (float m : {-margin, 0.0f, margin}) {
-        const Vec3 y = x + shift + along * m;
+      for (const Vec3& m : around) {
+        const Vec3 y = x + shift + m;
         const float g = ground_y(ground, y, project, floor.height(y));
         lo = std::min(lo, g), hi = std::max(hi, g);
       }
     spread = hi - lo;
     if (spread >= 0.02f) return false;
-    for (const Up& u : up) {
-      const Vec3 y = u.p + shift;
-      if (ground_y(ground, y, project, floor.height(y)) > hi + std::max(0.0f, u.above) + 0.01f) return false;
-    }
+    for (const Up& u : up)
+      for (const Vec3& m : around) {  // the margin too: a toe sweeping past a riser's top edge
+        const Vec3 y = u.p + shift + m;
+        if (ground_y(ground, y, project, floor.height(y)) > hi + std::max(0.0f, u.above) + 0.01f) return false;
+      }
     return true;
   };
   float spread = 0.0f;
@@ -137,8 +148,13 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   auto point_at = [&](int k, int f, const Vec3& a, const Quat& q) -> Vec3 { return a + q * leg.point_offset[k][f]; };
   // Where the point must not go below: its clearance over the ground, or less where the input
   // itself dips below its clearance.
+  // A point that is up takes the highest ground within 1 cm around it: one just past a riser's
+  // top edge is over the step, so the IK's last millimetres cannot put it inside the step.
   auto floor_of = [&](int k, int f, const Vec3& p) {
-    const float g = ground_y(ground, p, options.project, floor.height(p));
+    float g = ground_y(ground, p, options.project, floor.height(p));
+    if (!leg.down[k][f])
+      for (const Vec3& d : {Vec3(0.01f, 0, 0), Vec3(-0.01f, 0, 0), Vec3(0, 0, 0.01f), Vec3(0, 0, -0.01f)})
+        g = std::max(g, ground_y(ground, p + d, options.project, floor.height(p + d)));
     return g + std::min(leg.clearance[k], leg.input_height[k][f]);
   };
 
@@ -210,6 +226,9 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         dot += w * (v.x() * u.x() + v.z() * u.z());
         cross += w * (v.x() * u.z() - v.z() * u.x());
       }
+      // One point (or points on one spot) leaves the turn undefined: atan2 of rounding noise
+      // would spin the foot about the vertical, so it keeps its input heading.
+      if (std::hypot(dot, cross) < 1e-6f * wsum) return true;
       const Quat yaw(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
       Vec3 d = yaw * (a - pc);
       a = Vec3(centre.x() + d.x(), a.y(), centre.z() + d.z());

@@ -10,8 +10,10 @@
 namespace rigless {
 
 // hip  #frames model positions of the hip joint. out_offset  #frames vertical offsets to add to
-// the hips: spring_filter(ground height - capture floor height under the hip). Where the ray
-// finds no ground the last found height is held (0 offset before any).
+// the hips: spring_filter(ground height - capture floor height under the hip). The first
+// ground is searched from the hips down (so a start over raised ground is lifted onto it), the
+// later ones around the floor point raised by the last found height. Where the ray finds no
+// ground the last found height is held (the first found one before it).
 void root_offsets(const std::vector<Vec3>& hip, const CaptureFloor& floor, const Ground& ground,
                   const ProjectOptions& project, float halflife, float fps, std::vector<float>& out_offset);
 
