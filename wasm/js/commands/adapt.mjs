@@ -84,20 +84,8 @@ function adaptReplay(ctx, flags, { clipPath, clip, unitScale, params, tags, pres
   return reproducibility(ctx, { command: 'adapt', argv, out: flags.out, parameters, side: [flags.bvh] });
 }
 
-export async function run(argv, ctx) {
-  const { positional, flags } = parseArgs(argv, {
-    terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
-    agents: 'string', workers: 'string',
-    replay: 'string', force: 'boolean',
-  });
-  if (flags.agents) return runAgents(positional, flags, ctx, parsePreset);
-  if (flags.replay) return replay(ctx, 'adapt', { positional, flags }, run);
-  ctx = recording(ctx);
-  if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
-  if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
-  if (!flags.out) ctx.fail('adapt needs --out OUT.glb');
-  if (!flags.out.toLowerCase().endsWith('.glb')) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb`);
-  if (flags.bvh && !flags.bvh.toLowerCase().endsWith('.bvh')) ctx.fail(`--bvh ${flags.bvh}: expected a .bvh path`);
+/** The flags a single clip and a crowd share: --clip, --unit-scale and --set (terrain parameters). */
+function commonOptions(flags, ctx) {
   const clip = flags.clip === undefined ? 0 : Number(flags.clip);
   if (!Number.isInteger(clip) || clip < 0) ctx.fail(`--clip must be a clip index, got '${flags.clip}'`);
   const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
@@ -111,6 +99,24 @@ export async function run(argv, ctx) {
     if (!r.key.startsWith('terrain.')) ctx.fail(`--set ${s}: '${r.key}' is not a terrain parameter`);
     params[r.key] = r.value;
   }
+  return { clip, unitScale, params };
+}
+
+export async function run(argv, ctx) {
+  const { positional, flags } = parseArgs(argv, {
+    terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
+    agents: 'string', workers: 'string',
+    replay: 'string', force: 'boolean',
+  });
+  if (flags.agents) return runAgents(positional, flags, ctx, { parsePreset, commonOptions });
+  if (flags.replay) return replay(ctx, 'adapt', { positional, flags }, run);
+  ctx = recording(ctx);
+  if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
+  if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
+  if (!flags.out) ctx.fail('adapt needs --out OUT.glb');
+  if (!flags.out.toLowerCase().endsWith('.glb')) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb`);
+  if (flags.bvh && !flags.bvh.toLowerCase().endsWith('.bvh')) ctx.fail(`--bvh ${flags.bvh}: expected a .bvh path`);
+  const { clip, unitScale, params } = commonOptions(flags, ctx);
 
   const { core } = ctx;
   const [clipPath] = positional;

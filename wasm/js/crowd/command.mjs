@@ -5,7 +5,6 @@
 // The bytes do not depend on --workers (each agent is adapted alone), so the replay leaves it out.
 // Called by commands/adapt.mjs, which owns the flags.
 import { join, resolve } from 'node:path';
-import { parseSetting } from '../params.mjs';
 import { inputPath, recording, reproducibility } from '../replay.mjs';
 import { terrainParams } from '../terrain.mjs';
 import { parseAgents } from './agents.mjs';
@@ -22,8 +21,8 @@ export const usage = `   or: rigless adapt --agents AGENTS.json --terrain GROUND
                   Exit 1 if any agent failed.
   --workers N     worker threads, one WASM core each (default: the cores available, ${defaultWorkers()} here)`;
 
-/** flags: as commands/adapt.mjs parsed them; parsePreset: its --terrain preset parser. */
-export async function runAgents(positional, flags, ctx, parsePreset) {
+/** flags: as commands/adapt.mjs parsed them; parsePreset, commonOptions: its parsers of --terrain and of --clip/--unit-scale/--set. */
+export async function runAgents(positional, flags, ctx, { parsePreset, commonOptions }) {
   ctx = recording(ctx);
   if (positional.length) ctx.fail(`adapt --agents takes no CLIP (got '${positional[0]}'): the clips are in ${flags.agents}`);
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
@@ -31,18 +30,7 @@ export async function runAgents(positional, flags, ctx, parsePreset) {
   for (const f of ['bvh', 'tags']) if (flags[f] !== undefined) ctx.fail(`--${f} is not available with --agents`);
   const workers = flags.workers === undefined ? defaultWorkers() : Number(flags.workers);
   if (!Number.isInteger(workers) || workers < 1 || workers > 256) ctx.fail(`--workers must be a whole number in 1..256, got '${flags.workers}'`);
-  const clip = flags.clip === undefined ? 0 : Number(flags.clip);
-  if (!Number.isInteger(clip) || clip < 0) ctx.fail(`--clip must be a clip index, got '${flags.clip}'`);
-  const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
-  if (!(unitScale >= 0)) ctx.fail(`--unit-scale must be a positive number, got '${flags['unit-scale']}'`);
-  const params = {};
-  for (const s of flags.set ?? []) {
-    const key = s.split('=')[0];
-    const r = parseSetting(key.includes('.') || !s.includes('=') ? s : `terrain.${s}`);
-    if (!r.ok) ctx.fail(r.error);
-    if (!r.key.startsWith('terrain.')) ctx.fail(`--set ${s}: '${r.key}' is not a terrain parameter`);
-    params[r.key] = r.value;
-  }
+  const { clip, unitScale, params } = commonOptions(flags, ctx);
   const all = Object.fromEntries(Object.entries(terrainParams(params).params).map(([k, v]) => [`terrain.${k}`, v]));
 
   const agentsBytes = ctx.readInput(flags.agents);
