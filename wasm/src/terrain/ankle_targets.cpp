@@ -148,11 +148,11 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   auto point_at = [&](int k, int f, const Vec3& a, const Quat& q) -> Vec3 { return a + q * leg.point_offset[k][f]; };
   // Where the point must not go below: its clearance over the ground, or less where the input
   // itself dips below its clearance.
-  // A point that is up takes the highest ground within 1 cm around it: one just past a riser's
-  // top edge is over the step, so the IK's last millimetres cannot put it inside the step.
+  // While the foot is up a point takes the highest ground within 1 cm around it: one just past
+  // a riser's top edge is over the step, so the IK's last millimetres cannot put it inside.
   auto floor_of = [&](int k, int f, const Vec3& p) {
     float g = ground_y(ground, p, options.project, floor.height(p));
-    if (!leg.down[k][f])
+    if (out.pivot[f] < 0)
       for (const Vec3& d : {Vec3(0.01f, 0, 0), Vec3(-0.01f, 0, 0), Vec3(0, 0, 0.01f), Vec3(0, 0, -0.01f)})
         g = std::max(g, ground_y(ground, p + d, options.project, floor.height(p + d)));
     return g + std::min(leg.clearance[k], leg.input_height[k][f]);
