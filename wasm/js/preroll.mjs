@@ -4,7 +4,6 @@
 // { ok: false, error }; arrays returned are copies owned by JS.
 import { failure, guarded } from './core.mjs';
 
-
 /** A prepared pre-roll: the neutral's Laplacian is factorised once, frames are back-substitutions. */
 export class Preroll {
   #core;
@@ -18,7 +17,7 @@ export class Preroll {
   /**
    * { alignment: Float32Array 16 (column-major matrix applied to the neutral), factorSeconds,
    *   keyFrames: [frame of each key: neutral (= hold), intermediates, target (= N)], closed,
- *   matchFrames (frames of the velocity match with options.shotNext, else 0),
+   *   matchFrames (frames of the velocity match with options.shotNext, else 0),
    *   vertices, triangles, nearPi: [{ segment, fromFrame, toFrame, nearPiFaces, longWayFaces,
    *   maxAngleDegrees, centre: Float32Array 3, faces: Uint32Array }] }
    */
