@@ -86,6 +86,26 @@ describe('adapt: placed agents on raised ground and slanted stairs (sample walk)
     ground.dispose();
   });
 
+  it('stairs crossed 20-45° off their axis, swept: no step in the root height on any start (hip drops ramped ahead of time)', () => {
+    const { ground } = groundFromPreset(core, stairs);
+    // The sweep of the case above, every 0.15 m of z (-2..-0.65) and every 5° (±20..45°): 120 of its
+    // 360 starts. Before the hips ramped their drop in ahead of time (two box averages of the needed
+    // drop, then a per-frame projection at the stretch limit) 43 of the 360 exceeded the target, by up
+    // to +1.54 cm/frame² (14 of these 120, by up to +1.50).
+    let worst = -Infinity;
+    for (let k = 0; k < 10; k++)
+      for (const heading of [20, 25, 30, 35, 40, 45, -20, -25, -30, -35, -40, -45]) {
+        const r = placedAdapt(walk, ground, { x: 0.3, z: -2 + 0.15 * k, heading });
+        const m = r.report.metrics;
+        worst = Math.max(worst, m.rootAccelOutput - m.rootAccelInput);
+        expect(m.maxSink).toBeLessThan(0.01);
+        expect(m.boneScaleMax).toBeLessThanOrEqual(r.report.params.stretchMax + 1e-4);
+        r.asset.dispose();
+      }
+    expect(worst).toBeLessThanOrEqual(0.01);
+    ground.dispose();
+  });
+
   it('a foot with one point down keeps its heading (placed at 0,0 the flat walk drifted 25 cm before)', () => {
     const { ground } = groundFromPreset(core, { kind: 'flat' });
     const r = placedAdapt(walk, ground, { x: 0, z: 0, heading: 0 });

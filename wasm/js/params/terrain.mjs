@@ -9,7 +9,7 @@ export default {
     { name: 'heightThreshold', default: 0.05, min: 0.001, max: 1, step: 0.001, unit: 'm', help: 'A foot joint lower than this over its own clearance may be in contact' },
     { name: 'medianWindow', default: 5, min: 1, max: 61, step: 2, unit: 'frames', help: 'Median filter over the contact flags (odd)' },
     { name: 'rootHalflife', default: 0.15, min: 0, max: 2, step: 0.01, unit: 's', help: 'Half-life of the spring smoothing the projected root height (0 = none)' },
-    { name: 'hipHalflife', default: 0.1, min: 0, max: 2, step: 0.01, unit: 's', help: 'Half-life of the spring smoothing the hip correction' },
+    { name: 'hipHalflife', default: 0.1, min: 0, max: 2, step: 0.01, unit: 's', help: 'Smoothing of the hip correction: spring half-life across, width of the look-ahead ramp of its drop' },
     { name: 'blendIn', default: 8, min: 0, max: 120, step: 1, unit: 'frames', help: 'Frames blended into a foot contact' },
     { name: 'blendOut', default: 8, min: 0, max: 120, step: 1, unit: 'frames', help: 'Frames blended out of a foot contact' },
     { name: 'clearance', default: 0, min: 0, max: 0.5, step: 0.005, unit: 'm', help: 'Extra height kept over the ground while a foot is up' },

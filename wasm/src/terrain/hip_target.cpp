@@ -39,18 +39,39 @@ void hip_offsets(const std::vector<std::vector<Vec3>>& sockets, const std::vecto
     centres_at(f);
     out_offset[f] = into_spheres(centres, radius, Vec3::Zero());
   }
-  // Height: the drops are eroded (running minimum over 2r frames) and then box-averaged twice
-  // over r frames, which ramps them in and out smoothly and never lowers the hips less than a
-  // frame needs. Across: a spring. Then whatever a leg still misses beyond its stretch limit.
+  // Across: a spring. Height: the drop that puts every socket, moved across by the smoothed
+  // offset, inside its sphere (the highest hip height each leg allows); those drops are eroded
+  // (running minimum over 3r frames each side) and box-averaged three times over r frames: the
+  // hips start dropping before the frame that needs it (the clip is baked, its future known),
+  // never lower less than a frame needs, and as the three boxes make a C1 kernel (a quadratic
+  // B-spline) the vertical acceleration is bounded by the drop's size over r², not by how
+  // sharply the needed drop turns (two boxes: a kink per turn, the root steps of stairs
+  // crossed at a slant). Then whatever a leg still misses beyond its stretch limit.
   const int r = static_cast<int>(std::lround(halflife * fps));
-  std::vector<float> y(n), tmp(n);
-  for (int f = 0; f < n; ++f) y[f] = out_offset[f].y();
-  for (int f = 0; f < n && r > 0; ++f) {
+  const int passes = 3;
+  std::vector<float> channel(n), smooth;
+  for (int a : {0, 2}) {
+    for (int f = 0; f < n; ++f) channel[f] = out_offset[f][a];
+    spring_filter(channel, halflife, 1.0f / fps, smooth);
+    for (int f = 0; f < n; ++f) out_offset[f][a] = smooth[f];
+  }
+  std::vector<float> need(n), y(n), tmp(n);
+  for (int f = 0; f < n; ++f) {
+    centres_at(f);
+    float top = 0.0f;
+    for (size_t i = 0; i < L; ++i) {
+      const Vec3 v = out_offset[f] - centres[i];
+      const float across = v.x() * v.x() + v.z() * v.z();
+      top = std::min(top, centres[i].y() + std::sqrt(std::max(0.0f, radius[i] * radius[i] - across)));
+    }
+    need[f] = top;
+  }
+  for (int f = 0; f < n; ++f) {
     float m = 0.0f;
-    for (int i = std::max(0, f - 2 * r); i <= std::min(n - 1, f + 2 * r); ++i) m = std::min(m, out_offset[i].y());
+    for (int i = std::max(0, f - passes * r); i <= std::min(n - 1, f + passes * r); ++i) m = std::min(m, need[i]);
     y[f] = m;
   }
-  for (int pass = 0; pass < 2 && r > 0; ++pass) {
+  for (int pass = 0; pass < passes && r > 0; ++pass) {
     for (int f = 0; f < n; ++f) {
       float sum = 0.0f;
       int count = 0;
@@ -58,12 +79,6 @@ void hip_offsets(const std::vector<std::vector<Vec3>>& sockets, const std::vecto
       tmp[f] = sum / count;
     }
     y.swap(tmp);
-  }
-  std::vector<float> channel(n), smooth;
-  for (int a : {0, 2}) {
-    for (int f = 0; f < n; ++f) channel[f] = out_offset[f][a];
-    spring_filter(channel, halflife, 1.0f / fps, smooth);
-    for (int f = 0; f < n; ++f) out_offset[f][a] = smooth[f];
   }
   for (int f = 0; f < n; ++f) {
     out_offset[f].y() = y[f];

@@ -10,9 +10,12 @@ namespace rigless {
 
 // sockets  #L x #frames upper-leg joint positions (model, after the root projection);
 // targets  #L x #frames ankle targets; radius  #L leg length; max_radius  #L leg length at
-// full stretch (metres). out_offset  #frames translation of the hips: per frame the least move
-// into the `radius` spheres (alternating projections), smoothed over about halflife seconds,
-// then projected into the `max_radius` spheres where a leg still falls short.
+// full stretch (metres). out_offset  #frames translation of the hips: across, the per-frame
+// least move into the `radius` spheres (alternating projections), spring-smoothed over
+// halflife; in height, per frame the highest drop that puts every socket (moved across) inside
+// its `radius` sphere, ramped in ahead of time and out after it by a look-ahead filter (running
+// minimum, then three box averages over halflife * fps frames) that never lowers it less; then
+// projected into the `max_radius` spheres where a leg still falls short.
 void hip_offsets(const std::vector<std::vector<Vec3>>& sockets, const std::vector<std::vector<Vec3>>& targets,
                  const std::vector<float>& radius, const std::vector<float>& max_radius, float halflife, float fps,
                  std::vector<Vec3>& out_offset);

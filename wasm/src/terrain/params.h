@@ -12,7 +12,7 @@ struct TerrainParams {
   float height_threshold = 0.05f;   // m over its own clearance: a foot point lower than this may be down
   int median_window = 5;            // frames of the contact median filter (odd)
   float root_halflife = 0.15f;      // s: spring smoothing the projected root height
-  float hip_halflife = 0.1f;        // s: spring smoothing the hip correction
+  float hip_halflife = 0.1f;        // s: spring smoothing the hip correction across; ramp width of its drop
   int blend_in = 8;                 // frames blended into a contact
   int blend_out = 8;                // frames blended out of a contact
   float clearance = 0.0f;           // m kept over each point's clearance while the foot is up
