@@ -6,7 +6,12 @@ import { loadCore } from '../../wasm/js/core.mjs';
 import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
 import { decodeHash, defaultState, encodeState } from '../../web/app/state.mjs';
 import { enclosedVolume, faceAreas, sequenceFigures } from '../../web/views/preroll/measures.mjs';
-import { alignMatrix, defaultPreroll, MAX_VIA, rotationQuaternion, setFix, validatePreroll } from '../../web/views/preroll/preroll-state.mjs';
+import { alignMatrix, defaultPreroll, localShapes, MAX_VIA, rotationQuaternion, setFix, validatePreroll } from '../../web/views/preroll/preroll-state.mjs';
+import { objFrameName, objSequenceZip } from '../../web/views/preroll/export.mjs';
+import { shapeOfAsset } from '../../wasm/js/preroll.mjs';
+import { paramDefaults } from '../../wasm/js/params.mjs';
+import { MAX_URL_CHARS } from '../../web/app/content.mjs';
+import { strFromU8, unzipSync } from 'fflate';
 
 let core;
 beforeAll(async () => {
@@ -14,10 +19,13 @@ beforeAll(async () => {
 });
 
 const edits = {
+  ...defaultPreroll(),
   align: { rotate: [10, -20, 35], translate: [0.5, -1, 2], scale: 1.25 },
-  via: [{ source: 'proposed', frame: 12 }, { source: 'rig', at: 7, frame: 9 }, { source: 'file', name: 'arm up.obj', frame: 5 }],
+  via: [{ source: 'proposed', frame: 12 }, { source: 'rig', at: 7, frame: 9 }, { source: 'file', name: 'arm up.obj', frame: 5 },
+    { source: 'url', url: 'https://example.org/shapes/arm%20mid.obj?v=2', frame: 7 }],
   fixes: [{ key: 1, joint: 'lhumerus', rotate: [0, 0, -60] }, { key: 2, joint: 'rradius', rotate: [45, 0, 0] }],
-  files: { neutral: 'rest pose.obj', target: 'shot_0001.glb' },
+  files: { neutral: 'rest pose.obj', target: '' },
+  urls: { neutral: '', target: '/shapes/shot_0001.glb' },
 };
 
 describe('pre-roll edits in the link', () => {
@@ -25,7 +33,7 @@ describe('pre-roll edits in the link', () => {
     const state = { ...defaultState(), mode: 'preroll', preroll: edits };
     const hash = '#' + encodeState(state);
     // The edits cost a few hundred characters on top of the whole state (all of it: no mesh).
-    expect(hash.length - encodeState({ ...state, preroll: defaultPreroll() }).length).toBeLessThan(250);
+    expect(hash.length - encodeState({ ...state, preroll: defaultPreroll() }).length).toBeLessThan(320);
     expect(decodeHash(hash)).toEqual({ state, problems: [], fromLink: true });
     expect(defaultState().preroll).toEqual(defaultPreroll());
   });
@@ -79,6 +87,71 @@ describe('pre-roll edits in the link', () => {
     const col = (c) => matrix.slice(4 * c, 4 * c + 3);
     for (let c = 0; c < 3; c++) expect(Math.hypot(...col(c))).toBeCloseTo(1.25, 12);
     expect(col(0).reduce((s, v, k) => s + v * col(1)[k], 0)).toBeCloseTo(0, 12);
+    r.preroll.dispose();
+  });
+});
+
+describe('shapes by URL in the link', () => {
+  it('bad URLs are problems naming the shape, never exceptions; the other parts stay', () => {
+    const long = 'https://example.org/' + 'a'.repeat(MAX_URL_CHARS);
+    const r = validatePreroll({
+      urls: { neutral: 'javascript:alert(1)', target: 'https://example.org/t.obj' },
+      via: [{ source: 'url', url: 'ftp://example.org/m.obj', frame: 3 }, { source: 'url', url: long, frame: 4 }, { source: 'url', frame: 5 },
+        { source: 'url', url: 'm.obj', frame: 6 }],
+    });
+    expect(r.preroll.urls).toEqual({ neutral: '', target: 'https://example.org/t.obj' });
+    expect(r.preroll.via).toEqual([{ source: 'url', url: 'm.obj', frame: 6 }]);
+    expect(r.problems).toEqual([
+      'preroll.via: intermediate shape dropped: only http(s) URLs can be loaded, not "ftp:"',
+      `preroll.via: intermediate shape dropped: the URL is too long (${long.length} characters, at most ${MAX_URL_CHARS})`,
+      'preroll.via: intermediate shape dropped: bad URL (undefined)',
+      `preroll.via: bad or extra intermediate shapes dropped (at most ${MAX_VIA})`,
+      'preroll.urls.neutral: only http(s) URLs can be loaded, not "javascript:"; the neutral is not loaded',
+    ]);
+    expect(validatePreroll({ urls: { target: 'http://[::1' } }).problems).toEqual(['preroll.urls.target: "http://[::1" is not a URL; the target is not loaded']);
+    expect(validatePreroll({ urls: 'x' }).problems).toEqual(['preroll.urls: expected { neutral, target } URLs']);
+    // Untrusted values of every type in every URL slot: no exception, always a valid preroll.
+    for (const bad of [null, 7, {}, [], '', ' ', 'data:text/plain,v 0 0 0', 'x'.repeat(5000), '\u0000', { toString: () => 'https://x' }]) {
+      const v = validatePreroll({ urls: { neutral: bad, target: bad }, via: [{ source: 'url', url: bad, frame: 1 }] });
+      for (const url of [...Object.values(v.preroll.urls), ...v.preroll.via.map((x) => x.url)]) expect(typeof url).toBe('string');
+    }
+  });
+
+  it('local shapes are what a link cannot carry; URL shapes are not among them', () => {
+    const params = { ...paramDefaults(), 'preroll.shape': 'file' };
+    expect(localShapes(edits, params)).toEqual(['neutral rest pose.obj', 'intermediate arm up.obj']);
+    expect(localShapes({ ...edits, via: [], urls: { neutral: 'n.obj', target: 't.obj' } }, params)).toEqual([]);
+    expect(localShapes({ ...edits, via: [] }, paramDefaults())).toEqual([]); // the tube: built in
+  });
+});
+
+describe('OBJ sequence export', () => {
+  it('zips frames 0..N through the core writer; each file re-imports to the sequence exactly', () => {
+    const tube = makeTube(core, { segments: 10, rings: 8, bend: 80, twist: 30 });
+    const frames = 5;
+    const r = createPreroll(core, { neutral: tube.positions, triangles: tube.triangles, target: tube.target, frames, align: 'auto' });
+    expect(r.ok, r.error).toBe(true);
+    const seq = r.preroll.sequence('poisson');
+    const zip = objSequenceZip('preroll-poisson', frames, (f) => r.preroll.exportObj(f, 'poisson', 'preroll'));
+    expect(zip.ok, zip.error).toBe(true);
+    const files = unzipSync(zip.bytes);
+    expect(Object.keys(files)).toEqual(Array.from({ length: frames + 1 }, (_, f) => objFrameName('preroll-poisson', f)));
+    expect(objFrameName('preroll-poisson', 12)).toBe('preroll-poisson.0012.obj');
+    const V = tube.positions.length;
+    for (const [f, name] of Object.keys(files).entries()) {
+      expect(strFromU8(files[name])).toMatch(/^(#.*\n)*(o|g) /m);
+      const a = core.loadAsset(files[name], name);
+      expect(a.ok, a.error).toBe(true);
+      const s = shapeOfAsset(a.asset, name);
+      a.asset.dispose();
+      expect(Array.from(s.triangles)).toEqual(Array.from(tube.triangles));
+      expect(Array.from(s.positions)).toEqual(Array.from(seq.positions.subarray(f * V, (f + 1) * V)));
+    }
+    // Frame 0 is the aligned neutral (auto alignment turns it towards the target), frame N the target.
+    const last = seq.positions.subarray(frames * V);
+    expect(Math.max(...tube.target.map((x, i) => Math.abs(x - last[i])))).toBeLessThan(1e-5);
+    const failed = objSequenceZip('x', 3, (f) => (f === 2 ? { ok: false, error: 'broken' } : r.preroll.exportObj(f)));
+    expect(failed).toEqual({ ok: false, error: 'x.0002.obj: broken' });
     r.preroll.dispose();
   });
 });

@@ -2,9 +2,31 @@
 // message for the user; nothing here throws.
 const MAX_FILE_BYTES = 512 * 1024 * 1024;
 
+export const MAX_URL_CHARS = 2048;
+
 export const baseName = (path) => decodeURIComponent(path.split(/[?#]/)[0].split('/').pop() || 'download');
 
-async function fetchBytes(url) {
+const quote = (v) => {
+  const s = typeof v === 'string' ? JSON.stringify(v) : `(${v === null ? 'null' : typeof v})`;
+  return s.length > 40 ? s.slice(0, 37) + '...' : s;
+};
+
+/** An untrusted URL (absolute or relative to the page) → '' when it may be fetched (http(s)), else the problem. */
+export function urlProblem(url) {
+  if (typeof url !== 'string' || url.length === 0) return `bad URL ${quote(url)}`;
+  if (url.length > MAX_URL_CHARS) return `the URL is too long (${url.length} characters, at most ${MAX_URL_CHARS})`;
+  let parsed;
+  try {
+    parsed = new URL(url, 'http://relative.invalid/');
+  } catch {
+    return `${quote(url)} is not a URL`;
+  }
+  if (parsed.protocol !== 'http:' && parsed.protocol !== 'https:') return `only http(s) URLs can be loaded, not ${quote(parsed.protocol)}`;
+  return '';
+}
+
+/** url → { ok, bytes: Uint8Array } or { ok: false, error } saying why (CORS, HTTP status). */
+export async function fetchBytes(url) {
   let response;
   try {
     response = await fetch(url);
@@ -18,7 +40,8 @@ async function fetchBytes(url) {
 
 /**
  * core: the Core of wasm/js/core.mjs; content: a validated descriptor; file: the File for 'local'.
- * Returns { ok: true, asset } or { ok: false, error }.
+ * Returns { ok: true, asset, file } or { ok: false, error }; file: { bytes, name } that were read
+ * (absent for a sample), so another core (the adapt worker's) can load the same.
  */
 export async function loadContent(core, content, file) {
   if (content.kind === 'sample') {
@@ -39,7 +62,8 @@ export async function loadContent(core, content, file) {
     bytes = new Uint8Array(await file.arrayBuffer());
     name = file.name;
   }
-  return core.loadAsset(bytes, name);
+  const r = core.loadAsset(bytes, name);
+  return r.ok ? { ...r, file: { bytes, name } } : r;
 }
 
 /** A short label for the page: "sample walk", "cmu.bvh (URL)", "walk.bvh (local file)". */

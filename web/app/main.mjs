@@ -461,6 +461,7 @@ async function start() {
   if (wanted.kind === 'local')
     notice.error(`This link was made from a local file (${wanted.name}); a link cannot carry a file, so the sample is shown. Open the file to see it.`);
   else await show(wanted);
+  await prerollView.fetchShapes(store.get()); // a link's shapes by URL (what fails, the pre-roll's notice names)
   if (store.get().mode === 'preroll') startPreroll();
   if (shown) crowdMode.sync(store.get(), new Set(['mode'])); // a link in crowd mode runs its crowd
   if (shown) {

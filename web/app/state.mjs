@@ -20,6 +20,7 @@ import { paramDefaults, validateParams } from '../../wasm/js/params.mjs';
 import { defaultTerrain, validateTerrain } from '../views/walk/terrain-state.mjs';
 import { defaultCrowd, validateCrowd } from '../views/crowd/crowd-state.mjs';
 import { defaultPreroll, validatePreroll } from '../views/preroll/preroll-state.mjs';
+import { urlProblem } from './content.mjs';
 
 export const STATE_VERSION = 1;
 export const MAX_HASH_CHARS = 8192;
@@ -50,15 +51,8 @@ export function validateContent(raw) {
     return { problem: `content: bad sample name ${show(raw.name)}` };
   }
   if (raw.kind === 'url') {
-    if (typeof raw.url !== 'string' || raw.url.length === 0 || raw.url.length > 2048) return { problem: `content: bad URL ${show(raw.url)}` };
-    let parsed;
-    try {
-      parsed = new URL(raw.url, 'http://relative.invalid/');
-    } catch {
-      return { problem: `content: ${show(raw.url)} is not a URL` };
-    }
-    if (parsed.protocol !== 'http:' && parsed.protocol !== 'https:') return { problem: `content: only http(s) URLs can be loaded, not ${show(parsed.protocol)}` };
-    return { content: { kind: 'url', url: raw.url } };
+    const problem = urlProblem(raw.url);
+    return problem ? { problem: `content: ${problem}` } : { content: { kind: 'url', url: raw.url } };
   }
   if (raw.kind === 'local') {
     if (typeof raw.name === 'string' && raw.name.length > 0 && raw.name.length <= 256) return { content: { kind: 'local', name: raw.name } };

@@ -1,13 +1,15 @@
 // The pre-roll view's editing controls in the panel (lil-gui folder 'Pre-roll edits'): shapes loaded
-// from local files, the manual alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
+// from local files or http(s) URLs (a link carries the URLs only), the manual alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
 // move, remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write
 // state.preroll (preroll-state.mjs); what is selected for editing is not part of the result, so it
 // stays here.
+import { urlProblem } from '../../app/content.mjs';
 import { GIZMO_MODES } from './gizmo.mjs';
-import { MAX_VIA, setFix } from './preroll-state.mjs';
+import { localShapes, MAX_VIA, SHAPES, setFix } from './preroll-state.mjs';
+import { fetchShape, loadedEnds, urlName } from './shapes.mjs';
 
-/** What an intermediate shape is, for labels: 'rig frame 6', 'file arm.obj', 'proposed'. */
-export const viaLabel = (v) => (v.source === 'rig' ? `rig frame ${v.at}` : v.source === 'file' ? `file ${v.name}` : 'proposed');
+/** What an intermediate shape is, for labels: 'rig frame 6', 'file arm.obj', 'url arm.obj', 'proposed'. */
+export const viaLabel = (v) => (v.source === 'rig' ? `rig frame ${v.at}` : v.source === 'file' ? `file ${v.name}` : v.source === 'url' ? `url ${urlName(v.url)}` : 'proposed');
 
 export function download(bytes, name, type) {
   const url = URL.createObjectURL(new Blob([bytes], { type }));
@@ -30,10 +32,29 @@ export function createPrerollControls(gui, store, view, notice) {
   const setPreroll = (patch, extra = {}) => store.set({ preroll: { ...get(), ...patch }, ...extra });
   const tag = (c, name) => ((c.domElement.dataset.edit = name), c);
 
-  // ---- shapes from local files (preroll.shape = 'file') -----------------------------------------
-  const files = { neutral: '', target: '' }; // loaded in this page (the state's names may come from a link)
-  const loadFolder = folder.addFolder('Shapes from files');
-  for (const which of ['neutral', 'target']) {
+  // ---- shapes from local files or URLs (preroll.shape = 'file') -----------------------------------
+  const urls = { neutral: '', target: '', via: '' }; // the panel's URL fields
+  const urlCtls = [];
+  const loadFolder = folder.addFolder('Shapes from files or URLs');
+  /** A shape now loaded as `which` (r: loadShape's answer): with both ends loaded it becomes the state's (the link's URLs / names). */
+  function took(which, r) {
+    const ends = loadedEnds();
+    const other = which === 'neutral' ? 'target' : 'neutral';
+    if (!ends[other]) return notice.info(`${r.name} is the ${which}${r.dropped ? ' (the loaded target has another topology)' : ''}; now load the ${other} (same topology).`);
+    const files = Object.fromEntries(SHAPES.map((w) => [w, ends[w].url ? '' : ends[w].name]));
+    const linked = Object.fromEntries(SHAPES.map((w) => [w, ends[w].url]));
+    if (SHAPES.some((w) => !ends[w].url)) notice.info('A link cannot carry local files: whoever opens it is told to load them (a shape by URL is in the link).');
+    setPreroll({ files, urls: linked }, { params: { 'preroll.shape': 'file' }, frame: 0 });
+  }
+  /** Fetches a URL typed in the panel → { ok, bytes, name } or null (the notice says why; nothing changes). */
+  async function fetchTyped(what, url) {
+    const problem = urlProblem(url);
+    const f = problem ? { ok: false, error: `URL: ${problem}` } : await fetchShape(url);
+    if (f.ok) return f;
+    notice.error(`${what} ${f.error}. The previous result stays.`);
+    return null;
+  }
+  for (const which of SHAPES) {
     const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.glb,.gltf', hidden: true, id: `preroll-${which}-input` });
     document.body.append(input);
     input.addEventListener('change', async () => {
@@ -42,13 +63,18 @@ export function createPrerollControls(gui, store, view, notice) {
       if (!file) return;
       const r = view.loadShape(which, new Uint8Array(await file.arrayBuffer()), file.name);
       if (!r.ok) return notice.error(`${which} ${file.name}: ${r.error}. The previous shapes stay.`);
-      files[which] = file.name;
-      const other = which === 'neutral' ? 'target' : 'neutral';
-      if (!files[other]) return notice.info(`${file.name} is the ${which}; now load the ${other} (same topology).`);
-      notice.info('A link cannot carry these local files: whoever opens it is told to load them.');
-      setPreroll({ files: { ...files } }, { params: { 'preroll.shape': 'file' }, frame: 0 });
+      took(which, r);
     });
     tag(loadFolder.add({ load: () => input.click() }, 'load').name(`Load ${which}…`), `load.${which}`);
+    urlCtls.push(tag(loadFolder.add(urls, which).name(`${which} URL`), `url.${which}`).onFinishChange(async (typed) => {
+      const url = typed.trim();
+      if (!url) return;
+      const f = await fetchTyped(which, url);
+      if (!f) return;
+      const r = view.loadShape(which, f.bytes, f.name, url);
+      if (!r.ok) return notice.error(`${which} ${url}: ${r.error}. The previous shapes stay.`);
+      took(which, r);
+    }));
   }
 
   // ---- manual alignment (preroll.align = 'manual') ----------------------------------------------
@@ -85,6 +111,11 @@ export function createPrerollControls(gui, store, view, notice) {
     addVia({ source: 'rig', at: f, frame: f }, { params: { 'preroll.method': 'poisson' } });
     notice.info(`Rig-route frame ${f} is now an intermediate shape of the Poisson route (shown).`);
   }
+  /** Frame f can take a new intermediate shape → '' or why not. */
+  function viaFrameProblem(s, f) {
+    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return `Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`;
+    return get().via.some((v) => v.frame === f) ? `Frame ${f} has an intermediate shape already: move or remove it first.` : '';
+  }
   // A local file's mesh of the neutral's topology, at the current frame.
   const viaInput = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.glb,.gltf', hidden: true, id: 'preroll-via-input' });
   document.body.append(viaInput);
@@ -92,15 +123,28 @@ export function createPrerollControls(gui, store, view, notice) {
     const file = viaInput.files[0];
     viaInput.value = '';
     if (!file) return;
-    const s = store.get();
-    const f = Math.round(s.frame);
-    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return notice.error(`Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`);
-    if (get().via.some((v) => v.frame === f)) return notice.error(`Frame ${f} has an intermediate shape already: move or remove it first.`);
+    const f = Math.round(store.get().frame);
+    const problem = viaFrameProblem(store.get(), f);
+    if (problem) return notice.error(problem);
     const r = view.loadIntermediate(new Uint8Array(await file.arrayBuffer()), file.name);
     if (!r.ok) return notice.error(`Intermediate shape ${file.name}: ${r.error}. The previous result stays.`);
     addVia({ source: 'file', name: file.name, frame: f });
     notice.info(`${file.name} is an intermediate shape at frame ${f}. A link cannot carry this local file: whoever opens it is told to load it.`);
   });
+  // … or fetched from a URL (the link carries it).
+  async function viaFromUrl(typed) {
+    const url = typed.trim();
+    const f = Math.round(store.get().frame);
+    if (!url) return;
+    const problem = viaFrameProblem(store.get(), f);
+    if (problem) return notice.error(problem);
+    const fetched = await fetchTyped('Intermediate shape', url);
+    if (!fetched) return;
+    const r = view.loadIntermediate(fetched.bytes, url);
+    if (!r.ok) return notice.error(`Intermediate shape ${url}: ${r.error}. The previous result stays.`);
+    addVia({ source: 'url', url, frame: f });
+    notice.info(`${fetched.name} is an intermediate shape at frame ${f} (by URL: in the link).`);
+  }
   function remove() {
     const list = get().via;
     if (!(via.selected >= 0 && via.selected < list.length)) return;
@@ -110,6 +154,7 @@ export function createPrerollControls(gui, store, view, notice) {
   tag(viaFolder.add(via, 'propose').name('Propose intermediate shape'), 'via.propose');
   tag(viaFolder.add(via, 'fromRig').name('Use this rig frame'), 'via.fromRig');
   tag(viaFolder.add(via, 'fromFile').name('Add intermediate from file…'), 'via.fromFile');
+  tag(viaFolder.add(urls, 'via').name('add intermediate URL'), 'url.via').onFinishChange(viaFromUrl);
   let viaSelect = tag(viaFolder.add(via, 'selected', { '-': -1 }).name('selected'), 'via.selected');
   const viaFrame = tag(viaFolder.add(via, 'frame', 1, 239, 1).name('frame of selected'), 'via.frame').onChange((frame) => {
     const list = get().via;
@@ -148,17 +193,31 @@ export function createPrerollControls(gui, store, view, notice) {
       if (!r.ok) return notice.error(`OBJ export failed: ${r.error}`);
       download(r.bytes, r.name, 'text/plain');
     },
+    objSequence() {
+      const r = view.exportObjSequence();
+      if (!r.ok) return notice.error(`OBJ sequence export failed: ${r.error}`);
+      download(r.bytes, r.name, 'application/zip');
+    },
   };
   const exportFolder = folder.addFolder('Export');
   tag(exportFolder.add(exports, 'glb').name('Download GLB (all frames)'), 'export.glb');
   tag(exportFolder.add(exports, 'obj').name('Download OBJ (this frame)'), 'export.obj');
+  tag(exportFolder.add(exports, 'objSequence').name('Download OBJ sequence (.zip)'), 'export.objSequence');
 
+  let flagTitle = null; // the toolbar flag's own title (the walk view's)
   function update(s) {
     // The toolbar's flag: what is shown cannot be carried by a link (as for a dropped file).
     const flag = document.getElementById('local-flag');
-    if (flag) flag.hidden = s.mode === 'preroll' ? s.params['preroll.shape'] !== 'file' && !s.preroll.via.some((v) => v.source === 'file') : s.content.kind !== 'local';
+    if (flag) {
+      flagTitle ??= flag.title;
+      const local = s.mode === 'preroll' ? localShapes(s.preroll, s.params) : [];
+      flag.hidden = s.mode === 'preroll' ? !local.length : s.content.kind !== 'local';
+      flag.title = local.length ? `A link cannot carry these local files (whoever opens it is told to load them): ${local.join(', ')}. Shapes by URL are in the link.` : flagTitle;
+    }
     folder.show(s.mode === 'preroll');
     if (s.mode !== 'preroll') return;
+    for (const w of SHAPES) if (s.preroll.urls[w]) urls[w] = s.preroll.urls[w]; // a link's
+    for (const c of urlCtls) c.updateDisplay();
     alignFolder.show(s.params['preroll.align'] === 'manual');
     const a = s.preroll.align;
     [align.rx, align.ry, align.rz] = a.rotate;
