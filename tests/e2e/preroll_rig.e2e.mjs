@@ -70,7 +70,7 @@ describe('pre-roll rig route and edits', () => {
     expect(rig.routes.rig.p95).not.toBe(rig.routes.poisson.p95);
     const compare = await page.locator('#preroll-compare').innerText();
     expect(compare).toMatch(/poisson [\d.]+ \/ ±[\d.]+% · linear [\d.]+ \/ ±[\d.]+% · rig [\d.]+ \/ ±[\d.]+%/);
-    expect(await page.locator('#preroll-readout').innerText()).toContain('rig: frame 12');
+    expect(await page.locator('#preroll-readout').innerText()).toContain('rig: frame -12'); // 12 frames before the walk (the mannequin's shot)
     // The mesh is another one (skinned, not interpolated) and the skeleton is drawn over it.
     expect(distance(rig.centroid, poisson.centroid)).toBeGreaterThan(1e-4);
     expect((await picture(page)).checksum).not.toBe(before.checksum);

@@ -122,3 +122,20 @@ export function shapeOfAsset(asset, what, meshIndex = 0) {
   if (!m) return failure(`${what}: no mesh ${meshIndex} in the file`);
   return { ok: true, positions: m.positions, triangles: m.indices, name: m.name };
 }
+
+/**
+ * The velocity match's figure: the largest per-vertex distance between the last pre-roll step
+ * (frames N-1 -> N of positions, (N+1)*#V*3) and the shot's first step (shot - target, #V*3 each,
+ * times shotStep = pre-roll fps / shot fps), over the largest shot step; 0 when the velocity is met.
+ */
+export function lastStepMismatch(positions, target, shot, shotStep) {
+  const n = target.length, last = positions.length - n;
+  let worst = 0, scale = 0;
+  for (let i = 0; i < n; i += 3) {
+    const d = [0, 1, 2].map((c) => (shot[i + c] - target[i + c]) * shotStep);
+    const e = [0, 1, 2].map((c) => positions[last + i + c] - positions[last - n + i + c] - d[c]);
+    worst = Math.max(worst, Math.hypot(...e));
+    scale = Math.max(scale, Math.hypot(...d));
+  }
+  return scale > 0 ? worst / scale : 0;
+}

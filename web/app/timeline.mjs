@@ -5,6 +5,12 @@
 export const lastFrame = (clip) => Math.max(0, (clip?.frames ?? 1) - 1);
 
 /**
+ * The number shown for frame index `frame` (fractional while playing) of a clip: the index, shifted
+ * by clip.firstLabel (the label of index 0; the pre-roll before a shot counts −N … −1, the shot 0 …).
+ */
+export const frameLabel = (clip, frame) => Math.floor(frame) + (clip?.firstLabel ?? 0);
+
+/**
  * The frame after `dt` seconds of playback → { frame, playing }.
  * clip: { fps, frames }; speed: playback speed factor; loop wraps, otherwise stops at the end.
  */
@@ -25,7 +31,7 @@ export function createTimeline(root, store, clipOf) {
   root.innerHTML = `
     <button type="button" id="play" title="Play / pause (space)">▶</button>
     <input type="range" id="scrub" min="0" max="0" step="1" value="0" aria-label="Frame" />
-    <span id="frame-counter" title="Frame / last frame">0 / 0</span>
+    <span id="frame-counter" title="Frame / last frame (a pre-roll before a shot counts up to the shot's frame 0)">0 / 0</span>
     <span id="fps" title="Clip frame rate"></span>
     <label title="Loop playback"><input type="checkbox" id="loop" /> loop</label>`;
   const play = root.querySelector('#play');
@@ -67,7 +73,8 @@ export function createTimeline(root, store, clipOf) {
       const last = lastFrame(clip);
       scrub.max = String(last);
       scrub.value = String(Math.round(state.frame));
-      counter.textContent = clip ? `${Math.floor(state.frame)} / ${last}` : 'no clip';
+      counter.textContent = clip ? `${frameLabel(clip, state.frame)} / ${frameLabel(clip, last)}` : 'no clip';
+      scrub.setAttribute('aria-valuetext', clip ? String(frameLabel(clip, state.frame)) : '');
       fps.textContent = clip ? `${+clip.fps.toFixed(3)} fps` : '';
       play.textContent = state.playing && clip ? '❚❚' : '▶';
       play.setAttribute('aria-pressed', String(state.playing && !!clip));

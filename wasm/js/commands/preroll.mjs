@@ -1,7 +1,7 @@
 // rigless preroll: a CFX pre-roll from the neutral shape into the shot's first frame by Poisson
 // shape interpolation (seed section 5.3), written as an OBJ sequence or one GLB.
 import { parseArgs } from '../cli-context.mjs';
-import { createPreroll, shapeOfAsset } from '../preroll.mjs';
+import { createPreroll, lastStepMismatch, shapeOfAsset } from '../preroll.mjs';
 import { rigPreroll } from '../autorig.mjs';
 import { argvOf, inputPath, recording, replay, reproducibility } from '../replay.mjs';
 
@@ -231,20 +231,6 @@ export async function run(argv, ctx) {
     preroll.dispose();
   }
   return 0;
-}
-
-// Largest per-vertex distance between the last pre-roll step and the shot's first step (scaled to
-// pre-roll frames), over the largest shot step: 0 when the velocity is met.
-function lastStepMismatch(positions, target, shot, shotStep) {
-  const n = target.length, last = positions.length - n;
-  let worst = 0, scale = 0;
-  for (let i = 0; i < n; i += 3) {
-    const d = [0, 1, 2].map((c) => (shot[i + c] - target[i + c]) * shotStep);
-    const e = [0, 1, 2].map((c) => positions[last + i + c] - positions[last - n + i + c] - d[c]);
-    worst = Math.max(worst, Math.hypot(...e));
-    scale = Math.max(scale, Math.hypot(...d));
-  }
-  return scale > 0 ? worst / scale : 0;
 }
 
 // The report's replay section: every flag that shapes the output with its default written out,

@@ -12,7 +12,7 @@ export function createKeyStrip(parent, scrub, onPick) {
   let visible = false;
   let shown = '';
   return {
-    /** markers: [{ kind: 'key' | 'via' | 'pose', frame, index, label, selected }]; frames: N (the last frame). */
+    /** markers: [{ kind: 'key' | 'via' | 'pose', frame, index, label, selected }]; frames: the timeline's last index (N, or on through a shot). */
     update(markers, frames) {
       const box = scrub.getBoundingClientRect();
       const thumb = 8; // a range input's thumb half-width: frame 0 sits that far in

@@ -3,10 +3,13 @@
 // (wasm/js/preroll.mjs, with the state's alignment and intermediate shapes) or the rig route
 // (rig-route.mjs, with the state's pose fixes, its skeleton drawn over the mesh) — one frame shown at
 // a time on the shared timeline, coloured by face-area deviation, every route's figures side by side
-// in the legend, the key frames as markers on the timeline. A rebuild that fails keeps the previous
-// result and reports the error; a rig route that fails (not a human shape) leaves the Poisson route.
+// in the legend, the key frames as markers on the timeline. With a shot (shot.mjs: the mannequin's
+// walk, or files) the timeline runs on through the shot's own frames, the pre-roll counting −N … −1 into
+// its frame 0, played at its rate, and the last frames take on its first step (the velocity match).
+// A rebuild that fails keeps the previous result and reports the error; a rig route that fails (not a
+// human shape) leaves the Poisson route.
 import * as THREE from 'three';
-import { createPreroll } from '../../../wasm/js/preroll.mjs';
+import { createPreroll, lastStepMismatch } from '../../../wasm/js/preroll.mjs';
 import { createPrerollControls, viaLabel } from './controls.mjs';
 import { createAlignGizmo } from './gizmo.mjs';
 import { createKeyStrip } from './keys.mjs';
@@ -14,9 +17,11 @@ import { createLegend } from './legend.mjs';
 import { PrerollMesh } from './mesh.mjs';
 import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
-import { externalIntermediate, fetchLinkedShapes, fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
-import { objSequenceZip } from './export.mjs';
+import { fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
+import { loadShot, shotKey, shotOf, topologyProblem } from './shot.mjs';
+import { createShotControls } from './shot-controls.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
+import { frameLabel } from '../../app/timeline.mjs';
 
 export const PREROLL_FPS = 24; // the timeline's rate for pre-roll frames
 const FOV = 40; // as the walk view's camera
@@ -28,24 +33,40 @@ const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align
 const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
 /** … and with them (a rig-route shape depends on the rig and its fixes). */
 const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null,
-  s.preroll.via.some((v) => v.source === 'file' || v.source === 'url') ? fileIntermediates.version : null]);
+  s.preroll.via.some((v) => v.source === 'file') ? fileIntermediates.version : null]);
 
-function prerollOptions(s, shapes, via = []) {
+function prerollOptions(s, shapes, via = [], velocity = null) {
   const p = s.params;
   const manual = p['preroll.align'] === 'manual';
   return {
     neutral: shapes.neutral, triangles: shapes.triangles, target: shapes.target, targetTriangles: shapes.targetTriangles, via,
     frames: p['preroll.frames'], hold: p['preroll.hold'], ease: p['preroll.ease'],
     align: manual ? 'matrix' : p['preroll.align'], ...(manual ? { matrix: alignMatrix(s.preroll.align) } : {}),
+    // The pre-roll plays at the shot's rate, so one pre-roll step is one shot step.
+    ...(velocity?.on ? { shotNext: velocity.next, shotNextTriangles: shapes.triangles, shotStep: 1, matchFrames: velocity.frames } : {}),
   };
+}
+
+/**
+ * The velocity match a state asks of a shot → null (no shot) or { on, frames, next, why }: the
+ * window is preroll.matchFrames, shortened to the frames after the last key before the target (the
+ * hold or an intermediate shape) as the core does; under 2 frames there is no match (why says so).
+ */
+function velocityOf(s, shot) {
+  if (!shot) return null;
+  const p = s.params;
+  const n = p['preroll.frames'];
+  const lastKey = Math.max(p['preroll.hold'], ...s.preroll.via.map((v) => v.frame).filter((f) => f < n));
+  const frames = Math.min(p['preroll.matchFrames'], n - lastKey);
+  const why = !p['preroll.match'] ? 'switched off' : frames < 2 ? `only ${n - lastKey} frame between the last key (frame ${lastKey}) and the target` : '';
+  return { on: !why, frames: why ? 0 : frames, next: shot.frames[1], why };
 }
 
 /**
  * core: the loaded Core; scene: a WalkScene (its THREE scene and camera are shared with the walk view);
  * overlay: the element the legend and the key strip go in.
  * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
- *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name, url), fetchShapes(state),
- *   exportGlb(state), exportObj(state), exportObjSequence() }.
+ *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name), exportGlb(state), exportObj(state) }.
  */
 export function createPrerollView(core, scene, overlay) {
   const legend = createLegend(overlay);
@@ -53,7 +74,11 @@ export function createPrerollView(core, scene, overlay) {
   let controls = null;
   let gizmo = null; // TransformControls on the neutral for manual alignment (gizmo.mjs)
   let store = null;
-  let shapes = null; // { key, neutral, triangles, target }
+  let shapes = null; // { key, neutral, triangles, target }: the shown shapes (a file shot's first frame is their target)
+  let baseShapes = null; // the same from the state's shape choice alone (sampleShapes)
+  let shot = null; // { key, shot: null | { name, fps, frames, triangles } } (shot.mjs) of the last sync
+  let shotControls = null;
+  let pageNotice = null;
   let poisson = null; // { key, preroll, frames, box, sequences: { method: sequence result } }
   let plain = null; // { key, preroll } or { key, error }: the Poisson route without intermediates (proposals)
   let rig = null; // { key, route } or { key, error }
@@ -90,7 +115,7 @@ export function createPrerollView(core, scene, overlay) {
     return { ok: true, built: true };
   }
   function ensurePlain(s, forShapes) {
-    const key = plainKey(s);
+    const key = JSON.stringify([plainKey(s), forShapes.key]);
     if (plain?.key === key) return plain;
     plain?.preroll?.dispose();
     const r = createPreroll(core, prerollOptions(s, forShapes));
@@ -103,10 +128,9 @@ export function createPrerollView(core, scene, overlay) {
     for (const [i, v] of s.preroll.via.entries()) {
       const name = `intermediate ${i + 1} (${viaLabel(v)})`;
       let positions;
-      if (v.source === 'file' || v.source === 'url') {
-        const r = externalIntermediate(v);
-        if (!r.ok) return { ok: false, error: `${name}: ${r.error}` };
-        positions = r.positions;
+      if (v.source === 'file') {
+        positions = fileIntermediates.shapes.get(v.name);
+        if (!positions) return { ok: false, error: `${name}: a link cannot carry files, load ${v.name} again (Add intermediate from file…) or remove it` };
       } else if (v.source === 'rig') {
         if (!rig?.route) return { ok: false, error: `${name}: the rig route is not available${rig?.error ? ` (${rig.error})` : ''}` };
         positions = rig.route.meshes[v.at];
@@ -122,10 +146,11 @@ export function createPrerollView(core, scene, overlay) {
     return { ok: true, via };
   }
 
-  function buildPoisson(s, forShapes) {
+  function buildPoisson(s, forShapes, forShot) {
     const via = viaShapes(s, forShapes);
     if (!via.ok) return via;
-    const r = createPreroll(core, prerollOptions(s, forShapes, via.via));
+    const velocity = velocityOf(s, forShot);
+    const r = createPreroll(core, prerollOptions(s, forShapes, via.via, velocity));
     if (!r.ok) return r;
     const seq = r.preroll.sequence('poisson');
     if (!seq.ok) {
@@ -134,7 +159,9 @@ export function createPrerollView(core, scene, overlay) {
     }
     // The camera frames every frame (the aligned neutral is turned towards the target).
     const box = new THREE.Box3().setFromArray(seq.positions);
-    return { ok: true, preroll: r.preroll, frames: s.params['preroll.frames'], box, sequences: { poisson: seq } };
+    for (const p of forShot?.frames ?? []) box.union(new THREE.Box3().setFromArray(p));
+    return { ok: true, preroll: r.preroll, frames: s.params['preroll.frames'], box, sequences: { poisson: seq }, shot: forShot, velocity, mismatch: {},
+      still: forShot ? new Float32Array(forShapes.triangles.length / 3) : null };
   }
 
   function sequenceOf(method) {
@@ -152,12 +179,34 @@ export function createPrerollView(core, scene, overlay) {
     const via = s.preroll.via;
     poisson.preroll.info.keyFrames.forEach((frame, i, all) => {
       if (i > 0 && i < all.length - 1) return;
-      out.push({ kind: 'key', frame, index: i, label: i === 0 ? `frame ${frame}: the aligned neutral` : `frame ${frame}: the target`, selected: false });
+      const what = i === 0 ? 'the aligned neutral' : poisson.shot ? `the shot's first frame (${poisson.shot.name})` : 'the target';
+      out.push({ kind: 'key', frame, index: i, label: `frame ${labelOf(frame)}: ${what}`, selected: false });
     });
     via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${v.frame} (${viaLabel(v)})`, selected: sel.via === i }));
     if (rig?.route && s.params['preroll.method'] === 'rig')
       rig.route.keys.forEach((k, i) => out.push({ kind: 'pose', frame: k.frame, index: i, label: `key pose ${i} at frame ${+k.frame.toFixed(2)} (Pose Fix)`, selected: sel.key === i }));
     return out;
+  }
+
+  /** The timeline's number of frame index f: with a shot the pre-roll counts −N … −1 into the shot's frame 0. */
+  const labelOf = (f) => frameLabel(view.clip(), f);
+  /** The last timeline index: the pre-roll's N, then the shot's frames after its first. */
+  const lastIndex = () => poisson.frames + (poisson.shot ? poisson.shot.frames.length - 1 : 0);
+
+  /**
+   * The last-step mismatch of a route against the shot's first step (the CLI's figure), or null
+   * without a shot. Rig: its last two frames (it never takes the shot's velocity).
+   */
+  function mismatchOf(route) {
+    const sh = poisson.shot;
+    if (!sh) return null;
+    const k = route === 'rig' ? `rig ${rig.route.fixKey}` : route;
+    if (!(k in poisson.mismatch)) {
+      const n = poisson.frames;
+      const positions = route === 'rig' ? new Float32Array([...rig.route.meshes[n - 1], ...rig.route.meshes[n]]) : sequenceOf(route).positions;
+      poisson.mismatch[k] = positions ? lastStepMismatch(positions, sh.frames[0], sh.frames[1], 1) : null;
+    }
+    return poisson.mismatch[k];
   }
 
   function nearPiWarning() {
@@ -206,16 +255,29 @@ export function createPrerollView(core, scene, overlay) {
     sync(s) {
       const errors = [];
       const sk = shapeKey(s.params);
-      let nextShapes = shapes;
-      if (shapes?.key !== sk) {
+      if (baseShapes?.key !== sk) {
         if (failedShapes === sk) return { ok: true }; // said once; the previous result stays
-        const r = sampleShapes(core, s.params, s.preroll);
+        const r = sampleShapes(core, s.params, s.preroll.files);
         if (!r.ok) {
           failedShapes = sk;
           return { ok: false, error: `Pre-roll: ${r.error}` };
         }
         failedShapes = '';
-        nextShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target, targetTriangles: r.targetTriangles };
+        baseShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target, targetTriangles: r.targetTriangles };
+      }
+      // The shot, said once per choice and not as a failure of the pre-roll (a link keeps its other parameters).
+      const hk = JSON.stringify([shotKey(s.params), sk]);
+      if (shot?.key !== hk) {
+        const r = shotOf(core, s.params, s.preroll.shotFile);
+        const problem = r.ok ? (r.shot ? topologyProblem(r.shot, baseShapes) : '') : r.error;
+        if (problem) pageNotice?.error(`Shot: ${problem}. The pre-roll stops at the target.`);
+        shot = { key: hk, shot: problem ? null : r.shot };
+      }
+      const replaced = shot.shot && s.params['preroll.shot'] === 'file'; // a file shot starts the shot: its first frame is the target
+      const ek = JSON.stringify([sk, replaced ? hk : null]);
+      let nextShapes = shapes;
+      if (shapes?.key !== ek) {
+        nextShapes = replaced ? { ...baseShapes, key: ek, target: shot.shot.frames[0], targetTriangles: shot.shot.triangles } : { ...baseShapes, key: ek };
         if (shapes) dropRig(); // the rig belongs to the previous shapes
       }
       if (usesRig(s)) {
@@ -228,9 +290,10 @@ export function createPrerollView(core, scene, overlay) {
           else if (rig.route.fixKey !== before) errors.push(...a.problems.map((p) => `Pose Fix: ${p}.`));
         }
       }
-      const key = poissonKey(s);
+      const velocity = velocityOf(s, shot.shot);
+      const key = JSON.stringify([poissonKey(s), ek, velocity && [hk, velocity.on, velocity.frames]]);
       if (poisson?.key !== key && failedKey !== key) {
-        const r = buildPoisson(s, nextShapes);
+        const r = buildPoisson(s, nextShapes, shot.shot);
         if (!r.ok) {
           failedKey = key;
           errors.push(`Pre-roll: ${r.error}`);
@@ -264,7 +327,9 @@ export function createPrerollView(core, scene, overlay) {
       const method = s.params['preroll.method'];
       const rigShown = method === 'rig' && rig?.route && rig.key === rigKey(s.params) && rig.route.frames === poisson.frames;
       const route = rigShown ? 'rig' : method === 'rig' ? 'poisson' : method;
-      const f = Math.min(poisson.frames, Math.max(0, Math.round(s.frame)));
+      const f = Math.min(lastIndex(), Math.max(0, Math.round(s.frame)));
+      const inShot = f > poisson.frames; // the shot's own frame, as loaded: nothing interpolated, no deviation
+      const shotFrame = inShot && { ok: true, positions: poisson.shot.frames[f - poisson.frames], deviation: poisson.still, frameP95: null };
       const sel = controls?.selection;
       pickedJoint = rigShown && sel ? rig.route.names.indexOf(sel.joint) : -1;
       const rigReady = rig?.route && rig.key === rigKey(s.params) && rig.route.frames === poisson.frames;
@@ -272,13 +337,13 @@ export function createPrerollView(core, scene, overlay) {
       const compared = wanted !== 'none' && wanted !== route && (wanted !== 'rig' || rigReady) ? wanted : null;
       const key = JSON.stringify([poisson.key, rigReady && rig.route.fixKey, route, compared, f, pickedJoint, sel]);
       if (key !== shownKey) {
-        const r = routeFrame(route, f);
+        const r = shotFrame || routeFrame(route, f);
         if (!r.ok) return;
         const { positions, deviation, frameP95 } = r;
-        if (rigShown) skeleton.show(rig.route.joints[f], pickedJoint);
+        if (rigShown && !inShot) skeleton.show(rig.route.joints[f], pickedJoint);
         mesh.show(positions, deviation);
-        if (skeleton) skeleton.object.visible = visible && !!rigShown;
-        const other = compared && routeFrame(compared, f);
+        if (skeleton) skeleton.object.visible = visible && !!rigShown && !inShot;
+        const other = compared && (shotFrame || routeFrame(compared, f));
         beside.object.visible = visible && !!other?.ok;
         if (other?.ok) {
           beside.show(other.positions, other.deviation);
@@ -299,15 +364,24 @@ export function createPrerollView(core, scene, overlay) {
           keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length, compared: other?.ok ? compared : null,
           crossingFrames: route === 'rig' ? null : (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame),
           rig: rig ? (rig.route ? { joints: rig.route.names.length, keyFrames: rig.route.keys.map((k) => k.frame), targetError: rig.route.targetError } : { error: rig.error }) : null,
+          label: labelOf(f), inShot,
+          shot: poisson.shot && { name: poisson.shot.name, frames: poisson.shot.frames.length, fps: view.clip().fps, first: poisson.frames,
+            match: poisson.velocity.on, matchFrames: poisson.velocity.frames, why: poisson.velocity.why, lastStepMismatch: mismatchOf(route) },
         };
-        legend.update({ ...numbers, sequenceP95: mine.p95, warning: route === 'rig' ? '' : [nearPiWarning(), crossingWarning(route)].filter(Boolean).join(' ') });
+        shotControls?.readout(numbers);
+        legend.update({ ...numbers, frame: numbers.label, sequenceP95: mine.p95, warning: route === 'rig' ? '' : [nearPiWarning(), crossingWarning(route)].filter(Boolean).join(' ') });
         scene.needsRender = true;
       }
-      strip?.update(markers(s), poisson.frames);
+      strip?.update(markers(s), lastIndex());
     },
-    /** The shown pre-roll as a clip for the timeline: frames 0..N. */
+    /**
+     * The shown pre-roll as a clip for the timeline: frames 0..N, then the shot's frames after its
+     * first (labelled −N … 0 … from firstLabel), at the shot's rate (an OBJ sequence has none: 24 fps).
+     */
     clip() {
-      return poisson ? { name: 'pre-roll', fps: PREROLL_FPS, frames: poisson.frames + 1 } : null;
+      if (!poisson) return null;
+      const sh = poisson.shot;
+      return { name: 'pre-roll', fps: sh?.fps ?? PREROLL_FPS, frames: lastIndex() + 1, firstLabel: sh ? -poisson.frames : 0 };
     },
     /** A camera { position, target } that frames the neutral and the target, or null. */
     cameraFraming() {
@@ -323,12 +397,13 @@ export function createPrerollView(core, scene, overlay) {
       visible = v;
       if (mesh) mesh.object.visible = v;
       if (beside && !v) beside.object.visible = false;
-      if (skeleton) skeleton.object.visible = v && shown?.route === 'rig';
+      if (skeleton) skeleton.object.visible = v && shown?.route === 'rig' && shown.frame <= poisson.frames;
       legend.setVisible(v && !!poisson);
       strip?.setVisible(v && !!poisson);
       if (store) {
         controls.update(store.get());
         gizmo.update(store.get());
+        shotControls.update(store.get());
       }
       scene.needsRender = true;
     },
@@ -337,6 +412,8 @@ export function createPrerollView(core, scene, overlay) {
       store = appStore;
       gizmo = createAlignGizmo(scene, store);
       controls = createPrerollControls(gui, store, view, notice);
+      pageNotice = notice;
+      shotControls = createShotControls(gui, store, view, notice, legend.element);
       strip = createKeyStrip(overlay, scrub, (m) => {
         if (m.kind === 'via') controls.select({ via: m.index });
         if (m.kind === 'pose') controls.select({ key: m.index });
@@ -347,11 +424,18 @@ export function createPrerollView(core, scene, overlay) {
         if (changed.has('preroll') || changed.has('params') || changed.has('mode')) {
           controls.update(s);
           gizmo.update(s);
+          shotControls.update(s);
         }
       });
       controls.update(store.get());
       gizmo.update(store.get());
+      shotControls.update(store.get());
       strip.setVisible(visible && !!poisson);
+    },
+    /** Loads local files as the shot (one GLB/glTF, or an OBJ sequence) of the shown shapes' topology → { ok, shot } or { ok: false, error }. */
+    loadShot(files) {
+      if (!baseShapes) return { ok: false, error: 'no pre-roll is shown' };
+      return loadShot(core, files, baseShapes);
     },
     /** The shown frame's deviation numbers and every route's figures, or null. */
     get numbers() {
@@ -381,18 +465,15 @@ export function createPrerollView(core, scene, overlay) {
       if (!shapes) return { ok: false, error: 'no pre-roll is shown' };
       return loadIntermediate(core, bytes, name, shapes);
     },
-    /** Loads a file's first mesh (fetched from url, '' for a local file) as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
-    loadShape(which, bytes, name, url = '') {
-      return loadShape(core, which, bytes, name, url);
-    },
-    /** Fetches the shapes state s gives by URL (a link's) that are not loaded; sync reports what failed. */
-    fetchShapes(s) {
-      return fetchLinkedShapes(core, s);
+    /** Loads a local file's first mesh as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
+    loadShape(which, bytes, name) {
+      return loadShape(core, which, bytes, name);
     },
     /** The shown route as GLB bytes: Poisson / linear morph-target animation, or the rig route's skinned clip. */
     exportGlb() {
       if (!shown) return { ok: false, error: 'no pre-roll is shown' };
-      const r = shown.route === 'rig' ? rig.route.exportGlb(PREROLL_FPS) : poisson.preroll.exportGlb(shown.route, 'preroll', PREROLL_FPS);
+      const fps = view.clip().fps; // the shot's rate when there is one
+      const r = shown.route === 'rig' ? rig.route.exportGlb(fps) : poisson.preroll.exportGlb(shown.route, 'preroll', fps);
       return r.ok ? { ok: true, bytes: r.bytes, name: `preroll-${shown.route}.glb` } : r;
     },
     /** The shown frame as OBJ bytes. */
@@ -400,14 +481,6 @@ export function createPrerollView(core, scene, overlay) {
       if (!shown) return { ok: false, error: 'no pre-roll is shown' };
       const r = poisson.preroll.shapeObj(shown.positions, `preroll_${shown.route}_${shown.frame}`);
       return r.ok ? { ok: true, bytes: r.bytes, name: `preroll-${shown.route}.${String(shown.frame).padStart(4, '0')}.obj` } : r;
-    },
-    /** Every frame of the shown route as OBJ (the CLI's writer) in one zip: preroll-ROUTE.0000.obj … .NNNN.obj. */
-    exportObjSequence() {
-      if (!shown) return { ok: false, error: 'no pre-roll is shown' };
-      const route = shown.route;
-      const stem = `preroll-${route}`;
-      const r = objSequenceZip(stem, poisson.frames, (f) => (route === 'rig' ? poisson.preroll.shapeObj(rig.route.meshes[f], 'preroll') : poisson.preroll.exportObj(f, route, 'preroll')));
-      return r.ok ? { ok: true, bytes: r.bytes, files: r.files, name: `${stem}.obj.zip` } : r;
     },
   };
   return view;

@@ -1,0 +1,130 @@
+// The pre-roll view's shot (web/views/preroll/shot.mjs) and the timeline's frame labels: the
+// mannequin's walk as the sample's shot, shots from a skinned GLB, a morph-target GLB and an OBJ
+// sequence (natural name order), and every refusal (another topology, one OBJ, mixed files) keeping
+// the loaded shot.
+import { describe, expect, it } from 'vitest';
+import { loadCore } from '../../wasm/js/core.mjs';
+import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
+import { createPreroll, lastStepMismatch, makeTube } from '../../wasm/js/preroll.mjs';
+import { frameLabel } from '../../web/app/timeline.mjs';
+import { loadShot, loadedShot, shotKey, shotOf, topologyProblem } from '../../web/views/preroll/shot.mjs';
+import { bboxDiagonal, maxDistance } from './geometry.mjs';
+
+const core = await loadCore();
+const params = (shot, shape) => ({ 'preroll.shot': shot, 'preroll.shape': shape });
+
+const walk = core.sample('walk');
+const walkClip = walk.asset.info.clips[0];
+const walkMesh = walk.asset.mesh(0);
+const walkFrame = (f) => skinAssetMesh(core, walk.asset, 0, 0, f).positions;
+const mannequin = { neutral: walkMesh.positions, triangles: walkMesh.indices };
+
+const tube = makeTube(core, { bend: 60 });
+const tubeShapes = { neutral: tube.positions, triangles: tube.triangles };
+const N = 6;
+const made = createPreroll(core, { neutral: tube.positions, triangles: tube.triangles, target: tube.target, frames: N, align: 'none' });
+if (!made.ok) throw new Error(made.error);
+const tubePreroll = made.preroll;
+const tubeFrames = Array.from({ length: N + 1 }, (_, f) => tubePreroll.frame(f).positions);
+const obj = (f, name) => ({ name, bytes: tubePreroll.exportObj(f, 'poisson', `f${f}`).bytes });
+
+describe('timeline frame labels', () => {
+  it('count from the clip\'s firstLabel: a pre-roll of N before a shot runs -N .. -1, 0 at the shot\'s first frame', () => {
+    const clip = { fps: 30, frames: 24 + 121, firstLabel: -24 };
+    expect(frameLabel(clip, 0)).toBe(-24);
+    expect(frameLabel(clip, 23)).toBe(-1);
+    expect(frameLabel(clip, 24)).toBe(0);
+    expect(frameLabel(clip, 30.7)).toBe(6); // playing: the frame on screen
+    expect(frameLabel(clip, 144)).toBe(120);
+    // A clip without one (the walk view's, a pre-roll without a shot) shows its index.
+    expect(frameLabel({ fps: 30, frames: 121 }, 40.2)).toBe(40);
+    expect(frameLabel(null, 3)).toBe(3);
+  });
+});
+
+describe('the sample\'s shot', () => {
+  it('the mannequin\'s is its walk: every clip frame skinned, frame 0 the mannequin sample\'s target', () => {
+    const r = shotOf(core, params('sample', 'mannequin'), '');
+    expect(r.ok).toBe(true);
+    expect(r.shot.frames.length).toBe(walkClip.frames);
+    expect(r.shot.fps).toBe(walkClip.fps);
+    expect(topologyProblem(r.shot, mannequin)).toBe('');
+    for (const f of [0, 1, 60, walkClip.frames - 1]) expect(maxDistance(r.shot.frames[f], walkFrame(f))).toBe(0);
+    // The walk moves: its first step is not still.
+    expect(maxDistance(r.shot.frames[1], r.shot.frames[0])).toBeGreaterThan(1e-3);
+  });
+  it('the tube and "none" have no shot; a file shot a link names but this page has not loaded is an error naming it', () => {
+    expect(shotOf(core, params('sample', 'tube'), '')).toEqual({ ok: true, shot: null });
+    expect(shotOf(core, params('none', 'mannequin'), '')).toEqual({ ok: true, shot: null });
+    if (!loadedShot.shot) {
+      const r = shotOf(core, params('file', 'tube'), 'run.glb');
+      expect(r.ok).toBe(false);
+      expect(r.error).toMatch(/run\.glb.*load it again/);
+    }
+    expect(shotKey(params('sample', 'tube'))).not.toBe(shotKey(params('sample', 'mannequin')));
+  });
+});
+
+describe('a shot from files', () => {
+  it('a skinned GLB (the walk exported) gives the walk\'s frames', () => {
+    const glb = walk.asset.export('glb');
+    expect(glb.ok).toBe(true);
+    const r = loadShot(core, [{ name: 'walk.glb', bytes: glb.bytes }], mannequin);
+    expect(r.ok, r.error).toBe(true);
+    expect(r.shot.frames.length).toBe(walkClip.frames);
+    expect(r.shot.fps).toBeCloseTo(walkClip.fps, 4);
+    const diag = bboxDiagonal(walkFrame(0));
+    for (const f of [0, 1, 77]) expect(maxDistance(r.shot.frames[f], walkFrame(f))).toBeLessThan(1e-5 * diag);
+    expect(loadedShot.shot).toBe(r.shot);
+  });
+
+  it('a morph-target GLB (the pre-roll\'s own export) gives its frames, base + weighted targets', () => {
+    const glb = tubePreroll.exportGlb('poisson', 'preroll', 24);
+    const r = loadShot(core, [{ name: 'tube.glb', bytes: glb.bytes }], tubeShapes);
+    expect(r.ok, r.error).toBe(true);
+    expect(r.shot.frames.length).toBe(N + 1);
+    expect(r.shot.fps).toBeCloseTo(24, 4);
+    const diag = bboxDiagonal(tube.target);
+    for (let f = 0; f <= N; f++) expect(maxDistance(r.shot.frames[f], tubeFrames[f])).toBeLessThan(1e-5 * diag);
+  });
+
+  it('an OBJ sequence, in natural name order (s.2 before s.10), with no rate of its own', () => {
+    const names = ['s.1.obj', 's.2.obj', 's.10.obj']; // frames 0, 1, 2 of the tube pre-roll
+    const files = [obj(2, names[2]), obj(0, names[0]), obj(1, names[1])];
+    const r = loadShot(core, files, tubeShapes);
+    expect(r.ok, r.error).toBe(true);
+    expect(r.shot.fps).toBeNull();
+    expect(r.shot.name).toBe('s.1.obj … s.10.obj (3 files)');
+    const diag = bboxDiagonal(tube.target);
+    r.shot.frames.forEach((p, f) => expect(maxDistance(p, tubeFrames[f])).toBeLessThan(1e-5 * diag));
+  });
+
+  it('refuses another topology, one OBJ alone, GLB and OBJ mixed, a sequence frame of another mesh: the loaded shot stays', () => {
+    const before = { shot: loadedShot.shot, version: loadedShot.version };
+    const glb = walk.asset.export('glb');
+    const other = loadShot(core, [{ name: 'walk.glb', bytes: glb.bytes }], tubeShapes);
+    expect(other.ok).toBe(false);
+    expect(other.error).toMatch(/walk\.glb has 6002 vertices and 12000 triangles.*have 1538 and 3072.*target's topology/);
+    expect(loadShot(core, [obj(0, 'one.obj')], tubeShapes).error).toMatch(/one\.obj is one frame/);
+    expect(loadShot(core, [obj(0, 'a.obj'), { name: 'b.glb', bytes: glb.bytes }], tubeShapes).error).toMatch(/OBJ sequence/);
+    const small = makeTube(core, { segments: 8, rings: 8 });
+    const odd = { name: 'b.obj', bytes: createPreroll(core, { neutral: small.positions, triangles: small.triangles, target: small.target, frames: 2 }).preroll.exportObj(0).bytes };
+    expect(loadShot(core, [obj(0, 'a.obj'), odd], tubeShapes).error).toMatch(/b\.obj \(frame 1 of the sequence\).*shares one topology/);
+    const still = core.loadAsset(tubePreroll.exportObj(0).bytes, 'still.obj').asset.export('glb');
+    expect(loadShot(core, [{ name: 'still.glb', bytes: still.bytes }], tubeShapes).error).toMatch(/still\.glb: no animation/);
+    expect(loadedShot).toEqual(before);
+  });
+});
+
+describe('the last-step mismatch figure', () => {
+  it('is 0 for a sequence whose last step is the shot\'s first, 1 for a stop', () => {
+    const target = Float32Array.from([0, 0, 0, 1, 0, 0]);
+    const next = Float32Array.from([0.1, 0, 0, 1, 0.2, 0]);
+    const moving = Float32Array.from([-0.1, 0, 0, 1, -0.2, 0, ...target]); // frames N-1, N
+    const stopped = Float32Array.from([...target, ...target]);
+    expect(lastStepMismatch(moving, target, next, 1)).toBeCloseTo(0, 6);
+    expect(lastStepMismatch(stopped, target, next, 1)).toBeCloseTo(1, 6);
+    // At half the shot's rate a pre-roll step is two shot steps.
+    expect(lastStepMismatch(moving, target, next, 2)).toBeCloseTo(0.5, 6);
+  });
+});
