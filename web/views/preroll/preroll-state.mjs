@@ -5,27 +5,33 @@
 //
 // preroll  { align: { rotate: [x, y, z] degrees (applied X then Y then Z), translate: [x, y, z] metres,
 //                     scale }                the neutral's matrix when preroll.align is 'manual'
-//            via: [{ source: 'proposed' | 'rig' | 'file', at (rig only), name (file only), frame }]
+//            via: [{ source: 'proposed' | 'rig' | 'file' | 'url', at (rig only), name (file only), url (url only), frame }]
 //                 intermediate shapes of the Poisson route, each at `frame`: 'proposed' is the core's
 //                 proposal (sign-consistent path) for the pre-roll without intermediates; 'rig' is
 //                 frame `at` of the rig route (with its pose fixes); 'file' a local file's mesh of the
-//                 neutral's topology (a link only names it, as for preroll.files)
+//                 neutral's topology (a link only names it, as for preroll.files), 'url' such a mesh
+//                 fetched from an http(s) URL (the link carries it)
 //            fixes: [{ key, joint, rotate: [x, y, z] }]
 //                 Pose Fix of the rig route: key pose `key` turns CMU joint `joint` by the rotation
 //                 vector `rotate` (degrees, in the joint's own frame)
 //            files: { neutral, target }   names of the local files of preroll.shape 'file': a link
 //                 cannot carry the files, only says which they were
+//            urls: { neutral, target }    http(s) URLs (absolute or relative to the page) of the shapes of
+//                 preroll.shape 'file' fetched from the web, which a link reopens ('' = a local file)
 //            shotFile: name of the local shot file(s) of preroll.shot 'file' ('' otherwise), said to
 //                 whoever opens the link (web/views/preroll/shot.mjs) }
+import { urlProblem } from '../../app/content.mjs';
+
 export const MAX_VIA = 8;
 export const MAX_FIXES = 64;
-export const VIA_SOURCES = ['proposed', 'rig', 'file'];
+export const VIA_SOURCES = ['proposed', 'rig', 'file', 'url'];
+export const SHAPES = ['neutral', 'target'];
 const MAX_FRAME = 240; // preroll.frames' maximum
 const MAX_KEY = 15;
 const RANGES = { rotate: [-180, 180], translate: [-100, 100], scale: [0.01, 100] };
 
 export const defaultAlign = () => ({ rotate: [0, 0, 0], translate: [0, 0, 0], scale: 1 });
-export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [], files: { neutral: '', target: '' }, shotFile: '' });
+export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [], files: { neutral: '', target: '' }, shotFile: '', urls: { neutral: '', target: '' } });
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
 const finite = (v) => typeof v === 'number' && Number.isFinite(v);
@@ -47,10 +53,16 @@ export function validatePreroll(raw) {
   if (raw.via !== undefined) {
     const list = Array.isArray(raw.via) ? raw.via : [];
     const named = (v) => typeof v.name === 'string' && v.name.length > 0 && v.name.length <= 256;
-    const ok = (v) => isObject(v) && VIA_SOURCES.includes(v.source) && frameOk(v.frame) && (v.source !== 'rig' || frameOk(v.at)) && (v.source !== 'file' || named(v));
+    const linked = (v) => typeof v.url === 'string' && !urlProblem(v.url);
+    const ok = (v) => isObject(v) && VIA_SOURCES.includes(v.source) && frameOk(v.frame) && (v.source !== 'rig' || frameOk(v.at)) &&
+      (v.source !== 'file' || named(v)) && (v.source !== 'url' || linked(v));
     const good = list.slice(0, MAX_VIA).filter(ok);
-    const entry = { rig: (v) => ({ source: 'rig', at: v.at, frame: v.frame }), file: (v) => ({ source: 'file', name: v.name, frame: v.frame }), proposed: (v) => ({ source: 'proposed', frame: v.frame }) };
+    const entry = {
+      rig: (v) => ({ source: 'rig', at: v.at, frame: v.frame }), file: (v) => ({ source: 'file', name: v.name, frame: v.frame }),
+      url: (v) => ({ source: 'url', url: v.url, frame: v.frame }), proposed: (v) => ({ source: 'proposed', frame: v.frame }),
+    };
     preroll.via = good.map((v) => entry[v.source](v));
+    for (const v of list.slice(0, MAX_VIA)) if (isObject(v) && v.source === 'url' && !linked(v)) problems.push(`preroll.via: intermediate shape dropped: ${urlProblem(v.url)}`);
     if (!Array.isArray(raw.via) || good.length !== list.length) problems.push(`preroll.via: bad or extra intermediate shapes dropped (at most ${MAX_VIA})`);
   }
   if (raw.fixes !== undefined) {
@@ -67,12 +79,31 @@ export function validatePreroll(raw) {
     if (isObject(f) && name(f.neutral) && name(f.target)) preroll.files = { neutral: f.neutral, target: f.target };
     else problems.push('preroll.files: expected { neutral, target } file names');
   }
+  if (raw.urls !== undefined) {
+    if (!isObject(raw.urls)) problems.push('preroll.urls: expected { neutral, target } URLs');
+    else
+      for (const which of SHAPES) {
+        const url = raw.urls[which] ?? '';
+        const problem = url === '' ? '' : urlProblem(url);
+        if (problem) problems.push(`preroll.urls.${which}: ${problem}; the ${which} is not loaded`);
+        else preroll.urls[which] = url;
+      }
+  }
   if (raw.shotFile !== undefined) {
     if (typeof raw.shotFile === 'string' && raw.shotFile.length <= 256) preroll.shotFile = raw.shotFile;
     else problems.push('preroll.shotFile: expected a file name');
   }
   for (const key of Object.keys(raw)) if (!(key in preroll)) problems.push(`preroll: unknown field '${key.slice(0, 40)}' ignored`);
   return { preroll, problems };
+}
+
+/**
+ * The state's shapes a link cannot carry (local files) → ['neutral rest.obj', 'intermediate arm.obj', …];
+ * [] when the link reopens exactly this result. params: the state's parameters.
+ */
+export function localShapes(preroll, params) {
+  const ends = params['preroll.shape'] === 'file' ? SHAPES.filter((w) => !preroll.urls[w]).map((w) => `${w} ${preroll.files[w] || '(not loaded)'}`) : [];
+  return [...ends, ...preroll.via.filter((v) => v.source === 'file').map((v) => `intermediate ${v.name}`)];
 }
 
 /** The fix list with (key, joint) set to `rotate` (an all-zero rotation removes it). */

@@ -17,7 +17,8 @@ import { createLegend } from './legend.mjs';
 import { PrerollMesh } from './mesh.mjs';
 import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
-import { fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
+import { externalIntermediate, fetchLinkedShapes, fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
+import { objSequenceZip } from './export.mjs';
 import { loadShot, shotKey, shotOf, topologyProblem } from './shot.mjs';
 import { createShotControls } from './shot-controls.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
@@ -33,7 +34,7 @@ const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align
 const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
 /** … and with them (a rig-route shape depends on the rig and its fixes). */
 const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null,
-  s.preroll.via.some((v) => v.source === 'file') ? fileIntermediates.version : null]);
+  s.preroll.via.some((v) => v.source === 'file' || v.source === 'url') ? fileIntermediates.version : null]);
 
 function prerollOptions(s, shapes, via = [], velocity = null) {
   const p = s.params;
@@ -66,7 +67,8 @@ function velocityOf(s, shot) {
  * core: the loaded Core; scene: a WalkScene (its THREE scene and camera are shared with the walk view);
  * overlay: the element the legend and the key strip go in.
  * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
- *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name), exportGlb(state), exportObj(state) }.
+ *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name, url), fetchShapes(state),
+ *   exportGlb(state), exportObj(state), exportObjSequence() }.
  */
 export function createPrerollView(core, scene, overlay) {
   const legend = createLegend(overlay);
@@ -128,9 +130,10 @@ export function createPrerollView(core, scene, overlay) {
     for (const [i, v] of s.preroll.via.entries()) {
       const name = `intermediate ${i + 1} (${viaLabel(v)})`;
       let positions;
-      if (v.source === 'file') {
-        positions = fileIntermediates.shapes.get(v.name);
-        if (!positions) return { ok: false, error: `${name}: a link cannot carry files, load ${v.name} again (Add intermediate from file…) or remove it` };
+      if (v.source === 'file' || v.source === 'url') {
+        const r = externalIntermediate(v);
+        if (!r.ok) return { ok: false, error: `${name}: ${r.error}` };
+        positions = r.positions;
       } else if (v.source === 'rig') {
         if (!rig?.route) return { ok: false, error: `${name}: the rig route is not available${rig?.error ? ` (${rig.error})` : ''}` };
         positions = rig.route.meshes[v.at];
@@ -257,7 +260,7 @@ export function createPrerollView(core, scene, overlay) {
       const sk = shapeKey(s.params);
       if (baseShapes?.key !== sk) {
         if (failedShapes === sk) return { ok: true }; // said once; the previous result stays
-        const r = sampleShapes(core, s.params, s.preroll.files);
+        const r = sampleShapes(core, s.params, s.preroll);
         if (!r.ok) {
           failedShapes = sk;
           return { ok: false, error: `Pre-roll: ${r.error}` };
@@ -465,9 +468,13 @@ export function createPrerollView(core, scene, overlay) {
       if (!shapes) return { ok: false, error: 'no pre-roll is shown' };
       return loadIntermediate(core, bytes, name, shapes);
     },
-    /** Loads a local file's first mesh as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
-    loadShape(which, bytes, name) {
-      return loadShape(core, which, bytes, name);
+    /** Loads a file's first mesh (fetched from url, '' for a local file) as the 'file' shapes' neutral or target → { ok, name } or { ok: false, error }. */
+    loadShape(which, bytes, name, url = '') {
+      return loadShape(core, which, bytes, name, url);
+    },
+    /** Fetches the shapes state s gives by URL (a link's) that are not loaded; sync reports what failed. */
+    fetchShapes(s) {
+      return fetchLinkedShapes(core, s);
     },
     /** The shown route as GLB bytes: Poisson / linear morph-target animation, or the rig route's skinned clip. */
     exportGlb() {
@@ -481,6 +488,14 @@ export function createPrerollView(core, scene, overlay) {
       if (!shown) return { ok: false, error: 'no pre-roll is shown' };
       const r = poisson.preroll.shapeObj(shown.positions, `preroll_${shown.route}_${shown.frame}`);
       return r.ok ? { ok: true, bytes: r.bytes, name: `preroll-${shown.route}.${String(shown.frame).padStart(4, '0')}.obj` } : r;
+    },
+    /** Every frame of the shown route as OBJ (the CLI's writer) in one zip: preroll-ROUTE.0000.obj … .NNNN.obj. */
+    exportObjSequence() {
+      if (!shown) return { ok: false, error: 'no pre-roll is shown' };
+      const route = shown.route;
+      const stem = `preroll-${route}`;
+      const r = objSequenceZip(stem, poisson.frames, (f) => (route === 'rig' ? poisson.preroll.shapeObj(rig.route.meshes[f], 'preroll') : poisson.preroll.exportObj(f, route, 'preroll')));
+      return r.ok ? { ok: true, bytes: r.bytes, files: r.files, name: `${stem}.obj.zip` } : r;
     },
   };
   return view;
