@@ -2,7 +2,6 @@
 // Order of a page load: read the link → load the core → show the content → apply the link's view
 // → draw one frame → body[data-state] = 'ready' (or 'error' when nothing can be shown).
 import { loadCore } from '../../wasm/js/core.mjs';
-import { groundFromAsset } from '../../wasm/js/terrain.mjs';
 import { Character } from '../views/walk/character.mjs';
 import { createContactTracks } from '../views/walk/contacts.mjs';
 import { createMetrics } from '../views/walk/metrics.mjs';
@@ -11,7 +10,7 @@ import { createPrerollView } from '../views/preroll/view.mjs';
 import { createCrowdMode } from '../views/crowd/mode.mjs';
 import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
-import { adaptWalk } from '../views/walk/adapt-job.mjs';
+import { adaptWalk, groundFromFile } from '../views/walk/adapt-job.mjs';
 import { startAdaptWorker } from '../views/walk/adapt-client.mjs';
 import { createAdaptStatus } from '../views/walk/adapt-status.mjs';
 import { GroundView, attachBrush } from '../views/walk/terrain.mjs';
@@ -117,7 +116,7 @@ async function start() {
 
   // The crowd mode (issue 7): copies of the shown clip adapted onto the walk view's ground in workers.
   const crowdMode = createCrowdMode({ core, view, store, notice, gui: panel.gui, overlay: document.body,
-    source: () => ({ character: view.character, content: shownContent, meshGround }) });
+    source: () => ({ character: view.character, content: shownContent, get meshGround() { return pageMeshGround(); } }) });
 
   // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
   // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
@@ -129,12 +128,28 @@ async function start() {
     setTerrain({ tags });
   });
   let adapted = null;
-  let meshGround = null; // the loaded ground file (terrain kind 'mesh')
+  // The loaded ground file (terrain kind 'mesh'): meshFile { key, bytes, name } is what the worker
+  // is sent; meshGround the page's own ground of it, made only when the page needs one (the crowd
+  // mode, adapting without a worker).
+  let meshFile = null, meshGround = null, meshGroundKey = null;
   let adaptKey = ''; // the inputs of the shown adapted result
   let adaptTimer = null;
   let adapts = 0;
+  let adaptedIn = null; // 'worker' | 'page': where the shown result was computed
   const inputsKey = (s) => JSON.stringify([s.clip, { ...s.terrain, brush: 0, show: 0 }, Object.entries(s.params).filter(([k]) => k.startsWith('terrain.'))]);
   const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filter(([k]) => k.startsWith('terrain.')));
+  const adaptable = (s) => (view.character?.info.clips[s.clip]?.frames ?? 0) >= 2;
+
+  /** The page's ground of meshFile, made once per file (null without one). */
+  function pageMeshGround() {
+    if (meshFile && meshGroundKey !== meshFile.key) {
+      meshGround?.dispose();
+      const g = groundFromFile(core, meshFile); // it was read once already: in the worker
+      meshGround = g.ok ? g.ground : null;
+      meshGroundKey = meshFile.key;
+    }
+    return meshGround;
+  }
 
   function clearAdapted() {
     if (adapted) {
@@ -142,19 +157,21 @@ async function start() {
       adapted.character.dispose();
     }
     adapted = null;
+    adaptedIn = null;
     groundView.clear();
     tracks.update(null, 1, []);
     metrics.update(null);
   }
 
   /** An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }. */
-  function showAdapted(s, { glb, report, groundMesh }) {
+  function showAdapted(s, { glb, report, groundMesh }, where) {
     const loaded = core.loadAsset(glb, 'adapted.glb');
     if (!loaded.ok) return { ok: false, error: `The adapted clip could not be read back: ${loaded.error}` };
     clearAdapted();
     const character = new Character(loaded.asset);
     view.scene.add(character.group);
     adapted = { character, report };
+    adaptedIn = where;
     groundView.setMesh(groundMesh);
     adaptKey = inputsKey(s);
     adapts++;
@@ -166,70 +183,104 @@ async function start() {
   }
 
   /**
-   * Adapts the shown clip onto the state's terrain (with `ground` as the loaded ground file) on
-   * this thread. On success the result replaces the shown one; on failure nothing changes. → { ok, error }.
+   * Adapts the shown clip onto state s's terrain (`ground`: the loaded ground file's) on this
+   * thread: the fallback without a worker. On success the result replaces the shown one; on
+   * failure nothing changes. → { ok, error }.
    */
-  function adaptNow(s = store.get(), ground = meshGround) {
+  function adaptNow(s, ground = pageMeshGround()) {
     adaptWorker?.drop(); // a result still coming from the worker is older than this one
     adaptStatus.hide();
-    const original = view.character;
-    const clip = original?.info.clips[s.clip];
-    if (!clip || clip.frames < 2) {
+    if (!adaptable(s)) {
       clearAdapted();
       return { ok: true };
     }
-    const r = adaptWalk(core, original.asset, { clip: s.clip, terrain: s.terrain, params: terrainParamsOf(s) }, ground);
-    if (!r.ok) return r;
-    const shown = showAdapted(s, r);
-    if (!shown.ok) return shown;
-    if (meshGround && meshGround !== ground) meshGround.dispose();
-    meshGround = ground;
-    return shown;
+    const r = adaptWalk(core, view.character.asset, { clip: s.clip, terrain: s.terrain, params: terrainParamsOf(s) }, ground);
+    return r.ok ? showAdapted(s, r, 'page') : r;
   }
 
-  // Edits are adapted in a Web Worker (adapt-worker.mjs); a new content, a loaded ground file and
-  // browsers without module workers use adaptNow. The worker gets the sample by name, else the
-  // shown clip as GLB (exported once per content and clip), and the loaded ground file's bytes.
-  const failedAdapt = (s, error) => {
-    notice.error(`${error} The previous result stays.`);
-    adaptKey = inputsKey(s); // not retried until the inputs change again
-  };
-  let adaptWorker = null, wantedKey = '', clipSource = null, clipKeys = 0, meshFile = null, groundKeys = 0;
+  /** A ground file read and adapted onto on this thread (the fallback) → { ok, error }. */
+  function groundNow(file, s) {
+    const g = groundFromFile(core, file);
+    if (!g.ok) return g;
+    const r = adaptNow(s, g.ground);
+    if (!r.ok) {
+      g.ground.dispose();
+      return r;
+    }
+    meshGround?.dispose();
+    meshGround = g.ground;
+    meshGroundKey = file.key;
+    return r;
+  }
+
+  // Every adapt runs in a Web Worker (adapt-worker.mjs) while the page keeps drawing: an edit, a
+  // new content, a loaded ground file. The worker is sent the sample's name or the content file's
+  // bytes, and the ground file's bytes, once each (adapt-client.mjs). Only a browser that cannot
+  // run a module worker adapts on this thread (adaptNow), and the page says so.
+  // A job: { kind: 'edit' | 'content' | 'ground', s (the state adapted), character, file (ground) }.
+  let adaptWorker = null, wantedKey = '', clipSource = null, pendingGround = null, fileKeys = 0;
   const adaptStatus = createAdaptStatus(document.body);
+  const onPageThread = (why) => {
+    console.warn(`Rigless: adapting on the page instead of a worker (${why})`);
+    notice.info('This browser cannot adapt in a Web Worker: the page pauses while it adapts.');
+  };
+  /** A job's end (its result shown or its error) → the notice, the state. */
+  function finish(job, r) {
+    if (job.kind === 'ground') {
+      pendingGround = null;
+      if (r.ok) {
+        meshFile = job.file;
+        setTerrain({ kind: 'mesh', meshName: job.file.name, strokes: [] }, 'loaded');
+      } else notice.error(`The ground file was not loaded (${r.error}). The previous ground stays.`);
+      readapt(); // edits made while it loaded
+    } else if (r.ok) return;
+    else if (job.kind === 'content') {
+      notice.info(`${r.error} The input is shown as it is.`);
+      adaptKey = inputsKey(job.s);
+    } else {
+      notice.error(`${r.error} The previous result stays.`);
+      adaptKey = inputsKey(job.s); // not retried until the inputs change again
+    }
+  }
+  function runAdapt(job) {
+    wantedKey = inputsKey(job.s);
+    if (!adaptWorker || !adaptable(job.s)) return finish(job, job.kind === 'ground' ? groundNow(job.file, job.s) : adaptNow(job.s));
+    const { s } = job;
+    const mesh = job.kind === 'ground' ? job.file : s.terrain.kind === 'mesh' ? meshFile : null;
+    adaptStatus.show('waiting');
+    adaptWorker.run({ source: clipSource, clip: s.clip, mesh, terrain: s.terrain, params: terrainParamsOf(s) }, job);
+  }
   adaptWorker = startAdaptWorker({
     stage: (stage) => adaptStatus.show(stage),
-    done: (m, s) => {
+    done: (m, job) => {
       adaptStatus.hide();
-      const r = showAdapted(s, m);
-      if (!r.ok) failedAdapt(s, r.error);
+      // A result for a content no longer shown is dropped (a new content replaces the jobs; this is a guard).
+      finish(job, job.character === view.character ? showAdapted(job.s, m, 'worker') : { ok: false, error: 'The content changed while adapting.' });
     },
-    failed: (error, s) => {
+    failed: (error, job) => {
       adaptStatus.hide();
-      failedAdapt(s, error);
+      finish(job, { ok: false, error });
     },
-    dead: (error) => {
+    dropped: (job) => {
+      if (job.kind !== 'ground') return;
+      pendingGround = null;
+      notice.info(`The ground file ${job.file.name} was not loaded: a new content came first. Load it again.`);
+    },
+    dead: (error, job) => {
       adaptWorker = null;
       adaptStatus.hide();
-      console.warn(`Rigless: adapting on the page instead of a worker (${error})`);
+      onPageThread(error);
       wantedKey = '';
+      if (job && job.kind !== 'edit') runAdapt(job); // a content's or a ground file's: edits are readapt's
       readapt();
     },
   });
-  /** The worker's clip for state s: { clip, source } (null: the shown clip cannot be exported). */
-  const workerSource = (s) => {
-    const content = shownContent, character = view.character;
-    if (content?.kind === 'sample') return { clip: s.clip, source: { key: `sample:${content.name}`, sample: content.name } };
-    if (clipSource?.character !== character || clipSource.clip !== s.clip) {
-      const e = character.asset.export('glb', s.clip);
-      if (!e.ok) return null;
-      clipSource = { character, clip: s.clip, key: `clip:${++clipKeys}`, bytes: e.bytes };
-    }
-    return { clip: 0, source: { key: clipSource.key, bytes: clipSource.bytes, name: 'walk-clip.glb' } };
-  };
+  if (!adaptWorker) onPageThread('this browser cannot start a module worker');
 
   function readapt() {
     clearTimeout(adaptTimer);
     adaptTimer = null;
+    if (pendingGround) return; // edits wait for the ground file being loaded: its end comes back here
     const s = store.get();
     const key = inputsKey(s);
     if (key === adaptKey) {
@@ -238,61 +289,35 @@ async function start() {
       wantedKey = '';
       return;
     }
-    const clip = view.character?.info.clips[s.clip];
-    const job = adaptWorker && clip && clip.frames >= 2 && (s.terrain.kind !== 'mesh' || meshFile) ? workerSource(s) : null;
-    if (job) {
-      if (key === wantedKey && adaptWorker.busy) return;
-      wantedKey = key;
-      adaptStatus.show('waiting');
-      adaptWorker.run({ ...job, mesh: s.terrain.kind === 'mesh' ? meshFile : null, terrain: s.terrain, params: terrainParamsOf(s) }, s);
-      return;
-    }
-    const r = adaptNow(s);
-    if (!r.ok) failedAdapt(s, r.error);
+    if (key === wantedKey && adaptWorker?.busy) return;
+    runAdapt({ kind: 'edit', s, character: view.character });
   }
+  const adaptPending = () => adaptTimer !== null || !!adaptWorker?.busy || !!pendingGround;
   const scheduleReadapt = () => {
     clearTimeout(adaptTimer);
     adaptTimer = setTimeout(readapt, 150);
   };
-  /** Adapt after a new content: a failure shows the input unchanged. */
-  function adaptContent() {
+  /** Adapt after a new content (file: its bytes, none for a sample): a failure shows the input unchanged. */
+  function adaptContent(content, file) {
     clearAdapted();
     adaptKey = '';
+    clipSource = content.kind === 'sample' ? { key: `sample:${content.name}`, sample: content.name } : { key: `clip:${++fileKeys}`, ...file };
     const s = store.get();
-    const r = adaptNow(s);
-    adaptKey = inputsKey(s);
-    const clip = view.character?.info.clips[s.clip];
-    const job = adaptWorker && clip?.frames >= 2 ? workerSource(s) : null;
-    if (job) adaptWorker.prepare(job.source); // the first edit then waits for nothing
-    if (r.ok) return;
-    if (s.terrain.kind === 'mesh' && !meshGround) {
-      notice.error(`${r.error}; showing the stairs instead.`);
+    if (adaptable(s) && s.terrain.kind === 'mesh' && !meshFile) {
+      notice.error(`Terrain: the ground file '${s.terrain.meshName}' is not in this browser: load it again; showing the stairs instead.`);
       setTerrain({ kind: 'stairsUp', meshName: '' }, 'loaded');
-      adaptNow();
-      adaptKey = inputsKey(store.get());
-    } else notice.info(`${r.error} The input is shown as it is.`);
+    }
+    runAdapt({ kind: 'content', s: store.get(), character: view.character });
   }
 
   groundInput.addEventListener('change', async () => {
-    const file = groundInput.files[0];
+    const picked = groundInput.files[0];
     groundInput.value = '';
-    if (!file) return;
-    const bytes = new Uint8Array(await file.arrayBuffer());
-    const loaded = core.loadAsset(bytes, file.name);
-    if (!loaded.ok) return notice.error(`Ground ${file.name}: ${loaded.error}. The previous ground stays.`);
-    const g = groundFromAsset(core, loaded.asset, file.name);
-    loaded.asset.dispose();
-    if (!g.ok) return notice.error(`Ground ${file.name}: ${g.error}. The previous ground stays.`);
+    if (!picked) return;
+    const file = { key: `ground:${++fileKeys}`, bytes: new Uint8Array(await picked.arrayBuffer()), name: picked.name };
     const s = store.get();
-    const next = { ...s, terrain: { ...s.terrain, kind: 'mesh', meshName: file.name, strokes: [] } };
-    const r = adaptNow(next, g.ground);
-    if (!r.ok) {
-      g.ground.dispose();
-      return notice.error(`Ground ${file.name}: ${r.error}. The previous ground stays.`);
-    }
-    meshFile = { key: `ground:${++groundKeys}`, bytes, name: file.name }; // for the worker
-    setTerrain(next.terrain, 'loaded');
-    adaptKey = inputsKey(store.get());
+    pendingGround = file;
+    runAdapt({ kind: 'ground', file, s: { ...s, terrain: { ...s.terrain, kind: 'mesh', meshName: file.name, strokes: [] } }, character: view.character });
   });
 
   attachBrush(view, groundView, () => store.get().terrain.brush, (dabs) => {
@@ -331,6 +356,13 @@ async function start() {
       return false;
     }
     const character = new Character(r.asset);
+    // Its shaders compiled off this thread where the browser can (KHR_parallel_shader_compile):
+    // a new skeleton is a new skinning program, which blocks the page for its first frame.
+    await view.renderer.compileAsync(character.group, view.camera, view.scene).catch(() => {});
+    if (ticket !== loads) {
+      character.dispose();
+      return false;
+    }
     view.setCharacter(character);
     panel.setClips(character.info.clips);
     for (const note of character.info.notes) notice.info(note);
@@ -338,7 +370,7 @@ async function start() {
     poseDirty = true;
     shown = true;
     shownContent = content;
-    adaptContent();
+    adaptContent(content, r.file);
     return true;
   }
 
@@ -508,7 +540,7 @@ async function start() {
     if (poseDirty) applyPose();
     if (view.controls.enableDamping) view.controls.update();
     if (view.needsRender || !drawn) view.render();
-    if (!drawn) {
+    if (!drawn && !adaptPending()) { // 'ready' once the link's result is shown (the worker's comes after the first frames)
       drawn = true;
       setPageState((inPreroll() ? prerollView.shown : shown) ? 'ready' : 'error');
     }
@@ -521,7 +553,9 @@ async function start() {
   // The adapted result in numbers, for the browser tests: kept to what they read.
   window.__rigless = {
     get adapts() { return adapts; },
-    get pending() { return adaptTimer !== null || !!adaptWorker?.busy; },
+    get pending() { return adaptPending(); },
+    /** Where the shown adapted result was computed: 'worker', 'page', or null (none shown). */
+    get adaptedIn() { return adaptedIn; },
     /** The adapt worker is running (false: edits are adapted on the page). */
     get worker() { return adaptWorker !== null; },
     get metrics() { return adapted?.report.metrics ?? null; },

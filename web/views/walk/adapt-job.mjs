@@ -2,7 +2,7 @@
 // loaded mesh, plus brush strokes as a height field), the clip adapted onto it, the result as GLB
 // bytes. Core calls only (no three.js, no DOM): the page runs it in a Web Worker (adapt-worker.mjs)
 // and on the main thread where no worker can start; both show the GLB, so both show the same result.
-import { adapt, analyse, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
+import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
 import { paintedGround } from './painted-ground.mjs';
 import { presetOf } from './terrain-state.mjs';
 
@@ -19,6 +19,15 @@ function walkBounds(asset, clip, margin = MARGIN) {
     z0 = Math.min(z0, p[i + 2]); z1 = Math.max(z1, p[i + 2]);
   }
   return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
+}
+
+/** A ground file's bytes (OBJ / GLB / glTF) as a ground → { ok, ground } or { ok: false, error } naming the file. */
+export function groundFromFile(core, { bytes, name }) {
+  const loaded = core.loadAsset(bytes, name);
+  if (!loaded.ok) return loaded;
+  const r = groundFromAsset(core, loaded.asset, name);
+  loaded.asset.dispose();
+  return r;
 }
 
 /**

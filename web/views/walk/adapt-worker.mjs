@@ -2,12 +2,11 @@
 // the loaded ground file kept between jobs (loaded again only when their key changes), then per
 // job adapt-job.mjs's adaptWalk, the page's own code path.
 //
-// → { id, source: { key, sample } | { key, bytes, name }, mesh: { key, bytes, name } | null, clip, terrain, params }
-// → { prepare: true, source }: only loads the clip (and the core), so the first edit does not wait for them
-// ← { id, type: 'progress', stage } … then { id, type: 'done', glb, report, groundMesh } | { id, type: 'failed', error }
+// → { id, source: { key, sample } | { key, bytes?, name }, mesh: { key, bytes?, name } | null, clip, terrain, params }
+//   (bytes left out: the file of that key is already here, adapt-client.mjs sends each once)
+// ← { id, type: 'progress', stage } ('loading' when a file is read, then adaptWalk's) … then { id, type: 'done', glb, report, groundMesh } | { id, type: 'failed', error }
 import { loadCore } from '../../../wasm/js/core.mjs';
-import { groundFromAsset } from '../../../wasm/js/terrain.mjs';
-import { adaptWalk } from './adapt-job.mjs';
+import { adaptWalk, groundFromFile } from './adapt-job.mjs';
 
 const corePromise = loadCore();
 const kept = { source: { key: null, asset: null }, mesh: { key: null, ground: null } };
@@ -15,6 +14,7 @@ const kept = { source: { key: null, asset: null }, mesh: { key: null, ground: nu
 /** The clip's asset for `source`, loaded once per key → { ok, asset } or { ok: false, error }. */
 function sourceAsset(core, source) {
   if (kept.source.key === source.key) return { ok: true, asset: kept.source.asset };
+  if (!source.sample && !source.bytes) return { ok: false, error: `${source.name}: not sent to the worker` };
   kept.source.asset?.dispose();
   kept.source = { key: null, asset: null };
   const r = source.sample ? core.sample(source.sample) : core.loadAsset(source.bytes, source.name);
@@ -26,27 +26,26 @@ function sourceAsset(core, source) {
 function meshGround(core, mesh) {
   if (!mesh) return { ok: true, ground: null };
   if (kept.mesh.key === mesh.key) return { ok: true, ground: kept.mesh.ground };
+  if (!mesh.bytes) return { ok: false, error: `${mesh.name}: not sent to the worker` };
   kept.mesh.ground?.dispose();
   kept.mesh = { key: null, ground: null };
-  const loaded = core.loadAsset(mesh.bytes, mesh.name);
-  if (!loaded.ok) return loaded;
-  const r = groundFromAsset(core, loaded.asset, mesh.name);
-  loaded.asset.dispose();
+  const r = groundFromFile(core, mesh);
   if (r.ok) kept.mesh = { key: mesh.key, ground: r.ground };
   return r;
 }
 
 async function run(m) {
   const core = await corePromise;
+  const stage = (name) => self.postMessage({ id: m.id, type: 'progress', stage: name });
+  if (kept.source.key !== m.source.key || (m.mesh && kept.mesh.key !== m.mesh.key)) stage('loading');
   const src = sourceAsset(core, m.source);
-  if (!src.ok) return { ok: false, error: `The clip could not be loaded in the worker: ${src.error}` };
+  if (!src.ok) return { ok: false, error: `The clip could not be loaded: ${src.error}` };
   const g = meshGround(core, m.mesh);
-  if (!g.ok) return { ok: false, error: `Ground ${m.mesh.name}: ${g.error}` };
-  return adaptWalk(core, src.asset, m, g.ground, (stage) => self.postMessage({ id: m.id, type: 'progress', stage }));
+  if (!g.ok) return g;
+  return adaptWalk(core, src.asset, m, g.ground, stage);
 }
 
 self.onmessage = async ({ data: m }) => {
-  if (m.prepare) return sourceAsset(await corePromise, m.source);
   const r = await run(m).catch((e) => ({ ok: false, error: String(e?.message ?? e) }));
   if (!r.ok) return self.postMessage({ id: m.id, type: 'failed', error: r.error });
   const { glb, report, groundMesh } = r;

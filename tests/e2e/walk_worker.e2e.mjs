@@ -1,0 +1,144 @@
+// The walk view's adapts in its Web Worker (issue 4): a loaded clip file, a loaded ground file and
+// their failures go through the worker like edits do, the page's thread runs meanwhile (it shows
+// each stage), and the page's own thread (a browser without module workers) computes the same numbers.
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import { loadCore } from '../../wasm/js/core.mjs';
+import { hasData, readData } from '../unit/data.mjs';
+import { launch, openPage, settled } from './browser.mjs';
+
+let browser, walkBvh;
+beforeAll(async () => {
+  browser = await launch();
+  const core = await loadCore();
+  const walk = core.sample('walk').asset;
+  walkBvh = Buffer.from(walk.export('bvh', 0).bytes);
+  walk.dispose();
+});
+afterAll(async () => browser?.close());
+
+const open = (hash = '') => openPage(browser, inject('baseUrl') + hash);
+/** The page with the worker's script refused: it adapts on its own thread. */
+const openWithoutWorker = (hash = '') => openPage(browser, inject('baseUrl') + hash, { before: (pg) => pg.route(/adapt-worker[^/]*\.js/, (route) => route.abort()) });
+const notices = (page, level) => page.locator(`#notice li.${level}`).allInnerTexts();
+const probe = (page) => page.evaluate(() => ({ adapts: __rigless.adapts, adaptedIn: __rigless.adaptedIn, metrics: __rigless.metrics, rootY: __rigless.rootY(40), vertices: __rigless.groundVertices }));
+async function adaptedAfter(page, adapts) {
+  await expect.poll(() => page.evaluate(() => __rigless.adapts), { timeout: 30_000 }).toBeGreaterThan(adapts);
+  await expect.poll(() => page.evaluate(() => __rigless.pending), { timeout: 30_000 }).toBe(false);
+  return probe(page);
+}
+/**
+ * From now on: the stages #adapt-status shows. The worker posts each stage as its own message, so a
+ * stage seen here is a task the page's thread ran while the worker was at that stage (an adapt on
+ * the page's thread hides the indicator and shows no stage).
+ */
+const watch = (page) => page.evaluate(() => {
+  const w = (window.__watch = { stages: [] });
+  const el = document.getElementById('adapt-status');
+  new MutationObserver(() => el.dataset.stage && w.stages.at(-1) !== el.dataset.stage && w.stages.push(el.dataset.stage)).observe(el, { attributes: true });
+});
+const watched = (page) => page.evaluate(() => window.__watch);
+// A level ground 0.3 m up (two triangles, 60 m across) and a ground file without triangles.
+const RAISED_OBJ = 'v -30 0.3 -30\nv 30 0.3 -30\nv 30 0.3 30\nv -30 0.3 30\nf 1 3 2\nf 1 4 3\n';
+const POINTS_OBJ = 'v 0 0 0\nv 1 0 0\nv 0 0 1\n';
+
+describe('walk view worker', () => {
+  it('a loaded clip file is adapted in the worker while the page keeps drawing, with the numbers of the page thread', async () => {
+    const { page } = await open();
+    await page.selectOption('[data-terrain="kind"] select', 'slope');
+    const before = await adaptedAfter(page, 1);
+    await settled(page);
+    const slopeLink = await page.evaluate(() => location.hash);
+    await watch(page);
+    await page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
+    const loaded = await adaptedAfter(page, before.adapts);
+    expect(await page.locator('#content-label').innerText()).toContain('walk.bvh');
+    expect(loaded.adaptedIn).toBe('worker');
+    const w = await watched(page);
+    expect(w.stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
+    expect(await page.locator('#adapt-status').isHidden()).toBe(true);
+    expect(await notices(page, 'error')).toEqual([]);
+
+    // The same file on the page's thread (no worker): the same result.
+    const fallback = await openWithoutWorker(slopeLink);
+    expect(fallback.logs.join('\n')).toContain('adapting on the page instead of a worker');
+    expect((await notices(fallback.page, 'info')).join('\n')).toContain('cannot adapt in a Web Worker');
+    const n = await fallback.page.evaluate(() => __rigless.adapts);
+    await fallback.page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
+    const onPage = await adaptedAfter(fallback.page, n);
+    expect(onPage.adaptedIn).toBe('page');
+    expect(onPage.metrics).toEqual(loaded.metrics);
+    expect(onPage.rootY).toBe(loaded.rootY);
+    expect(onPage.vertices).toBe(loaded.vertices);
+    await page.close();
+    await fallback.page.close();
+  });
+
+  it.skipIf(!hasData)('the real CMU walk from the file input is adapted in the worker', async () => {
+    const { page } = await open();
+    await watch(page);
+    await page.setInputFiles('#file-input', { name: 'cmu_02_01_walk.bvh', mimeType: 'text/plain', buffer: Buffer.from(readData('mocap/cmu_02_01_walk.bvh')) });
+    const r = await adaptedAfter(page, 1);
+    expect(r.adaptedIn).toBe('worker');
+    expect(r.metrics.maxDrift).toBeLessThan(0.01);
+    expect((await watched(page)).stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
+    await page.close();
+  });
+
+  it('a loaded ground file is adapted onto in the worker; edits after it keep using it', async () => {
+    const { page } = await open();
+    await page.selectOption('[data-terrain="kind"] select', 'flat');
+    const flat = await adaptedAfter(page, 1);
+    await watch(page);
+    await page.setInputFiles('#ground-input', { name: 'raised.obj', mimeType: 'text/plain', buffer: Buffer.from(RAISED_OBJ) });
+    const raised = await adaptedAfter(page, flat.adapts);
+    expect(raised.adaptedIn).toBe('worker');
+    expect((await watched(page)).stages).toEqual(expect.arrayContaining(['loading', 'adapting']));
+    expect(raised.rootY - flat.rootY).toBeCloseTo(0.3, 2); // the walk is lifted onto the plane
+    expect(await page.evaluate(() => window.rigless.store.get().terrain)).toMatchObject({ kind: 'mesh', meshName: 'raised.obj' });
+    // An edit (a terrain parameter) on the loaded ground: the worker still has it.
+    await page.evaluate(() => window.__watch.stages.length = 0);
+    await page.evaluate(() => window.rigless.store.set({ params: { ...window.rigless.store.get().params, 'terrain.clearance': 0.05 } }, 'user'));
+    const edited = await adaptedAfter(page, raised.adapts);
+    expect(edited.adaptedIn).toBe('worker');
+    expect((await watched(page)).stages).not.toContain('loading'); // neither file read again
+    expect(edited.rootY - flat.rootY).toBeCloseTo(0.3, 1);
+    expect(await notices(page, 'error')).toEqual([]);
+    await page.close();
+  });
+
+  it('a malformed ground or one without triangles: a clear notice, the previous result and state stay', async () => {
+    const { page } = await open();
+    await page.keyboard.press('Space'); // paused: the state holds still
+    await page.setInputFiles('#ground-input', { name: 'raised.obj', mimeType: 'text/plain', buffer: Buffer.from(RAISED_OBJ) });
+    const before = await adaptedAfter(page, 1);
+    const state = await settled(page);
+    await page.setInputFiles('#ground-input', { name: 'broken.obj', mimeType: 'text/plain', buffer: Buffer.from('v 0 0\nf 1 2 9\n') });
+    await expect.poll(async () => (await notices(page, 'error')).length, { timeout: 30_000 }).toBe(1);
+    expect((await notices(page, 'error'))[0]).toMatch(/broken\.obj: line 1: .*previous ground stays/);
+    await page.setInputFiles('#ground-input', { name: 'points.obj', mimeType: 'text/plain', buffer: Buffer.from(POINTS_OBJ) });
+    await expect.poll(async () => (await notices(page, 'error')).length, { timeout: 30_000 }).toBe(2);
+    expect((await notices(page, 'error'))[1]).toMatch(/points\.obj: the ground has no triangles.*previous ground stays/);
+    await expect.poll(() => page.evaluate(() => __rigless.pending)).toBe(false);
+    expect(await probe(page)).toEqual(before);
+    expect(await settled(page)).toEqual(state);
+    // The good ground is still the worker's: an edit on it adapts with no file sent again.
+    await page.evaluate(() => window.rigless.store.set({ params: { ...window.rigless.store.get().params, 'terrain.clearance': 0.05 } }, 'user'));
+    const edited = await adaptedAfter(page, before.adapts);
+    expect(edited.adaptedIn).toBe('worker');
+    expect(edited.rootY).toBeCloseTo(before.rootY, 1);
+    await page.close();
+  });
+
+  it('a clip without recognisable feet: the worker says why in the notice, the clip is shown as it is', async () => {
+    const frames = Array.from({ length: 30 }, (_, i) => `${(i * 0.03).toFixed(3)} 0.9 0 0 0 0 0 0 0`).join('\n');
+    const bvh = `HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT Chest\n  {\n    OFFSET 0 0.3 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 0.2 0\n    }\n  }\n}\nMOTION\nFrames: 30\nFrame Time: 0.033333\n${frames}\n`;
+    const { page } = await open();
+    await page.setInputFiles('#file-input', { name: 'nofeet.bvh', mimeType: 'text/plain', buffer: Buffer.from(bvh) });
+    await expect.poll(async () => (await notices(page, 'info')).join('\n'), { timeout: 30_000 }).toMatch(/found 0 foot.*shown as it is/);
+    await expect.poll(() => page.evaluate(() => __rigless.pending)).toBe(false);
+    expect(await page.locator('#content-label').innerText()).toContain('nofeet.bvh');
+    expect(await probe(page)).toMatchObject({ adaptedIn: null, metrics: null });
+    expect(await page.evaluate(() => __rigless.worker)).toBe(true);
+    await page.close();
+  });
+});
