@@ -130,3 +130,24 @@ describe.skipIf(!hasData)('adapt: crowd benchmark agent 566 over bumps (CMU 02_0
     for (const a of [r.asset, input, ground]) a.dispose();
   });
 });
+
+describe.skipIf(!hasData)('adapt: crowd benchmark agents 974 and 517 over bumps (CMU 02_01)', () => {
+  it('no foot joint sinks 1 cm beyond its own dip: a heel strike FABRIK left short is finished by two-bone IK (2.45 / 2.68 cm before)', async () => {
+    core ??= await loadCore();
+    const file = 'mocap/cmu_02_01_walk.bvh';
+    const input = core.loadAsset(readData(file), file).asset;
+    // The worst sinking agents of tests/bench/cases/crowd.mjs (row j, column i of its grid): from a
+    // nearly straight input leg FABRIK's 32 iterations left the ankle 1-2.7 cm below its target.
+    const { ground } = groundFromPreset(core, { kind: 'bumps', origin: [0, 0, 0], heading: 0, extent: 28, amplitude: 0.05, wavelength: 1, spacing: 0.1 });
+    for (const [i, j] of [[14, 24], [37, 12]]) {
+      const r = placedAdapt(input, ground, { x: -22 + 1.1 * i, z: 3 + 0.9 * j, heading: (i * 37 + j * 101) % 360, offset: (i * 7 + j * 13) % 24, frames: 240 });
+      const m = r.report.metrics;
+      expect(m.maxSink).toBeLessThan(0.01);
+      expect(m.maxDrift).toBeLessThan(0.015);
+      expect(m.boneScaleMax).toBeLessThanOrEqual(r.report.params.stretchMax + 1e-4);
+      expect(m.minKneeAgreement).toBeGreaterThan(0.9);
+      r.asset.dispose();
+    }
+    for (const a of [input, ground]) a.dispose();
+  });
+});

@@ -12,6 +12,7 @@
 #include "figure_units.h"
 #include "hip_target.h"
 #include "in_place.h"
+#include "leg_bend.h"
 #include "motion.h"
 #include "root_projection.h"
 
@@ -393,6 +394,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     }
     for (int l = 0; l < L; ++l) {
       const Leg& leg = fm.legs[l];
+      if (!r.converged && !leg.detached) reach_two_bone(sk, leg, r.local[leg.ankle].translation, targets[l].position[f], r.local, model);  // FABRIK short
       if (leg.detached) place_detached_leg(sk, leg, targets[l].position[f], targets[l].rotation[f], r.local, model);
       else swivel_knee(sk, motion, f, leg, targets[l].rotation[f], r.local, model);
     }
