@@ -217,5 +217,13 @@ describe('pre-roll shapes by URL', () => {
     expect(await errors(bad.page)).toContain('Link: preroll.urls.target: only http(s) URLs can be loaded, not "javascript:"; the target is not loaded.');
     expect((await settled(bad.page)).preroll.align.rotate).toEqual([0, 0, 10]);
     await bad.page.close();
+
+    // A link whose shape's server answers 404 now: the notice names the shape and the answer, the sample is shown.
+    const gone = await open(link({ urls: { neutral: `${base}shapes/neutral.obj`, target: `${base}shapes/missing.obj` } }, { 'preroll.shape': 'file' }));
+    expect(gone.state).toBe('ready');
+    expect(await errors(gone.page)).toEqual([expect.stringMatching(/^Pre-roll: the target .*shapes\/missing\.obj: the server answered 404.* Using the default pre-roll parameters and edits\.$/)]);
+    expect((await settled(gone.page)).params['preroll.shape']).toBe(paramDefaults()['preroll.shape']);
+    expect((await numbers(gone.page)).keyFrames).toEqual([0, paramDefaults()['preroll.frames']]);
+    await gone.page.close();
   });
 });
