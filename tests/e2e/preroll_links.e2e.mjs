@@ -85,6 +85,26 @@ async function showsTarget(page, N) {
 const centroidOf = (p) => [0, 1, 2].map((k) => p.reduce((sum, x, i) => (i % 3 === k ? sum + x : sum), 0) / (p.length / 3));
 const distance = (a, b) => Math.hypot(...a.map((x, k) => x - b[k]));
 
+describe('OBJ sequence of the rig route', () => {
+  it('holds the rig route\'s frames (the shown skinned mesh at each frame)', async () => {
+    const { page, state } = await open(link({}, { 'preroll.shape': 'mannequin', 'preroll.method': 'rig', 'preroll.frames': 8 }));
+    expect(state).toBe('ready');
+    await expect.poll(async () => (await numbers(page))?.method).toBe('rig');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.locator('[data-edit="export.objSequence"] button').click()]);
+    expect(download.suggestedFilename()).toBe('preroll-rig.obj.zip');
+    const files = unzipSync(new Uint8Array(readFileSync(await download.path())));
+    expect(Object.keys(files)).toHaveLength(9);
+    const shown = await framesOf(page, [0, 4, 8]);
+    for (const { frame, centroid } of shown) {
+      const back = core.loadAsset(files[`preroll-rig.000${frame}.obj`], 'f.obj');
+      expect(distance(centroidOf(back.asset.mesh(0).positions), centroid)).toBeLessThan(1e-5);
+      back.asset.dispose();
+    }
+    expect(distance(shown[0].centroid, shown[2].centroid)).toBeGreaterThan(0.001); // the frames differ
+    await page.close();
+  });
+});
+
 describe('pre-roll shapes by URL', () => {
   it('a neutral and a target by URL give the result; the link reopens it identically; the zip re-imports to the sequence', async () => {
     const { page, state } = await open(link());
