@@ -1,8 +1,8 @@
 // The pre-roll view's editing controls in the panel (lil-gui folder 'Pre-roll edits'): shapes loaded
-// from local files or http(s) URLs (a link carries the URLs only), the manual alignment of the neutral, the Poisson route's intermediate shapes (propose, take a rig-route frame,
-// move, remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write
-// state.preroll (preroll-state.mjs); what is selected for editing is not part of the result, so it
-// stays here.
+// from local files or http(s) URLs (a link carries the URLs only), the manual alignment of the neutral,
+// the Poisson route's intermediate shapes (propose, take a rig-route frame, a file or a URL; move,
+// remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write state.preroll
+// (preroll-state.mjs); what is selected for editing is not part of the result, so it stays here.
 import { urlProblem } from '../../app/content.mjs';
 import { GIZMO_MODES } from './gizmo.mjs';
 import { localShapes, MAX_VIA, SHAPES, setFix } from './preroll-state.mjs';
@@ -134,8 +134,8 @@ export function createPrerollControls(gui, store, view, notice) {
   // … or fetched from a URL (the link carries it).
   async function viaFromUrl(typed) {
     const url = typed.trim();
-    const f = Math.round(store.get().frame);
     if (!url) return;
+    const f = Math.round(store.get().frame);
     const problem = viaFrameProblem(store.get(), f);
     if (problem) return notice.error(problem);
     const fetched = await fetchTyped('Intermediate shape', url);

@@ -89,7 +89,8 @@ export const urlName = (url) => baseName(new URL(url, location.href).pathname);
 /** Fetches url → { ok, bytes, name } or { ok: false, error } (the error is remembered for sampleShapes). */
 export async function fetchShape(url) {
   const r = await fetchBytes(url);
-  if (!r.ok) failedUrls.set(url, r.error);
+  if (r.ok) failedUrls.delete(url);
+  else failedUrls.set(url, r.error);
   return r.ok ? { ok: true, bytes: r.bytes, name: urlName(url) } : r;
 }
 
@@ -102,29 +103,20 @@ function missingUrls(s) {
 
 /**
  * Fetches and imports the shapes state s gives by URL (a link's) that are not loaded yet; each
- * failure is remembered and reported by sampleShapes / the view. Intermediate shapes are checked
- * against the state's neutral. Resolves to the number of shapes loaded.
+ * failure is remembered, for sampleShapes / the view to report. Intermediate shapes are checked
+ * against the state's neutral.
  */
 export async function fetchLinkedShapes(core, s) {
-  let count = 0;
   const list = missingUrls(s);
   const fetched = await Promise.all(list.map(({ url }) => fetchShape(url)));
+  let of = null;
   for (const [i, { which, url }] of list.entries()) {
     const f = fetched[i];
     if (!f.ok) continue;
-    const r = which === 'via' ? null : loadShape(core, which, f.bytes, f.name, url);
-    if (r && !r.ok) failedUrls.set(url, `${url}: ${r.error}`);
-    else if (r) count++;
-  }
-  // Intermediates after the ends: they must share the neutral's topology.
-  const of = list.some((m) => m.which === 'via') ? sampleShapes(core, s.params, s.preroll) : null;
-  for (const [i, { which, url }] of list.entries()) {
-    if (which !== 'via' || !fetched[i].ok) continue;
-    const r = of.ok ? loadIntermediate(core, fetched[i].bytes, url, of) : of;
+    if (which === 'via') of ??= sampleShapes(core, s.params, s.preroll); // after the ends (missingUrls' order)
+    const r = which !== 'via' ? loadShape(core, which, f.bytes, f.name, url) : of.ok ? loadIntermediate(core, f.bytes, url, of) : of;
     if (!r.ok) failedUrls.set(url, `${url}: ${r.error}`);
-    else count++;
   }
-  return count;
 }
 
 /** An intermediate shape of source 'file' or 'url' → { ok, positions } or { ok: false, error } saying how to get it. */
