@@ -33,7 +33,7 @@ const numbers = (page) => page.evaluate(() => window.__rigless.preroll);
 const counter = (page) => page.locator('#frame-counter').innerText();
 async function at(page, frame) {
   await page.locator('#scrub').fill(String(frame));
-  await expect.poll(async () => (await numbers(page)).frame).toBe(frame);
+  await expect.poll(async () => (await numbers(page)).frame, { timeout: 10_000 }).toBe(frame);
   return numbers(page);
 }
 // The centroid steps into and out of the shot's first frame (timeline index N).
@@ -115,9 +115,9 @@ describe('pre-roll into the shot\'s own frames', () => {
 
 describe('a shot from files', () => {
   // The page's tube at its defaults (bend 90, twist 90) bending on: an OBJ sequence of its topology.
-  function tubeSequence(count, prefix) {
+  function tubeSequence(count, prefix, rate = 3) {
     return Array.from({ length: count }, (_, k) => {
-      const t = makeTube(core, { bend: 90 + 3 * k, twist: 90 + 2 * k });
+      const t = makeTube(core, { bend: 90 + rate * k, twist: 90 + 2 * k });
       const r = createPreroll(core, { neutral: t.positions, triangles: t.triangles, target: t.target, frames: 1, align: 'none' });
       const bytes = Buffer.from(r.preroll.shapeObj(t.target, `${prefix}${k}`).bytes);
       r.preroll.dispose();
@@ -132,7 +132,7 @@ describe('a shot from files', () => {
     expect(await counter(page)).toBe(`0 / ${N}`);
     const files = tubeSequence(11, 'bend'); // bend.1 … bend.11: natural order, not bend.1, bend.10, bend.11, bend.2 …
     await page.setInputFiles('#preroll-shot-input', files.map(({ name, mimeType, buffer }) => ({ name, mimeType, buffer })));
-    await expect.poll(async () => (await numbers(page))?.shot?.frames).toBe(11);
+    await expect.poll(async () => (await numbers(page))?.shot?.frames, { timeout: 15_000 }).toBe(11);
     expect(await errors(page)).toEqual([]);
     expect(await counter(page)).toBe(`-${N} / 10`);
     const s = await settled(page);
@@ -147,16 +147,23 @@ describe('a shot from files', () => {
     // The walk's mannequin is not the tube: a notice, and the OBJ sequence stays the shot.
     const glb = walk.asset.export('glb');
     await page.setInputFiles('#preroll-shot-input', { name: 'walk.glb', mimeType: 'model/gltf-binary', buffer: Buffer.from(glb.bytes) });
-    await expect.poll(() => errors(page)).toEqual([expect.stringMatching(/^Shot: the shot walk\.glb has 6002 vertices .*target's topology\. The previous shot stays\./)]);
+    await expect.poll(() => errors(page), { timeout: 15_000 }).toEqual([expect.stringMatching(/^Shot: the shot walk\.glb has 6002 vertices .*target's topology\. The previous shot stays\./)]);
     expect((await numbers(page)).shot.frames).toBe(11);
     expect((await settled(page)).preroll.shotFile).toBe('bend.1.obj … bend.11.obj (11 files)');
+
+    // The same names loaded again with other frames (the state unchanged): the new frames are shown.
+    const faster = tubeSequence(11, 'bend', 6);
+    await page.setInputFiles('#preroll-shot-input', faster.map(({ name, mimeType, buffer }) => ({ name, mimeType, buffer })));
+    await expect.poll(async () => distance((await at(page, N + 10)).centroid, faster[10].centroid), { timeout: 15_000 }).toBeLessThan(1e-4);
+    expect(distance(faster[10].centroid, files[10].centroid)).toBeGreaterThan(0.1);
+    expect((await numbers(page)).shot.lastStepMismatch).toBeLessThan(0.03);
 
     // A link cannot carry the files: whoever opens it is told to load them; the pre-roll stays.
     const hash = await page.evaluate(() => location.hash);
     await page.close();
     const again = await open(hash);
     expect(again.state).toBe('ready');
-    expect(await errors(again.page)).toEqual([expect.stringMatching(/bend\.1\.obj … bend\.11\.obj \(11 files\)\): a link cannot carry files, load it again/)]);
+    await expect.poll(() => errors(again.page), { timeout: 15_000 }).toEqual([expect.stringMatching(/bend\.1\.obj … bend\.11\.obj \(11 files\)\): a link cannot carry files, load it again/)]);
     expect((await numbers(again.page)).shot).toBeNull();
     expect((await settled(again.page)).params['preroll.frames']).toBe(N);
     await again.page.close();

@@ -25,7 +25,9 @@ export function createShotControls(gui, store, view, notice, legend) {
     if (!r.ok) return notice.error(`Shot: ${r.error}. The previous shot stays.`);
     notice.info(`${r.shot.name} is the shot: ${r.shot.frames.length} frames${r.shot.fps ? ` at ${+r.shot.fps.toFixed(3)} fps` : ''}, its first frame the target. A link cannot carry this local file: whoever opens it is told to load it.`);
     const s = store.get();
-    store.set({ params: { ...s.params, 'preroll.shot': 'file' }, preroll: { ...s.preroll, shotFile: r.shot.name } });
+    // Loaded again under the same name the state would not change, and so not rebuild: step off the file first.
+    if (s.params['preroll.shot'] === 'file' && s.preroll.shotFile === r.shot.name) store.set({ params: { 'preroll.shot': 'none' } }, 'loaded');
+    store.set({ params: { 'preroll.shot': 'file' }, preroll: { ...store.get().preroll, shotFile: r.shot.name } });
   });
   const load = folder.add({ load: () => input.click() }, 'load').name('Load shot… (GLB or OBJ sequence)');
   load.domElement.dataset.edit = 'shot.load';
