@@ -42,7 +42,7 @@ const RAISED_OBJ = 'v -30 0.3 -30\nv 30 0.3 -30\nv 30 0.3 30\nv -30 0.3 30\nf 1 
 const POINTS_OBJ = 'v 0 0 0\nv 1 0 0\nv 0 0 1\n';
 
 describe('walk view worker', () => {
-  it('a loaded clip file is adapted in the worker while the page keeps drawing, with the numbers of the page thread', async () => {
+  it('a loaded clip file is adapted in the worker while the page thread runs, with the numbers of the page thread', async () => {
     const { page } = await open();
     await page.selectOption('[data-terrain="kind"] select', 'slope');
     const before = await adaptedAfter(page, 1);
@@ -126,6 +126,41 @@ describe('walk view worker', () => {
     const edited = await adaptedAfter(page, before.adapts);
     expect(edited.adaptedIn).toBe('worker');
     expect(edited.rootY).toBeCloseTo(before.rootY, 1);
+    await page.close();
+  });
+
+  it('a clip by URL on painted ground: adapted in the worker; its link reopens to the same numbers on the page thread', async () => {
+    const url = inject('baseUrl') + 'clips/walk.bvh';
+    const serve = (pg) => pg.route(url, (route) => route.fulfill({ status: 200, body: walkBvh, contentType: 'text/plain' }));
+    const { page } = await openPage(browser, inject('baseUrl'), { before: serve });
+    await page.keyboard.press('Space');
+    await page.evaluate((url) => window.rigless.store.set({ content: { kind: 'url', url } }, 'user'), url);
+    const loaded = await adaptedAfter(page, 1);
+    expect(await page.locator('#content-label').innerText()).toBe('walk.bvh (from URL)');
+    expect(loaded.adaptedIn).toBe('worker');
+    await page.evaluate(() => {
+      const { store } = window.rigless;
+      const strokes = [{ x: 0, z: 1.5, radius: 0.6, strength: 0.15 }, { x: 0.1, z: 2, radius: 0.5, strength: 0.5, mode: 'smooth' }];
+      store.set({ terrain: { ...store.get().terrain, kind: 'flat', strokes } }, 'user');
+    });
+    const edited = await adaptedAfter(page, loaded.adapts);
+    expect(edited.adaptedIn).toBe('worker');
+    expect(edited.metrics).not.toEqual(loaded.metrics);
+    expect((await settled(page)).terrain.strokes.length).toBe(2);
+    const hash = await page.evaluate(() => location.hash);
+    // The link in a page without the worker (walk.e2e.mjs reopens brush links with it): the same result.
+    const again = await openPage(browser, inject('baseUrl') + hash, { before: async (pg) => {
+      await serve(pg);
+      await pg.route(/adapt-worker[^/]*\.js/, (route) => route.abort());
+    } });
+    expect(again.state).toBe('ready');
+    expect(await notices(again.page, 'error')).toEqual([]);
+    const p = await probe(again.page); // 'ready' comes with the link's adapted result
+    expect(p.adaptedIn).toBe('page');
+    expect(p.metrics).toEqual(edited.metrics);
+    expect(p.rootY).toBe(edited.rootY);
+    expect(p.vertices).toBe(edited.vertices);
+    await again.page.close();
     await page.close();
   });
 
