@@ -16,7 +16,7 @@ export default {
     { name: 'stretchMin', default: 0.98, min: 0.5, max: 1, step: 0.01, unit: '×', help: 'Leg bones may squash to this times their length' },
     { name: 'stretchMax', default: 1.03, min: 1, max: 2, step: 0.01, unit: '×', help: 'Leg bones may stretch to this times their length' },
     { name: 'balance', default: true, help: 'Counter-balancing: shift the hips so the centre of mass (Winter segment masses) holds over the feet and leans into steps up' },
-    { name: 'balanceGain', default: 0.5, min: 0, max: 2, step: 0.05, unit: 'm/m', help: 'Lean of the centre of mass along the walk per metre the supporting feet stand above the root ground' },
+    { name: 'balanceGain', default: 0.08, min: 0, max: 2, step: 0.01, unit: 'm/m', help: 'Lean of the centre of mass along the walk per metre the root ground rises over the half second about a frame' },
     { name: 'forwardSpeed', default: 0, min: -10, max: 10, step: 0.05, unit: 'm/s', help: 'Speed along +Z added to in-place cycles so their feet plant (0: see autoForward)' },
     { name: 'autoForward', default: true, help: 'In-place cycles walk forward at the speed their supporting foot slides back' },
     { name: 'rayWindowAbove', default: 0.5, min: 0, max: 10, step: 0.05, unit: 'm', help: 'Ground rays start this far above a joint (multi-level ground)' },

@@ -322,11 +322,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     bi.hip_shift = out.hip_offset;
     bi.ankle_input = ankle_in;
     bi.ankle_target = ankle;
-    for (int l = 0; l < L; ++l) bi.pivot.push_back(targets[l].pivot);
     bi.root_offset = out.root_offset;
-    bi.floor = an.floor;
-    bi.ground = ground;
-    bi.project = project;
     bi.gain = params.balance_gain;
     bi.halflife = params.hip_halflife;
     bi.fps = fps;

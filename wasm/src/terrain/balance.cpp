@@ -26,25 +26,17 @@ void balance_offsets(const BalanceInput& in, std::vector<Vec3>& out_shift) {
   // The share of the centre of mass one metre of hip shift moves (ankles held).
   const float follows = centre_of_mass_shift(*in.legs, Vec3::UnitX(), std::vector<Vec3>(L, Vec3::Zero())).x();
   std::vector<float> sx(n, 0.0f), sz(n, 0.0f);
-  float held = 0.0f;
   std::vector<Vec3> d_ankle(L);
   for (int f = 0; f < n; ++f) {
-    float height = 0.0f;
-    int count = 0;
-    for (size_t l = 0; l < L; ++l) {
-      d_ankle[l] = in.ankle_target[l][f] - in.ankle_input[l][f];
-      if (in.pivot[l][f] < 0) continue;
-      const GroundHit h = project_to_ground(*in.ground, in.ankle_target[l][f], in.project);
-      if (!h.hit) continue;
-      height += h.point.y() - in.floor.height(in.ankle_target[l][f]);
-      ++count;
-    }
-    if (count) held = height / count - in.root_offset[f];
-    Vec3 v = in.hip[std::min(n - 1, f + half)] - in.hip[std::max(0, f - half)];
+    for (size_t l = 0; l < L; ++l) d_ankle[l] = in.ankle_target[l][f] - in.ankle_input[l][f];
+    const int a = std::max(0, f - half), b = std::min(n - 1, f + half);
+    Vec3 v = in.hip[b] - in.hip[a];
     v.y() = 0.0f;
-    const float speed = v.norm() * in.fps / (std::min(n - 1, f + half) - std::max(0, f - half) + 1e-6f);
+    const float speed = v.norm() * in.fps / (b - a + 1e-6f);
     const Vec3 heading = speed > 0.1f ? Vec3(v / v.norm()) : Vec3::Zero();
-    const Vec3 want = in.gain * held * heading;
+    // How much higher the root's ground lies ahead than behind, over the half second about f.
+    const float rise = in.root_offset[b] - in.root_offset[a];
+    const Vec3 want = in.gain * rise * heading;
     const Vec3 have = centre_of_mass_shift(*in.legs, in.hip_shift[f], d_ankle);
     const Vec3 shift = (want - have) / std::max(follows, 0.1f);
     sx[f] = shift.x();

@@ -1,13 +1,13 @@
 // Counter-balancing (the seed's future work, §4.1): the hips shift so that the whole-body centre
 // of mass, from segment masses by Winter's anthropometric fractions, stays where the input had it
 // over the feet: whatever the hip reach and the new ankle targets do to it is undone, and it
-// leans along the walk by how much higher the supporting feet stand than the ground the root
-// follows (forward stepping up, back stepping down). On flat ground or a uniform slope it holds.
+// leans along the walk by how much the ground the root follows rises over the half second about
+// the frame (forward stepping up, back stepping down; on flat ground it holds). The height of the
+// supporting feet over the root's ground, the rule before, averages out over a step (ahead of the
+// hips at heel strike, behind at toe off): stairs down leant back 0.3 cm.
 #pragma once
 #include <vector>
 
-#include "../ground/ground.h"
-#include "capture_floor.h"
 #include "feet.h"
 
 namespace rigless {
@@ -32,17 +32,14 @@ struct BalanceInput {
   std::vector<Vec3> hip_shift;                 // #frames hip move before balance (root + reach)
   std::vector<std::vector<Vec3>> ankle_input;  // #L x #frames input ankles (after the root projection)
   std::vector<std::vector<Vec3>> ankle_target; // #L x #frames
-  std::vector<std::vector<int>> pivot;         // #L x #frames locked point, -1 = foot up
   std::vector<float> root_offset;              // #frames
-  CaptureFloor floor;
-  const Ground* ground = nullptr;
-  ProjectOptions project;
-  float gain = 0.5f;      // m of lean per m of height between the support and the root's ground
+  float gain = 0.08f;     // m of lean per m the root's ground rises over the half second about a frame
   float halflife = 0.1f;  // s
   float fps = 30.0f;
 };
 
-// out_shift  #frames horizontal hip shift: the lean of the centre of mass less what the hip and
+// out_shift  #frames horizontal hip shift: the lean of the centre of mass (gain x the rise of
+// root_offset from 0.25 s before to 0.25 s after, along the hips' heading) less what the hip and
 // ankle moves already do to it, divided by the share of mass that follows the hips; spring-smoothed.
 void balance_offsets(const BalanceInput& in, std::vector<Vec3>& out_shift);
 

@@ -19,7 +19,7 @@ struct TerrainParams {
   float stretch_min = 0.98f;        // leg bones may squash to this times their length
   float stretch_max = 1.03f;        // ...and stretch to this
   bool balance = true;              // counter-balancing by the centre of mass: lean into steps up
-  float balance_gain = 0.5f;        // m the centre of mass leans along the walk per m the support stands over the root ground
+  float balance_gain = 0.08f;       // m the centre of mass leans along the walk per m the root ground rises over half a second
   float forward_speed = 0.0f;       // m/s along +Z added to in-place cycles; 0 = see auto_forward
   bool auto_forward = true;         // in-place cycles walk at the speed their supporting foot slides back
   float ray_window_above = 0.5f;    // m: ground casts start this far above a joint...
