@@ -1,6 +1,6 @@
 // The whole adaptation (stages 5-9) end to end on the real CMU walk over generated ground:
-// stairs up and down (0.17 m risers, 0.30 m treads), a 12° slope, bumps, and flat. Figures the
-// issue asks for that the pipeline does not meet yet are written as `it.fails`, with the target.
+// stairs up and down (0.17 m risers, 0.30 m treads), a 12° slope, bumps, and flat: every figure
+// the issue asks for.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
@@ -110,15 +110,14 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
 
-  // Targets of the issue not met yet (see the report of issue 4).
-  it.fails('target: in contact every foot joint within 1 cm of its clearance, on bumps', () => {
-    // A rigid foot (heel, ball, toe tip) cannot rest all three points on ground curved by 5 cm
-    // bumps of 1 m wavelength: 1.4 cm at worst.
+  it('bumps: in contact every foot joint within 1 cm of its clearance', () => {
+    // A rigid foot (heel, ball, toe tip) could not rest all three points on ground curved by 5 cm
+    // bumps of 1 m wavelength (1.35 cm at worst): heel and ball now set the foot, the toe bends.
     expect(runs.bumps.report.metrics.maxContactError).toBeLessThan(0.01);
   });
-  it.fails('target: drift under 5 mm over every slow stretch, on the slope and on bumps', () => {
-    // Ball and toe tip held together as one rigid foot while the input bends the toes, tilted to
-    // a curved or sloped ground: 6.7 mm on the slope, 8.9 mm on bumps.
+  it('slope and bumps: a foot joint drifts less than 5 mm over every slow stretch', () => {
+    // The foot's tilt onto the ground is followed by its fit along the ground again, and a point
+    // touching down is locked where the tilted foot puts it (6.7 mm on the slope, 8.9 on bumps before).
     expect(Math.max(runs['slope 12°'].report.metrics.maxDrift, runs.bumps.report.metrics.maxDrift)).toBeLessThan(0.005);
   });
   it('stairs down without a foot joint inside a step (a foot across an edge moves clear of it)', () => {

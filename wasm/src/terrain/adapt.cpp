@@ -15,6 +15,7 @@
 #include "leg_bend.h"
 #include "motion.h"
 #include "root_projection.h"
+#include "toe_bend.h"
 
 namespace rigless {
 namespace {
@@ -288,6 +289,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
       lm.down.push_back(an.down[k0 + i]);
       lm.clearance.push_back(an.clearance[k0 + i]);
     }
+    lm.bent_toe = bendable_toe(sk, leg);
     for (int f = 0; f < n; ++f) {
       const Vec3 a = motion.position(f, leg.ankle);
       const Quat q = motion.rotation(f, leg.ankle);
@@ -400,6 +402,14 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
         return Status::error("adapt: frame " + std::to_string(f) + ": the IK produced a non-finite pose");
       out.clip.at(f, j) = t;
     }
+  }
+  // 8c. The toe tips on their own contact heights: the toes bend (the IK fitted heel and ball).
+  ToeBendOptions tb;
+  tb.blend = std::max(params.blend_in, params.blend_out);
+  tb.project = project;
+  for (int l = 0, k = 0; l < L; k += static_cast<int>(fm.legs[l].points.size()), ++l) {
+    const int toe = bendable_toe(sk, fm.legs[l]);
+    if (toe >= 0) bend_toe(sk, fm.legs[l], toe, an.down[k + toe], an.clearance[k + toe], *ground, an.floor, tb, out.clip);
   }
   out.ms_ik = static_cast<float>(now_ms() - t2);
 

@@ -100,17 +100,17 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
 
 // The foot plane (§4.1.3, rolling by the rotation between the foot planes): the pitch (about
 // the foot's side axis) and roll (about its length) that bring every down point k, at
-// points[k] now, to heights[k], as a least-squares fit with the held height change `lift`;
-// roll is damped where the points lie nearly on one line. Returns (pitch, roll, lift).
-Vec3 foot_plane_fit(const std::vector<Vec3>& points, const std::vector<float>& heights, const Vec3& centre,
-                    const Vec3& along, const Vec3& side) {
+// points[k] now, to heights[k], as a least-squares fit (weights[k]) with the held height
+// change `lift`; roll is damped where the points lie nearly on one line. Returns (pitch, roll, lift).
+Vec3 foot_plane_fit(const std::vector<Vec3>& points, const std::vector<float>& heights,
+                    const std::vector<float>& weights, const Vec3& centre, const Vec3& along, const Vec3& side) {
   Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
   Eigen::Vector3f b = Eigen::Vector3f::Zero();
   for (size_t k = 0; k < points.size(); ++k) {
     const Vec3 v = points[k] - centre;
     const Eigen::Vector3f row(v.dot(along), v.dot(side), 1.0f);
-    A += row * row.transpose();
-    b += row * (heights[k] - points[k].y());
+    A += weights[k] * row * row.transpose();
+    b += weights[k] * row * (heights[k] - points[k].y());
   }
   A(0, 0) += 1e-6f;  // (1 mm / m)^2: one point down leaves the input's pitch
   A(1, 1) += 4e-4f;  // (2 cm)^2: roll only where the down points span the foot's width
@@ -235,7 +235,6 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       q = (yaw * q).normalized();
       return true;
     };
-    std::vector<Vec3> centre(ph.last - s + 1, Vec3::Zero());
     size_t placed = 0;
     for (int f = s; f <= ph.last; ++f) {
       const Quat q0 = (slope * leg.ankle_rotation[f]).normalized();
@@ -247,9 +246,9 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         const Vec3 p = a + q * leg.point_offset[l.point][f];
         l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
       }
-      Vec3 a = leg.ankle_position[f];
+      Vec3 a = leg.ankle_position[f], c;
       Quat q = q0;
-      ankle_from(f, q, placed, a, centre[f - s]);
+      ankle_from(f, q, placed, a, c);
       contact_rot[f] = q;
       contact_pos[f] = a;
     }
@@ -261,18 +260,41 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     // point is down the tilt is free: a point about to touch down joins the fit over B frames
     // with a target fading from where the foot would hold it to its lock, so the foot tilts onto
     // it without a jump; after a lift the last tilt correction fades out over B frames.
+    // Every turn is followed by the rigid fit along the ground again (the height kept): on a
+    // slope a turn about the centre moves the points along the ground too (by the turn times
+    // their height over the centre), which would slide the locked points.
     Vec3 held = Vec3::Zero();  // (pitch, roll) correction on the last frame with 2+ points down
     int held_frame = -1;
     for (int f = s; f <= ph.last; ++f) {
       Vec3& a = contact_pos[f];
       Quat& q = contact_rot[f];
+      Vec3 c;
+      auto refit = [&]() {
+        const float y = a.y();
+        ankle_from(f, q, locks.size(), a, c);
+        a.y() = y;
+      };
+      refit();
       std::vector<Vec3> pts;
-      std::vector<float> heights;
+      std::vector<float> heights, weights;
       std::vector<std::pair<const Lock*, float>> ramps;  // lock, share of its target
+      // The bent toe leaves the fit as two other locks (heel and ball) settle, which then fix the
+      // pitch alone, and comes back as one of them fades out before its lift: weight 1 - the
+      // least of their weights, so the foot's pitch does not jump.
+      int others = 0;
+      float settled = 1.0f;
+      for (const Lock& l : locks)
+        if (l.point != leg.bent_toe && f >= l.first && f <= l.last) ++others, settled = std::min(settled, weight(l, f));
+      const float toe_weight = others >= 2 ? 1.0f - std::min(1.0f, settled) : 1.0f;
+      auto in_fit = [&](const Lock& l) {
+        return f >= l.first && f <= l.last && (l.point != leg.bent_toe || toe_weight > 1e-4f);
+      };
       for (const Lock& l : locks) {
+        if (l.point == leg.bent_toe && toe_weight <= 1e-4f) continue;
         if (f >= l.first && f <= l.last) {
           pts.push_back(point_at(l.point, f, a, q));
           heights.push_back(l.at.y());
+          weights.push_back(l.point == leg.bent_toe ? toe_weight : 1.0f);
         } else if (f < l.first && f >= l.first - B) {
           ramps.push_back({&l, smoothstep(float(f - (l.first - B - 1)) / float(B + 1))});
         }
@@ -282,38 +304,48 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       if (along.norm() < 1e-4f) continue;
       along.normalize();
       const Vec3 side = along.cross(Vec3::UnitY());
-      const Vec3& c = centre[f - s];
       if (pts.size() == 1 && ramps.empty()) {
-        if (held_frame >= 0 && f - held_frame <= B)
+        if (held_frame >= 0 && f - held_frame <= B) {
           turn_foot(held * (1.0f - smoothstep(float(f - held_frame) / float(B + 1))), c, along, side, a, q);
+          refit();
+        }
         for (const Lock& l : locks)
-          if (f >= l.first && f <= l.last) pts[0] = point_at(l.point, f, a, q);
+          if (in_fit(l)) pts[0] = point_at(l.point, f, a, q);
       }
       Vec3 total = Vec3::Zero();
       for (int pass = 0; pass < 2; ++pass) {
         std::vector<Vec3> all = pts;
-        std::vector<float> target = heights;
+        std::vector<float> target = heights, w_all = weights;
         if (pts.size() == 1 && !ramps.empty()) {  // where the down point alone would put the others
           Vec3 a1 = a;
           Quat q1 = q;
-          const Vec3 x = foot_plane_fit(pts, heights, c, along, side);
+          const Vec3 x = foot_plane_fit(pts, heights, weights, c, along, side);
           turn_foot(x, c, along, side, a1, q1);
           a1.y() += x.z();
           for (const auto& [l, w] : ramps) {
             const float free = point_at(l->point, f, a1, q1).y();
             all.push_back(point_at(l->point, f, a, q));
             target.push_back(free + w * (l->at.y() - free));
+            w_all.push_back(1.0f);
           }
         }
-        const Vec3 x = foot_plane_fit(all, target, c, along, side);
+        const Vec3 x = foot_plane_fit(all, target, w_all, c, along, side);
         turn_foot(x, c, along, side, a, q);
         a.y() += x.z();
+        refit();
         total += Vec3(x.x(), x.y(), 0.0f);
         size_t i = 0;
         for (const Lock& l : locks)
-          if (f >= l.first && f <= l.last) pts[i++] = point_at(l.point, f, a, q);
+          if (in_fit(l)) pts[i++] = point_at(l.point, f, a, q);
       }
       if (pts.size() >= 2) held = total, held_frame = f;
+      // A point touching down is locked where the tilted foot puts it, not where the untilted
+      // fit did, so the foot does not slide onto the lock as its weight grows.
+      for (Lock& l : locks)
+        if (l.first == f) {
+          const Vec3 p = point_at(l.point, f, a, q);
+          l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
+        }
     }
   }
 
@@ -359,6 +391,9 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<float> lift(n, 0.0f);
   for (int f = 0; f < n; ++f)
     for (int k = 0; k < P; ++k) {
+      int others = 0;
+      for (int i = 0; i < P; ++i) others += i != leg.bent_toe && leg.down[i][f];
+      if (k == leg.bent_toe && leg.down[k][f] && others >= 2) continue;  // the toe bend places it
       const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
       const float extra = out.pivot[f] < 0 ? options.clearance : 0.0f;
       lift[f] = std::max(lift[f], floor_of(k, f, p) + extra - p.y());
