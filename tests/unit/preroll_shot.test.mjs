@@ -7,7 +7,7 @@ import { loadCore } from '../../wasm/js/core.mjs';
 import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
 import { createPreroll, lastStepMismatch, makeTube } from '../../wasm/js/preroll.mjs';
 import { frameLabel } from '../../web/app/timeline.mjs';
-import { loadShot, loadedShot, shotKey, shotOf, topologyProblem } from '../../web/views/preroll/shot.mjs';
+import { loadShot, loadedShot, shotKey, shotOf, topologyProblem, velocityMatch } from '../../web/views/preroll/shot.mjs';
 import { bboxDiagonal, maxDistance } from './geometry.mjs';
 
 const core = await loadCore();
@@ -126,5 +126,36 @@ describe('the last-step mismatch figure', () => {
     expect(lastStepMismatch(stopped, target, next, 1)).toBeCloseTo(1, 6);
     // At half the shot's rate a pre-roll step is two shot steps.
     expect(lastStepMismatch(moving, target, next, 2)).toBeCloseTo(0.5, 6);
+  });
+});
+
+describe('the velocity match the page asks for', () => {
+  const p = (extra) => ({ 'preroll.frames': 24, 'preroll.hold': 0, 'preroll.match': true, 'preroll.matchFrames': 8, ...extra });
+  const shot = { frames: [tube.target, makeTube(core, { bend: 64 }).target] };
+  // The core's own window for the same inputs (it shortens matchFrames the same way).
+  function coreWindow(params, via) {
+    const r = createPreroll(core, {
+      neutral: tube.positions, triangles: tube.triangles, target: tube.target, frames: params['preroll.frames'], hold: params['preroll.hold'], align: 'none',
+      via: via.map((v) => ({ name: 'mid', positions: makeTube(core, { bend: 30 }).target, frame: v.frame })),
+      shotNext: shot.frames[1], matchFrames: velocityMatch(params, via, shot).frames,
+    });
+    if (!r.ok) throw new Error(r.error);
+    const w = r.preroll.info.matchFrames;
+    r.preroll.dispose();
+    return w;
+  }
+
+  it('is the matchFrames window, shortened after a hold or a late intermediate shape as the core does', () => {
+    expect(velocityMatch(p(), [], null)).toBeNull();
+    expect(velocityMatch(p(), [], shot)).toMatchObject({ on: true, frames: 8, why: '', next: shot.frames[1] });
+    for (const [params, via, frames] of [[p({ 'preroll.hold': 20 }), [], 4], [p(), [{ frame: 19 }], 5], [p({ 'preroll.matchFrames': 3 }), [{ frame: 10 }], 3]]) {
+      expect(velocityMatch(params, via, shot).frames).toBe(frames);
+      expect(coreWindow(params, via)).toBe(frames);
+    }
+  });
+  it('is off when switched off or when fewer than 2 frames are left before the target, saying why', () => {
+    expect(velocityMatch(p({ 'preroll.match': false }), [], shot)).toMatchObject({ on: false, frames: 0, why: 'switched off' });
+    expect(velocityMatch(p({ 'preroll.hold': 23 }), [], shot)).toMatchObject({ on: false, why: 'only 1 frame between the last key (frame 23) and the target' });
+    expect(velocityMatch(p(), [{ frame: 23 }], shot).on).toBe(false);
   });
 });

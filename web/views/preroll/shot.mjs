@@ -153,3 +153,18 @@ export function shotOf(core, params, shotFile) {
   }
   return params['preroll.shape'] === 'mannequin' ? walkShot(core) : { ok: true, shot: null };
 }
+
+/**
+ * The velocity match a state asks of a shot: params (preroll.frames, hold, match, matchFrames), via
+ * (state.preroll.via) → null (no shot) or { on, frames, next, why }: the window is
+ * preroll.matchFrames, shortened to the frames after the last key before the target (the hold or an
+ * intermediate shape) as the core does; under 2 frames, or switched off, there is none (why says so).
+ */
+export function velocityMatch(params, via, shot) {
+  if (!shot) return null;
+  const n = params['preroll.frames'];
+  const lastKey = Math.max(params['preroll.hold'], ...via.map((v) => v.frame).filter((f) => f < n));
+  const frames = Math.min(params['preroll.matchFrames'], n - lastKey);
+  const why = !params['preroll.match'] ? 'switched off' : frames < 2 ? `only ${n - lastKey} frame between the last key (frame ${lastKey}) and the target` : '';
+  return { on: !why, frames: why ? 0 : frames, next: shot.frames[1], why };
+}
