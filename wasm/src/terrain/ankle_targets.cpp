@@ -169,6 +169,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     else phases.push_back({f, f});
   }
   std::vector<Vec3> contact_pos(n);
+  std::vector<uint8_t> toe_placed(n, 0);  // frames the toe bend rests the bent toe, not the foot
   std::vector<Quat> contact_rot(n);
   const int B = std::max(1, options.blend_in);
   for (const Phase& ph : phases) {
@@ -265,6 +266,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     // their height over the centre), which would slide the locked points.
     Vec3 held = Vec3::Zero();  // (pitch, roll) correction on the last frame with 2+ points down
     int held_frame = -1;
+    bool held_pair = false;    // ...and two of them were not the bent toe
     for (int f = s; f <= ph.last; ++f) {
       Vec3& a = contact_pos[f];
       Quat& q = contact_rot[f];
@@ -278,19 +280,28 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       std::vector<Vec3> pts;
       std::vector<float> heights, weights;
       std::vector<std::pair<const Lock*, float>> ramps;  // lock, share of its target
-      // The bent toe leaves the fit as two other locks (heel and ball) settle, which then fix the
-      // pitch alone, and comes back as one of them fades out before its lift: weight 1 - the
-      // least of their weights, so the foot's pitch does not jump.
+      // The bent toe leaves the fit as two other locks (heel and ball) settle after their touch
+      // down (weight 1 - the least of their weights), as they then fix the pitch alone. When one
+      // of them lifts, the foot keeps their tilt, fading over B frames, and the toe comes back
+      // as a point about to touch down does (its target fading from where the foot holds it),
+      // so the foot's pitch does not jump; the toe bend rests the tip meanwhile.
       int others = 0;
       float settled = 1.0f;
       for (const Lock& l : locks)
-        if (l.point != leg.bent_toe && f >= l.first && f <= l.last) ++others, settled = std::min(settled, weight(l, f));
-      const float toe_weight = others >= 2 ? 1.0f - std::min(1.0f, settled) : 1.0f;
-      auto in_fit = [&](const Lock& l) {
-        return f >= l.first && f <= l.last && (l.point != leg.bent_toe || toe_weight > 1e-4f);
-      };
+        if (l.point != leg.bent_toe && f >= l.first && f <= l.last)
+          ++others, settled = std::min(settled, smoothstep(float(f - l.first + 1) / float(B + 1)));
+      const float toe_weight = others >= 2 ? 1.0f - settled : 1.0f;
+      const bool release = leg.bent_toe >= 0 && others == 1 && held_pair && f - held_frame <= B;
+      auto toe_out = [&](const Lock& l) { return l.point == leg.bent_toe && (toe_weight <= 1e-4f || release); };
+      auto in_fit = [&](const Lock& l) { return f >= l.first && f <= l.last && !toe_out(l); };
       for (const Lock& l : locks) {
-        if (l.point == leg.bent_toe && toe_weight <= 1e-4f) continue;
+        if (toe_out(l)) {
+          if (f >= l.first && f <= l.last) {
+            toe_placed[f] = 1;
+            if (release) ramps.push_back({&l, smoothstep(float(f - held_frame) / float(B + 1))});
+          }
+          continue;
+        }
         if (f >= l.first && f <= l.last) {
           pts.push_back(point_at(l.point, f, a, q));
           heights.push_back(l.at.y());
@@ -304,7 +315,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       if (along.norm() < 1e-4f) continue;
       along.normalize();
       const Vec3 side = along.cross(Vec3::UnitY());
-      if (pts.size() == 1 && ramps.empty()) {
+      if (pts.size() == 1 && (ramps.empty() || release)) {
         if (held_frame >= 0 && f - held_frame <= B) {
           turn_foot(held * (1.0f - smoothstep(float(f - held_frame) / float(B + 1))), c, along, side, a, q);
           refit();
@@ -338,7 +349,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         for (const Lock& l : locks)
           if (in_fit(l)) pts[i++] = point_at(l.point, f, a, q);
       }
-      if (pts.size() >= 2) held = total, held_frame = f;
+      if (pts.size() >= 2) held = total, held_frame = f, held_pair = others >= 2;
       // A point touching down is locked where the tilted foot puts it, not where the untilted
       // fit did, so the foot does not slide onto the lock as its weight grows.
       for (Lock& l : locks)
@@ -391,9 +402,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<float> lift(n, 0.0f);
   for (int f = 0; f < n; ++f)
     for (int k = 0; k < P; ++k) {
-      int others = 0;
-      for (int i = 0; i < P; ++i) others += i != leg.bent_toe && leg.down[i][f];
-      if (k == leg.bent_toe && leg.down[k][f] && others >= 2) continue;  // the toe bend places it
+      if (k == leg.bent_toe && toe_placed[f]) continue;  // the toe bend places it
       const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
       const float extra = out.pivot[f] < 0 ? options.clearance : 0.0f;
       lift[f] = std::max(lift[f], floor_of(k, f, p) + extra - p.y());
