@@ -184,6 +184,34 @@ describe('pre-roll shapes by URL', () => {
     await again.page.close();
   });
 
+  it('URLs that make the link longer than a page reads are a notice', async () => {
+    const base = inject('baseUrl');
+    let seed = 7;
+    const noise = () => Array.from({ length: 1990 }, () => 'abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789'[(seed = (seed * 48271) % 2147483647) % 62]).join('');
+    const { page } = await open(link());
+    await typeUrl(page, 'neutral', `${base}shapes/neutral.obj?${noise()}`);
+    await typeUrl(page, 'target', `${base}shapes/target.obj?${noise()}`);
+    await expect.poll(async () => (await settled(page)).preroll.urls.target).toMatch(/target\.obj\?/);
+    expect(await errors(page)).toEqual([]);
+    FILES['mid.obj'] = objOf(tube.positions.map((x, i) => x + (tube.target[i] - x) / 2), tube.triangles, 'mid');
+    // Intermediate shapes by URL until the notice comes (the live state's link is then too long, and only then).
+    for (const frame of [6, 12, 18]) {
+      await page.evaluate((f) => window.rigless.store.set({ frame: f }), frame);
+      await typeUrl(page, 'via', `${base}shapes/mid.obj?${noise()}`);
+      await expect.poll(() => page.evaluate(() => window.rigless.store.get().preroll.via.length)).toBe([6, 12, 18].indexOf(frame) + 1);
+      const live = await page.evaluate(() => window.rigless.store.get());
+      const length = encodeState(live).length + 1;
+      const said = await errors(page);
+      if (length <= 8192) expect(said).toEqual([]);
+      else {
+        expect(said).toEqual([`The link is now ${length} characters long, more than the 8192 a page reads: use shorter URLs.`]);
+        break;
+      }
+    }
+    expect((await errors(page)).length).toBe(1);
+    await page.close();
+  });
+
   it('a local file is flagged as not linkable; its link names the missing shape and falls back to the sample', async () => {
     const { page } = await open(link());
     await page.setInputFiles('#preroll-neutral-input', { name: 'neutral.obj', mimeType: 'text/plain', buffer: FILES['neutral.obj'] });

@@ -4,6 +4,7 @@
 // remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write state.preroll
 // (preroll-state.mjs); what is selected for editing is not part of the result, so it stays here.
 import { urlProblem } from '../../app/content.mjs';
+import { encodeState, MAX_HASH_CHARS } from '../../app/state.mjs';
 import { GIZMO_MODES } from './gizmo.mjs';
 import { localShapes, MAX_VIA, SHAPES, setFix } from './preroll-state.mjs';
 import { fetchShape, loadedEnds, urlName } from './shapes.mjs';
@@ -45,6 +46,12 @@ export function createPrerollControls(gui, store, view, notice) {
     const linked = Object.fromEntries(SHAPES.map((w) => [w, ends[w].url]));
     if (SHAPES.some((w) => !ends[w].url)) notice.info('A link cannot carry local files: whoever opens it is told to load them (a shape by URL is in the link).');
     setPreroll({ files, urls: linked }, { params: { 'preroll.shape': 'file' }, frame: 0 });
+    warnLongLink();
+  }
+  /** URLs make the link longer: say so when it passes what a page reads. */
+  function warnLongLink() {
+    const n = encodeState(store.get()).length + 1;
+    if (n > MAX_HASH_CHARS) notice.error(`The link is now ${n} characters long, more than the ${MAX_HASH_CHARS} a page reads: use shorter URLs.`);
   }
   /** Fetches a URL typed in the panel → { ok, bytes, name } or null (the notice says why; nothing changes). */
   async function fetchTyped(what, url) {
@@ -140,9 +147,10 @@ export function createPrerollControls(gui, store, view, notice) {
     if (problem) return notice.error(problem);
     const fetched = await fetchTyped('Intermediate shape', url);
     if (!fetched) return;
-    const r = view.loadIntermediate(fetched.bytes, url);
+    const r = view.loadIntermediate(fetched.bytes, fetched.name, url);
     if (!r.ok) return notice.error(`Intermediate shape ${url}: ${r.error}. The previous result stays.`);
     addVia({ source: 'url', url, frame: f });
+    warnLongLink();
     notice.info(`${fetched.name} is an intermediate shape at frame ${f} (by URL: in the link).`);
   }
   function remove() {

@@ -63,14 +63,15 @@ export function loadShape(core, which, bytes, name, url = '') {
 /** Which neutral and target are loaded: { neutral, target }, each { name, url ('' local) } or null. */
 export const loadedEnds = () => Object.fromEntries(SHAPES.map((w) => [w, loaded[w] && { name: loaded[w].name, url: loaded[w].url }]));
 
-/** Intermediate shapes from local files: name → positions #V*3; version counts the loads. */
+/** Intermediate shapes from files: name (a URL's: the URL) → positions #V*3; version counts the loads. */
 export const fileIntermediates = { shapes: new Map(), version: 0 };
 
 /**
- * Imports a local file's first mesh as an intermediate shape of `of` ({ neutral, triangles }): it must
- * have the neutral's vertex count and triangles → { ok, name } or { ok: false, error } (nothing kept).
+ * Imports a file's first mesh (name: its file name, which says the format) as an intermediate shape
+ * of `of` ({ neutral, triangles }), kept as `key`: it must have the neutral's vertex count and
+ * triangles → { ok, name } or { ok: false, error } (nothing kept).
  */
-export function loadIntermediate(core, bytes, name, of) {
+export function loadIntermediate(core, bytes, name, of, key = name) {
   const r = core.loadAsset(bytes, name);
   if (!r.ok) return r;
   const s = shapeOfAsset(r.asset, name);
@@ -78,7 +79,7 @@ export function loadIntermediate(core, bytes, name, of) {
   if (!s.ok) return s;
   const problem = topologyProblem(s, of, 'an intermediate shape');
   if (problem) return { ok: false, error: problem };
-  fileIntermediates.shapes.set(name, s.positions);
+  fileIntermediates.shapes.set(key, s.positions);
   fileIntermediates.version++;
   return { ok: true, name };
 }
@@ -114,7 +115,7 @@ export async function fetchLinkedShapes(core, s) {
     const f = fetched[i];
     if (!f.ok) continue;
     if (which === 'via') of ??= sampleShapes(core, s.params, s.preroll); // after the ends (missingUrls' order)
-    const r = which !== 'via' ? loadShape(core, which, f.bytes, f.name, url) : of.ok ? loadIntermediate(core, f.bytes, url, of) : of;
+    const r = which !== 'via' ? loadShape(core, which, f.bytes, f.name, url) : of.ok ? loadIntermediate(core, f.bytes, f.name, of, url) : of;
     if (!r.ok) failedUrls.set(url, `${url}: ${r.error}`);
   }
 }
