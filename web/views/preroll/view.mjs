@@ -19,7 +19,7 @@ import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
 import { externalIntermediate, fetchLinkedShapes, fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
 import { objSequenceZip } from './export.mjs';
-import { loadShot, shotKey, shotOf, topologyProblem } from './shot.mjs';
+import { loadShot, shotKey, shotOf, topologyProblem, velocityMatch } from './shot.mjs';
 import { createShotControls } from './shot-controls.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
 import { frameLabel } from '../../app/timeline.mjs';
@@ -46,21 +46,6 @@ function prerollOptions(s, shapes, via = [], velocity = null) {
     // The pre-roll plays at the shot's rate, so one pre-roll step is one shot step.
     ...(velocity?.on ? { shotNext: velocity.next, shotNextTriangles: shapes.triangles, shotStep: 1, matchFrames: velocity.frames } : {}),
   };
-}
-
-/**
- * The velocity match a state asks of a shot → null (no shot) or { on, frames, next, why }: the
- * window is preroll.matchFrames, shortened to the frames after the last key before the target (the
- * hold or an intermediate shape) as the core does; under 2 frames there is no match (why says so).
- */
-function velocityOf(s, shot) {
-  if (!shot) return null;
-  const p = s.params;
-  const n = p['preroll.frames'];
-  const lastKey = Math.max(p['preroll.hold'], ...s.preroll.via.map((v) => v.frame).filter((f) => f < n));
-  const frames = Math.min(p['preroll.matchFrames'], n - lastKey);
-  const why = !p['preroll.match'] ? 'switched off' : frames < 2 ? `only ${n - lastKey} frame between the last key (frame ${lastKey}) and the target` : '';
-  return { on: !why, frames: why ? 0 : frames, next: shot.frames[1], why };
 }
 
 /**
@@ -152,7 +137,7 @@ export function createPrerollView(core, scene, overlay) {
   function buildPoisson(s, forShapes, forShot) {
     const via = viaShapes(s, forShapes);
     if (!via.ok) return via;
-    const velocity = velocityOf(s, forShot);
+    const velocity = velocityMatch(s.params, s.preroll.via, forShot);
     const r = createPreroll(core, prerollOptions(s, forShapes, via.via, velocity));
     if (!r.ok) return r;
     const seq = r.preroll.sequence('poisson');
@@ -293,7 +278,7 @@ export function createPrerollView(core, scene, overlay) {
           else if (rig.route.fixKey !== before) errors.push(...a.problems.map((p) => `Pose Fix: ${p}.`));
         }
       }
-      const velocity = velocityOf(s, shot.shot);
+      const velocity = velocityMatch(s.params, s.preroll.via, shot.shot);
       const key = JSON.stringify([poissonKey(s), ek, velocity && [hk, velocity.on, velocity.frames]]);
       if (poisson?.key !== key && failedKey !== key) {
         const r = buildPoisson(s, nextShapes, shot.shot);
