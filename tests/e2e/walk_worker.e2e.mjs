@@ -84,7 +84,7 @@ describe('walk view worker', () => {
     await page.close();
   });
 
-  it('a loaded ground file is adapted onto in the worker; edits after it keep using it', async () => {
+  it('a loaded ground file is adapted onto in the worker; edits and a new clip file after it keep using it', async () => {
     const { page } = await open();
     await page.selectOption('[data-terrain="kind"] select', 'flat');
     const flat = await adaptedAfter(page, 1);
@@ -102,6 +102,12 @@ describe('walk view worker', () => {
     expect(edited.adaptedIn).toBe('worker');
     expect((await watched(page)).stages).not.toContain('loading'); // neither file read again
     expect(edited.rootY - flat.rootY).toBeCloseTo(0.3, 1);
+    // A new clip file on the loaded ground: the ground stays (the worker keeps it).
+    await page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
+    const clip = await adaptedAfter(page, edited.adapts);
+    expect(clip.adaptedIn).toBe('worker');
+    expect(await page.evaluate(() => window.rigless.store.get().terrain.kind)).toBe('mesh');
+    expect(clip.rootY - flat.rootY).toBeCloseTo(0.3, 1);
     expect(await notices(page, 'error')).toEqual([]);
     await page.close();
   });
