@@ -28,9 +28,9 @@ struct LegMotion {
   std::vector<std::vector<uint8_t>> down;         // #P x #frames contacts
   std::vector<float> clearance;                   // #P height of each point over the floor in contact
   std::vector<std::vector<float>> input_height;   // #P x #frames height over the capture floor (input)
-  // A toe tip that a toe bend places (toe_bend.h), -1 for none: while two other points (heel and
-  // ball) are down it is left out of the foot plane and of the clearance lift, which then fit
-  // them alone; with one other point down it still sets the foot's pitch.
+  // A toe tip that a toe bend places (toe_bend.h), -1 for none: it leaves the foot plane (and
+  // the clearance lift) as heel and ball settle after touching down, which then fit the foot
+  // alone, and rejoins it over the blend frames after one of them lifts.
   int bent_toe = -1;
 };
 

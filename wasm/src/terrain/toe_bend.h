@@ -19,8 +19,8 @@ namespace rigless {
 // of the ankle), or -1 when the foot has no such toe to bend.
 int bendable_toe(const Skeleton& skeleton, const Leg& leg);
 
-// The turn (radians) that brings a tip at `tip` about `ball` to
-// height `target_y`: positive raises the tip. The tip reaches the nearest height on its circle
+// The turn (radians) that brings a tip at `tip` about `ball` to height `target_y`: positive
+// raises the tip. The tip reaches the nearest height on its circle
 // when the target is out of reach. Axis of the turn: toe_bend_axis(ball, tip).
 float toe_bend_angle(const Vec3& ball, const Vec3& tip, float target_y);
 Vec3 toe_bend_axis(const Vec3& ball, const Vec3& tip);  // unit, horizontal; zero when the tip is over the ball
