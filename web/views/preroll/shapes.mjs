@@ -30,11 +30,17 @@ export function shapeKey(p) {
   return JSON.stringify(shape === 'tube' ? [shape, p['preroll.bend'], p['preroll.twist']] : shape === 'file' ? [shape, loaded.version] : [shape]);
 }
 
-/** Why shape s ({ positions, triangles }) is not of the topology of `of` ({ neutral, triangles }) as a `what`, or ''. */
+/** "V vertices and F triangles" of a mesh that is not of the topology of `of` ({ neutral, triangles }), or '' when it is. */
+export function topologyDifference(positions, triangles, of) {
+  const [v, f, nv, nf] = [positions.length / 3, triangles.length / 3, of.neutral.length / 3, of.triangles.length / 3];
+  if (v === nv && f === nf && triangles.every((x, i) => x === of.triangles[i])) return '';
+  return `${v} vertices and ${f} triangles${v === nv && f === nf ? ' in another order' : ''}`;
+}
+
+/** Why shape s ({ positions, triangles }) is not of the topology of `of` as a `what`, or ''. */
 function topologyProblem(s, of, what) {
-  const [v, f, nv, nf] = [s.positions.length / 3, s.triangles.length / 3, of.neutral.length / 3, of.triangles.length / 3];
-  if (v === nv && f === nf && s.triangles.every((x, i) => x === of.triangles[i])) return '';
-  return `${v} vertices and ${f} triangles${v === nv && f === nf ? ' in another order' : ''}, the neutral has ${nv} and ${nf}: ${what} must share the neutral's topology`;
+  const d = topologyDifference(s.positions, s.triangles, of);
+  return d && `${d}, the neutral has ${of.neutral.length / 3} and ${of.triangles.length / 3}: ${what} must share the neutral's topology`;
 }
 
 /**

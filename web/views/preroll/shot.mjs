@@ -9,6 +9,7 @@
 // No DOM here: the view and its tests call it with the core.
 import { skinAssetMesh } from '../../../wasm/js/autorig.mjs';
 import { shapeOfAsset } from '../../../wasm/js/preroll.mjs';
+import { topologyDifference } from './shapes.mjs';
 
 /** At most this many floats of shot frames are kept (frames × vertices × 3: 128 MB). */
 export const MAX_SHOT_FLOATS = 32 * 1024 * 1024;
@@ -129,9 +130,8 @@ export function loadShot(core, files, of) {
 
 /** Why a shot does not fit the shapes ({ neutral, triangles }), or '' when it has their topology. */
 export function topologyProblem(shot, of) {
-  const [v, f, nv, nf] = [shot.frames[0].length / 3, shot.triangles.length / 3, of.neutral.length / 3, of.triangles.length / 3];
-  if (v === nv && f === nf && shot.triangles.every((x, i) => x === of.triangles[i])) return '';
-  return `the shot ${shot.name} has ${v} vertices and ${f} triangles${v === nv && f === nf ? ' in another order' : ''}, the pre-roll's shapes have ${nv} and ${nf}: a shot must share the target's topology`;
+  const d = topologyDifference(shot.frames[0], shot.triangles, of);
+  return d && `the shot ${shot.name} has ${d}, the pre-roll's shapes have ${of.neutral.length / 3} and ${of.triangles.length / 3}: a shot must share the target's topology`;
 }
 
 /** The key of the shot a state picks (equal keys, equal shots). */
