@@ -158,8 +158,8 @@ describe('pre-roll rig route and edits', () => {
     expect(await markers(page, 'via')).toEqual([8]);
     // The Poisson route passes through that shape at its frame.
     expect(distance(n.centroid, rigFrame)).toBeLessThan(1e-4);
-    // Move it to frame 14, then remove it.
-    await setEdit(page, 'via.frame', 14);
+    // Move it to frame 14, then remove it (the slider reads as the timeline: 14 - N before the walk).
+    await setEdit(page, 'via.frame', 14 - 24);
     await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, 14, 24]);
     await click(page, 'via.remove');
     await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, 24]);
@@ -276,7 +276,7 @@ describe('pre-roll rig route and edits', () => {
 
     const again = await open(hash);
     expect(again.state).toBe('ready');
-    await expect.poll(() => errors(again.page)).toEqual([expect.stringMatching(/straight\.obj, bent\.obj.*a link cannot carry files.*default pre-roll/)]);
+    await expect.poll(() => errors(again.page)).toEqual([expect.stringMatching(/neutral was a local file \(straight\.obj\): a link cannot carry files.*target was a local file \(bent\.obj\).*default pre-roll/)]);
     expect((await settled(again.page)).params['preroll.shape']).toBe('tube');
     await again.page.close();
   });

@@ -1,9 +1,11 @@
 // The pre-roll view with the shot's own frames (issue 5, page): the mannequin sample runs from its
 // rest pose (frame -N) into its walk (frame 0) and on through the walk; with the velocity match the
 // last pre-roll step is the walk's first step, switched off the pre-roll stops; the link carries it;
-// a shot from files (an OBJ sequence for the tube), another topology refused with the shot kept.
+// a shot from files (an OBJ sequence for the tube), another topology refused with the shot kept; a shot
+// by URL (a GLB, an OBJ pattern) in the link, refusals keeping it; the edits' frames as the timeline's.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { defaultState, encodeState } from '../../web/app/state.mjs';
+import { defaultPreroll } from '../../web/views/preroll/preroll-state.mjs';
 import { paramDefaults } from '../../wasm/js/params.mjs';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
@@ -167,5 +169,126 @@ describe('a shot from files', () => {
     expect((await numbers(again.page)).shot).toBeNull();
     expect((await settled(again.page)).params['preroll.frames']).toBe(N);
     await again.page.close();
+  });
+});
+
+describe('a shot by URL, and the frame labels of the edits', () => {
+  // The page's tube at its defaults (bend 90, twist 90) bending on to 150: the core's morph-target
+  // GLB of that pre-roll is a shot whose frame 0 is the tube's target; its OBJ frames a URL pattern.
+  const start = makeTube(core, { bend: 90, twist: 90 });
+  const end = makeTube(core, { bend: 150, twist: 120 });
+  const made = createPreroll(core, { neutral: start.target, triangles: start.triangles, target: end.target, frames: 10, align: 'none', ease: 'linear' });
+  const shotFrames = Array.from({ length: 11 }, (_, f) => made.preroll.frame(f).positions);
+  const FILES = {
+    'bend.glb': Buffer.from(made.preroll.exportGlb('poisson', 'bend', 24).bytes),
+    'walk.glb': Buffer.from(walk.asset.export('glb').bytes), // the mannequin: another topology
+    'broken.glb': Buffer.from('glTF not really'),
+    ...Object.fromEntries(shotFrames.map((_, f) => [`bend.${String(f).padStart(4, '0')}.obj`, Buffer.from(made.preroll.exportObj(f, 'poisson', `bend${f}`).bytes)])),
+  };
+  const serve = (page) => page.route(`${inject('baseUrl')}shots/**`, (r) => {
+    const name = new URL(r.request().url()).pathname.split('/').pop();
+    return r.fulfill(FILES[name] ? { status: 200, body: FILES[name], contentType: 'application/octet-stream' } : { status: 404, body: 'not found' });
+  });
+  const openServed = (hash) => openPage(browser, inject('baseUrl') + hash, { before: serve });
+  const tubeLink = (patch = {}, preroll = {}) => '#' + encodeState({ ...defaultState(), mode: 'preroll', playing: false, ...patch,
+    params: { ...paramDefaults(), 'preroll.frames': N, ...(preroll.shotUrl ? { 'preroll.shot': 'file' } : {}) }, preroll: { ...defaultPreroll(), ...preroll } });
+  async function typeShot(page, url, frames = 0) {
+    const count = page.locator('[data-edit="shot.frames"] input').first();
+    await count.fill(String(frames));
+    await count.press('Enter');
+    const input = page.locator('[data-edit="shot.url"] input');
+    await input.fill(url);
+    await input.press('Enter');
+  }
+  const clearNotices = (page) => page.evaluate(() => document.querySelector('#notice .notice-close')?.click());
+  /** The centroids and readout at the given timeline indices. */
+  async function figures(page, indices) {
+    const out = [];
+    for (const i of indices) {
+      const n = await at(page, i);
+      out.push({ label: n.label, centroid: n.centroid, frameP95: n.frameP95 });
+    }
+    return { frames: out, mismatch: (await numbers(page)).shot.lastStepMismatch };
+  }
+
+  it('a GLB by URL continues the tube, the link reopens it to the same numbers; another topology, a broken file and a 404 keep it', async () => {
+    const { page, state } = await openServed(tubeLink({ frame: 0 }));
+    expect(state).toBe('ready');
+    expect((await numbers(page)).shot).toBeNull();
+    await typeShot(page, 'shots/bend.glb');
+    await expect.poll(async () => (await numbers(page))?.shot?.frames, { timeout: 15_000 }).toBe(11);
+    expect(await errors(page)).toEqual([]);
+    const s = await settled(page);
+    expect(s.params['preroll.shot']).toBe('file');
+    expect(s.preroll).toMatchObject({ shotUrl: 'shots/bend.glb', shotFrames: 0, shotFile: '' });
+    expect(await page.locator('#local-flag').isVisible()).toBe(false); // by URL: the link carries it
+    expect(await counter(page)).toBe(`-${N} / 10`);
+    expect((await numbers(page)).shot).toMatchObject({ name: 'bend.glb', fps: 24, match: true });
+    for (const k of [0, 1, 10]) expect(distance((await at(page, N + k)).centroid, centroidOf(shotFrames[k]))).toBeLessThan(1e-4);
+    const shown = await figures(page, [N - 1, N, N + 1, N + 10]);
+    console.log(`tube into bend.glb by URL, N=${N}: last-step mismatch ${(100 * shown.mismatch).toFixed(2)}%`);
+    expect(shown.mismatch).toBeLessThan(0.03);
+
+    // Refused: the mannequin's walk (another topology), a broken file, a 404: a notice each, the shot and the state stay.
+    for (const [url, why] of [['shots/walk.glb', /the shot walk\.glb has 6002 vertices .*target's topology/], ['shots/broken.glb', /broken\.glb/], ['shots/gone.glb', /gone\.glb: the server answered 404/]]) {
+      await clearNotices(page);
+      await typeShot(page, url);
+      await expect.poll(() => errors(page), { timeout: 15_000 }).toEqual([expect.stringMatching(new RegExp(`^Shot: .*${why.source}.*The previous shot stays\\.$`, 's'))]);
+      expect((await settled(page)).preroll.shotUrl).toBe('shots/bend.glb');
+      expect((await numbers(page)).shot.name).toBe('bend.glb');
+    }
+    expect(await figures(page, [N - 1, N, N + 1, N + 10])).toEqual(shown);
+
+    // The link reopens the same numbers.
+    const hash = await page.evaluate(() => location.hash);
+    await page.close();
+    const again = await openServed(hash);
+    expect(again.state).toBe('ready');
+    expect(await errors(again.page)).toEqual([]);
+    expect(await figures(again.page, [N - 1, N, N + 1, N + 10])).toEqual(shown);
+    await again.page.close();
+  });
+
+  it('an OBJ sequence by a name.%04d.obj pattern is the same shot; a link to a missing shot says so and keeps its state', async () => {
+    const { page } = await openServed(tubeLink({ frame: N + 10 }, { shotUrl: 'shots/bend.%04d.obj', shotFrames: 11 }));
+    expect(await errors(page)).toEqual([]);
+    const n = await numbers(page);
+    expect(n.shot).toMatchObject({ name: 'bend.0000.obj … bend.0010.obj (11 files)', frames: 11, fps: 24 });
+    expect(distance(n.centroid, centroidOf(shotFrames[10]))).toBeLessThan(1e-4);
+    await page.close();
+
+    const gone = await openServed(tubeLink({ frame: 0 }, { shotUrl: 'shots/gone.glb' }));
+    expect(gone.state).toBe('ready');
+    await expect.poll(() => errors(gone.page), { timeout: 15_000 }).toEqual([expect.stringMatching(/^Shot: .*gone\.glb: the server answered 404.*The pre-roll stops at the target/)]);
+    expect((await numbers(gone.page)).shot).toBeNull();
+    expect((await settled(gone.page)).preroll.shotUrl).toBe('shots/gone.glb');
+    await gone.page.close();
+  });
+
+  it('the intermediate shape\'s frame reads as the timeline does (−N …); a new N keeps the shown shot frame', async () => {
+    const { page } = await openServed(tubeLink({ frame: N - 3 }, { shotUrl: 'shots/bend.glb' }));
+    expect(await counter(page)).toBe(`-3 / 10`);
+    await page.setInputFiles('#preroll-via-input', { name: 'mid.obj', mimeType: 'text/plain', buffer: FILES['bend.0000.obj'] });
+    await expect.poll(async () => (await settled(page)).preroll.via, { timeout: 15_000 }).toEqual([{ source: 'file', name: 'mid.obj', frame: N - 3 }]);
+    const frameInput = page.locator('[data-edit="via.frame"] input').first();
+    expect(await frameInput.inputValue()).toBe('-3');
+    expect(await page.locator('[data-edit="via.selected"] select option').allInnerTexts()).toEqual(['-', '1: file mid.obj @ -3']);
+    expect(await page.locator('#preroll-keys button[data-kind="via"]').getAttribute('title')).toBe('intermediate shape 1 at frame -3 (file mid.obj)');
+    await frameInput.fill('-5');
+    await frameInput.press('Enter');
+    await expect.poll(async () => (await settled(page)).preroll.via[0].frame).toBe(N - 5);
+    expect((await numbers(page)).keyFrames).toEqual([0, N - 5, N]);
+
+    // On shot frame 6, N from 12 to 20 and to 8: shot frame 6 stays shown.
+    const six = await at(page, N + 6);
+    for (const n of [20, 8]) {
+      const input = page.locator('[data-param="preroll.frames"] input').first();
+      await input.fill(String(n));
+      await input.press('Enter');
+      await expect.poll(() => counter(page), { timeout: 15_000 }).toBe('6 / 10');
+      expect((await settled(page)).frame).toBe(n + 6);
+      expect(distance((await numbers(page)).centroid, six.centroid)).toBeLessThan(1e-6);
+    }
+    await page.close();
   });
 });

@@ -7,7 +7,7 @@ import { loadCore } from '../../wasm/js/core.mjs';
 import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
 import { createPreroll, lastStepMismatch, makeTube } from '../../wasm/js/preroll.mjs';
 import { frameLabel } from '../../web/app/timeline.mjs';
-import { loadShot, loadedShot, shotKey, shotOf, topologyProblem, velocityMatch } from '../../web/views/preroll/shot.mjs';
+import { keptFrame, loadShot, loadedShot, shotKey, shotOf, shotUrls, topologyProblem, velocityMatch } from '../../web/views/preroll/shot.mjs';
 import { bboxDiagonal, maxDistance } from './geometry.mjs';
 
 const core = await loadCore();
@@ -39,6 +39,22 @@ describe('timeline frame labels', () => {
     // A clip without one (the walk view's, a pre-roll without a shot) shows its index.
     expect(frameLabel({ fps: 30, frames: 121 }, 40.2)).toBe(40);
     expect(frameLabel(null, 3)).toBe(3);
+  });
+});
+
+describe('changing N before a shot', () => {
+  it('a shot frame keeps its label (the same shot frame stays shown), a pre-roll frame its index up to the target', () => {
+    const clip = (n) => ({ fps: 30, frames: n + 121, firstLabel: -n });
+    for (const [from, to] of [[24, 12], [12, 40], [2, 240]])
+      for (let frame = from; frame <= from + 120; frame += 7) {
+        const kept = keptFrame(frame, from, to);
+        expect(frameLabel(clip(to), kept)).toBe(frameLabel(clip(from), frame));
+        expect(kept).toBeLessThanOrEqual(to + 120); // still on the timeline
+      }
+    expect(keptFrame(24, 24, 12)).toBe(12); // the target (the shot's frame 0) stays the target
+    expect(keptFrame(30.5, 24, 12)).toBe(18.5); // playing: the frame on screen
+    expect(keptFrame(5, 24, 12)).toBe(5); // the pre-roll's own frames keep their index …
+    expect(keptFrame(20, 24, 12)).toBe(12); // … at most the new target
   });
 });
 
@@ -113,6 +129,29 @@ describe('a shot from files', () => {
     const still = core.loadAsset(tubePreroll.exportObj(0).bytes, 'still.obj').asset.export('glb');
     expect(loadShot(core, [{ name: 'still.glb', bytes: still.bytes }], tubeShapes).error).toMatch(/still\.glb: no animation/);
     expect(loadedShot).toEqual(before);
+  });
+});
+
+describe('a shot by URL', () => {
+  it('a URL is one file; a printf-style pattern gives frames 0 .. count-1', () => {
+    expect(shotUrls('https://example.org/run.glb?v=1', 0)).toEqual(['https://example.org/run.glb?v=1']);
+    expect(shotUrls('/shots/bend.%04d.obj', 3)).toEqual(['/shots/bend.0000.obj', '/shots/bend.0001.obj', '/shots/bend.0002.obj']);
+    expect(shotUrls('b%d.obj?x=%25', 11).slice(9)).toEqual(['b9.obj?x=%25', 'b10.obj?x=%25']);
+  });
+  it('a state by URL takes only the shot fetched from there; a local file\'s state no URL shot', () => {
+    const glb = walk.asset.export('glb');
+    const url = 'https://example.org/walk.glb';
+    const before = shotOf(core, params('file', 'mannequin'), '', url);
+    expect(before).toEqual({ ok: false, error: `${url} is not loaded yet` });
+    const key = shotKey(params('file', 'mannequin'), url);
+    const r = loadShot(core, [{ name: 'walk.glb', bytes: glb.bytes }], mannequin, url);
+    expect(r.ok, r.error).toBe(true);
+    expect(r.shot.url).toBe(url);
+    expect(shotKey(params('file', 'mannequin'), url)).not.toBe(key); // loaded: a rebuild
+    expect(shotKey(params('file', 'mannequin'), url)).not.toBe(shotKey(params('file', 'mannequin'), ''));
+    expect(shotOf(core, params('file', 'mannequin'), '', url).shot).toBe(r.shot);
+    expect(shotOf(core, params('file', 'mannequin'), '', 'https://example.org/other.glb').ok).toBe(false);
+    expect(shotOf(core, params('file', 'mannequin'), 'walk.glb', '').error).toMatch(/walk\.glb.*a link cannot carry files, load it again/);
   });
 });
 

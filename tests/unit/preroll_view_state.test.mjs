@@ -6,7 +6,7 @@ import { loadCore } from '../../wasm/js/core.mjs';
 import { createPreroll, makeTube } from '../../wasm/js/preroll.mjs';
 import { decodeHash, defaultState, encodeState } from '../../web/app/state.mjs';
 import { enclosedVolume, faceAreas, sequenceFigures } from '../../web/views/preroll/measures.mjs';
-import { alignMatrix, defaultPreroll, localShapes, MAX_VIA, rotationQuaternion, setFix, validatePreroll } from '../../web/views/preroll/preroll-state.mjs';
+import { alignMatrix, defaultPreroll, localShapes, MAX_SHOT_URL_FRAMES, MAX_VIA, rotationQuaternion, setFix, validatePreroll } from '../../web/views/preroll/preroll-state.mjs';
 import { objFrameName, objSequenceZip } from '../../web/views/preroll/export.mjs';
 import { shapeOfAsset } from '../../wasm/js/preroll.mjs';
 import { paramDefaults } from '../../wasm/js/params.mjs';
@@ -115,6 +115,39 @@ describe('shapes by URL in the link', () => {
       const v = validatePreroll({ urls: { neutral: bad, target: bad }, via: [{ source: 'url', url: bad, frame: 1 }] });
       for (const url of [...Object.values(v.preroll.urls), ...v.preroll.via.map((x) => x.url)]) expect(typeof url).toBe('string');
     }
+  });
+
+  it('a shot URL: one GLB/glTF, or one name.%04d.obj pattern with its frame count; bad ones are problems, the shot not loaded', () => {
+    const glb = { shotUrl: 'https://example.org/shots/run.glb?v=3' };
+    expect(validatePreroll(glb)).toEqual({ preroll: { ...defaultPreroll(), ...glb, shotFrames: 0 }, problems: [] });
+    const objs = { shotUrl: '/shots/bend.%04d.obj', shotFrames: 11 };
+    expect(validatePreroll(objs).preroll).toMatchObject(objs);
+    expect(validatePreroll({ shotUrl: 'bend.%d.obj', shotFrames: MAX_SHOT_URL_FRAMES }).problems).toEqual([]);
+    // The link round trip keeps it.
+    const state = { ...defaultState(), mode: 'preroll', preroll: { ...defaultPreroll(), ...objs } };
+    expect(decodeHash('#' + encodeState(state)).state.preroll).toMatchObject(objs);
+    const problem = (raw) => validatePreroll(raw).problems;
+    expect(problem({ shotUrl: 'bend.%04d.obj' })).toEqual([`preroll.shotUrl: the URL pattern bend.%04d.obj needs its frame count, 2..${MAX_SHOT_URL_FRAMES} (frames 0 .. count-1); the shot is not loaded`]);
+    for (const frames of [1, 2.5, MAX_SHOT_URL_FRAMES + 1, '11', null, -3]) expect(problem({ shotUrl: 'b.%04d.obj', shotFrames: frames })[0]).toMatch(/needs its frame count/);
+    expect(problem({ shotUrl: 'run.glb', shotFrames: 4 })).toEqual(['preroll.shotUrl: a frame count is only for a URL pattern such as name.%04d.obj; the shot is not loaded']);
+    expect(problem({ shotUrl: '%04d/b.%04d.obj', shotFrames: 4 })[0]).toMatch(/has 2 frame patterns .*one at most/);
+    expect(problem({ shotFrames: 4 })).toEqual(['preroll.shotUrl: a frame count without a shot URL; the shot is not loaded']);
+    expect(problem({ shotUrl: 'file:///tmp/run.glb' })).toEqual(['preroll.shotUrl: only http(s) URLs can be loaded, not "file:"; the shot is not loaded']);
+    // Untrusted values of every type: no exception, always a valid preroll (a bad shot URL is none).
+    for (const bad of [null, 7, {}, [], ' ', 'data:,x', 'x'.repeat(5000), { toString: () => 'https://x' }])
+      for (const frames of [undefined, bad]) {
+        const v = validatePreroll({ shotUrl: bad, shotFrames: frames });
+        expect(typeof v.preroll.shotUrl).toBe('string');
+        expect(Number.isInteger(v.preroll.shotFrames)).toBe(true);
+      }
+  });
+
+  it('a local shot file is among what a link cannot carry, a shot by URL is not', () => {
+    const params = { ...paramDefaults(), 'preroll.shot': 'file' };
+    expect(localShapes({ ...defaultPreroll(), shotFile: 'run.glb' }, params)).toEqual(['shot run.glb']);
+    expect(localShapes(defaultPreroll(), params)).toEqual(['shot (not loaded)']);
+    expect(localShapes({ ...defaultPreroll(), shotUrl: 'https://example.org/run.glb' }, params)).toEqual([]);
+    expect(localShapes({ ...defaultPreroll(), shotFile: 'run.glb' }, paramDefaults())).toEqual([]); // the sample's shot
   });
 
   it('local shapes are what a link cannot carry; URL shapes are not among them', () => {

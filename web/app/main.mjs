@@ -430,8 +430,8 @@ async function start() {
     if (s.mode === 'preroll') {
       const r = prerollView.sync(s);
       if (!r.ok) notice.error(`${r.error} The previous result stays.`);
-      const last = lastFrame(prerollView.clip());
-      if (prerollView.shown && s.frame > last) queueMicrotask(() => store.set({ frame: last }, 'loaded')); // N shrank
+      const frame = Math.min(r.frame ?? s.frame, lastFrame(prerollView.clip())); // N changed: a shot frame keeps its label
+      if (prerollView.shown && frame !== s.frame) queueMicrotask(() => store.set({ frame }, 'loaded')); // … or N shrank
     }
     if (modeChanged) {
       applyParams(s.params);

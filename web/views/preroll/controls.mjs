@@ -3,7 +3,9 @@
 // the Poisson route's intermediate shapes (propose, take a rig-route frame, a file or a URL; move,
 // remove), Pose Fix of the rig route's key poses, and the downloads. Controls only write state.preroll
 // (preroll-state.mjs); what is selected for editing is not part of the result, so it stays here.
+// Frames are shown as the timeline numbers them (−N … −1 before a shot, timeline.mjs frameLabel).
 import { urlProblem } from '../../app/content.mjs';
+import { frameLabel } from '../../app/timeline.mjs';
 import { encodeState, MAX_HASH_CHARS } from '../../app/state.mjs';
 import { GIZMO_MODES } from './gizmo.mjs';
 import { localShapes, MAX_VIA, SHAPES, setFix } from './preroll-state.mjs';
@@ -32,6 +34,8 @@ export function createPrerollControls(gui, store, view, notice) {
   const get = () => store.get().preroll;
   const setPreroll = (patch, extra = {}) => store.set({ preroll: { ...get(), ...patch }, ...extra });
   const tag = (c, name) => ((c.domElement.dataset.edit = name), c);
+  /** The timeline's number of frame index f (view.clip(): −N … −1 into a shot's frame 0). */
+  const label = (f) => frameLabel(view.clip(), f);
 
   // ---- shapes from local files or URLs (preroll.shape = 'file') -----------------------------------
   const urls = { neutral: '', target: '', via: '' }; // the panel's URL fields
@@ -114,14 +118,15 @@ export function createPrerollControls(gui, store, view, notice) {
     const s = store.get();
     const f = Math.round(s.frame);
     if (!view.rigNames) return notice.error('Show the rig route first (route: rig): its frames are the shapes to take.');
-    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return notice.error(`Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`);
+    const problem = viaFrameProblem(s, f, false);
+    if (problem) return notice.error(problem);
     addVia({ source: 'rig', at: f, frame: f }, { params: { 'preroll.method': 'poisson' } });
-    notice.info(`Rig-route frame ${f} is now an intermediate shape of the Poisson route (shown).`);
+    notice.info(`Rig-route frame ${label(f)} is now an intermediate shape of the Poisson route (shown).`);
   }
-  /** Frame f can take a new intermediate shape → '' or why not. */
-  function viaFrameProblem(s, f) {
-    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return `Pick a frame between the hold (${s.params['preroll.hold']}) and the target (${s.params['preroll.frames']}) first.`;
-    return get().via.some((v) => v.frame === f) ? `Frame ${f} has an intermediate shape already: move or remove it first.` : '';
+  /** Frame index f can take a new intermediate shape (taken: one there already is in the way) → '' or why not. */
+  function viaFrameProblem(s, f, taken = true) {
+    if (!(f > s.params['preroll.hold'] && f < s.params['preroll.frames'])) return `Pick a frame between the hold (${label(s.params['preroll.hold'])}) and the target (${label(s.params['preroll.frames'])}) first.`;
+    return taken && get().via.some((v) => v.frame === f) ? `Frame ${label(f)} has an intermediate shape already: move or remove it first.` : '';
   }
   // A local file's mesh of the neutral's topology, at the current frame.
   const viaInput = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.glb,.gltf', hidden: true, id: 'preroll-via-input' });
@@ -136,7 +141,7 @@ export function createPrerollControls(gui, store, view, notice) {
     const r = view.loadIntermediate(new Uint8Array(await file.arrayBuffer()), file.name);
     if (!r.ok) return notice.error(`Intermediate shape ${file.name}: ${r.error}. The previous result stays.`);
     addVia({ source: 'file', name: file.name, frame: f });
-    notice.info(`${file.name} is an intermediate shape at frame ${f}. A link cannot carry this local file: whoever opens it is told to load it.`);
+    notice.info(`${file.name} is an intermediate shape at frame ${label(f)}. A link cannot carry this local file: whoever opens it is told to load it.`);
   });
   // … or fetched from a URL (the link carries it).
   async function viaFromUrl(typed) {
@@ -151,7 +156,7 @@ export function createPrerollControls(gui, store, view, notice) {
     if (!r.ok) return notice.error(`Intermediate shape ${url}: ${r.error}. The previous result stays.`);
     addVia({ source: 'url', url, frame: f });
     warnLongLink();
-    notice.info(`${fetched.name} is an intermediate shape at frame ${f} (by URL: in the link).`);
+    notice.info(`${fetched.name} is an intermediate shape at frame ${label(f)} (by URL: in the link).`);
   }
   function remove() {
     const list = get().via;
@@ -164,8 +169,10 @@ export function createPrerollControls(gui, store, view, notice) {
   tag(viaFolder.add(via, 'fromFile').name('Add intermediate from file…'), 'via.fromFile');
   tag(viaFolder.add(urls, 'via').name('add intermediate URL'), 'url.via').onFinishChange(viaFromUrl);
   let viaSelect = tag(viaFolder.add(via, 'selected', { '-': -1 }).name('selected'), 'via.selected');
-  const viaFrame = tag(viaFolder.add(via, 'frame', 1, 239, 1).name('frame of selected'), 'via.frame').onChange((frame) => {
+  // via.frame is the timeline's label of the selected shape's frame index.
+  const viaFrame = tag(viaFolder.add(via, 'frame', 1, 239, 1).name('frame of selected'), 'via.frame').onChange((shown) => {
     const list = get().via;
+    const frame = shown - label(0);
     if (via.selected >= 0 && via.selected < list.length) setPreroll({ via: list.map((v, i) => (i === via.selected ? { ...v, frame } : v)) });
   });
   tag(viaFolder.add(via, 'remove').name('Remove selected'), 'via.remove');
@@ -235,14 +242,14 @@ export function createPrerollControls(gui, store, view, notice) {
 
     const list = s.preroll.via;
     if (via.selected >= list.length) via.selected = list.length - 1;
-    const options = Object.fromEntries([['-', -1], ...list.map((v, i) => [`${i + 1}: ${viaLabel(v)} @ ${v.frame}`, i])]);
+    const options = Object.fromEntries([['-', -1], ...list.map((v, i) => [`${i + 1}: ${viaLabel(v)} @ ${label(v.frame)}`, i])]);
     if (JSON.stringify(options) !== viaOptions) {
       viaOptions = JSON.stringify(options);
       viaSelect = tag(viaSelect.options(options).name('selected'), 'via.selected').onChange(() => update(store.get()));
     }
     via.selected = Math.min(via.selected, list.length - 1);
-    if (list[via.selected]) via.frame = list[via.selected].frame;
-    viaFrame.max(Math.max(1, s.params['preroll.frames'] - 1));
+    if (list[via.selected]) via.frame = label(list[via.selected].frame);
+    viaFrame.min(label(1)).max(label(Math.max(1, s.params['preroll.frames'] - 1)));
     viaSelect.updateDisplay();
     viaFrame.updateDisplay();
 

@@ -19,7 +19,11 @@
 //            urls: { neutral, target }    http(s) URLs (absolute or relative to the page) of the shapes of
 //                 preroll.shape 'file' fetched from the web, which a link reopens ('' = a local file)
 //            shotFile: name of the local shot file(s) of preroll.shot 'file' ('' otherwise), said to
-//                 whoever opens the link (web/views/preroll/shot.mjs) }
+//                 whoever opens the link (web/views/preroll/shot.mjs)
+//            shotUrl: http(s) URL of the shot of preroll.shot 'file' fetched from the web ('' = a local
+//                 file), which a link reopens: a GLB/glTF, or an OBJ sequence as a printf-style pattern
+//                 (name.%04d.obj) of frames 0 .. shotFrames-1
+//            shotFrames: the pattern's frame count (0 for a single file) }
 import { urlProblem } from '../../app/content.mjs';
 
 export const MAX_VIA = 8;
@@ -27,11 +31,14 @@ export const MAX_FIXES = 64;
 export const VIA_SOURCES = ['proposed', 'rig', 'file', 'url'];
 export const SHAPES = ['neutral', 'target'];
 const MAX_FRAME = 240; // preroll.frames' maximum
+/** A shot URL's frame number: printf-style %d or %0Nd (name.%04d.obj). */
+export const SHOT_PATTERN = /%(0[1-9])?d/;
+export const MAX_SHOT_URL_FRAMES = 1000;
 const MAX_KEY = 15;
 const RANGES = { rotate: [-180, 180], translate: [-100, 100], scale: [0.01, 100] };
 
 export const defaultAlign = () => ({ rotate: [0, 0, 0], translate: [0, 0, 0], scale: 1 });
-export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [], files: { neutral: '', target: '' }, shotFile: '', urls: { neutral: '', target: '' } });
+export const defaultPreroll = () => ({ align: defaultAlign(), via: [], fixes: [], files: { neutral: '', target: '' }, shotFile: '', urls: { neutral: '', target: '' }, shotUrl: '', shotFrames: 0 });
 
 const isObject = (v) => typeof v === 'object' && v !== null && !Array.isArray(v);
 const finite = (v) => typeof v === 'number' && Number.isFinite(v);
@@ -93,8 +100,27 @@ export function validatePreroll(raw) {
     if (typeof raw.shotFile === 'string' && raw.shotFile.length <= 256) preroll.shotFile = raw.shotFile;
     else problems.push('preroll.shotFile: expected a file name');
   }
+  if (raw.shotUrl !== undefined || raw.shotFrames !== undefined) {
+    const problem = raw.shotUrl === '' || raw.shotUrl === undefined ? (raw.shotFrames ? 'a frame count without a shot URL' : '') : shotUrlProblem(raw.shotUrl, raw.shotFrames ?? 0);
+    if (problem) problems.push(`preroll.shotUrl: ${problem}; the shot is not loaded`);
+    else if (raw.shotUrl) Object.assign(preroll, { shotUrl: raw.shotUrl, shotFrames: raw.shotFrames ?? 0 });
+  }
   for (const key of Object.keys(raw)) if (!(key in preroll)) problems.push(`preroll: unknown field '${key.slice(0, 40)}' ignored`);
   return { preroll, problems };
+}
+
+/**
+ * Why a shot URL (untrusted) with its frame count cannot be fetched, or '': a URL of one GLB/glTF
+ * (frames 0), or one printf-style frame pattern (SHOT_PATTERN) with 2..MAX_SHOT_URL_FRAMES frames.
+ */
+export function shotUrlProblem(url, frames) {
+  const problem = urlProblem(url);
+  if (problem) return problem;
+  const matches = url.match(new RegExp(SHOT_PATTERN.source, 'g'))?.length ?? 0;
+  if (matches > 1) return `${url.slice(0, 80)} has ${matches} frame patterns (%d, %04d): one at most`;
+  if (matches === 0) return frames === 0 ? '' : 'a frame count is only for a URL pattern such as name.%04d.obj';
+  if (!Number.isInteger(frames) || frames < 2 || frames > MAX_SHOT_URL_FRAMES) return `the URL pattern ${url.slice(0, 80)} needs its frame count, 2..${MAX_SHOT_URL_FRAMES} (frames 0 .. count-1)`;
+  return '';
 }
 
 /**
@@ -103,7 +129,8 @@ export function validatePreroll(raw) {
  */
 export function localShapes(preroll, params) {
   const ends = params['preroll.shape'] === 'file' ? SHAPES.filter((w) => !preroll.urls[w]).map((w) => `${w} ${preroll.files[w] || '(not loaded)'}`) : [];
-  return [...ends, ...preroll.via.filter((v) => v.source === 'file').map((v) => `intermediate ${v.name}`)];
+  const shot = params['preroll.shot'] === 'file' && !preroll.shotUrl ? [`shot ${preroll.shotFile || '(not loaded)'}`] : [];
+  return [...ends, ...preroll.via.filter((v) => v.source === 'file').map((v) => `intermediate ${v.name}`), ...shot];
 }
 
 /** The fix list with (key, joint) set to `rotate` (an all-zero rotation removes it). */

@@ -1,14 +1,16 @@
 // The shot's controls and readout in the pre-roll view: 'Load shot…' in a 'Shot' folder of the panel
-// (one GLB/glTF with an animation, or every file of an OBJ sequence at once; shot.mjs reads them) and a
-// line under the legend's readout: what the shot is, and the velocity match's last-step mismatch
-// (data-mismatch holds the number, as the CLI's report's velocityMatch.lastStepMismatch).
+// (one GLB/glTF with an animation, or every file of an OBJ sequence at once; shot.mjs reads them), a
+// shot URL (a GLB/glTF, or an OBJ sequence's pattern name.%04d.obj with its frame count; the link
+// carries it) and a line under the legend's readout: what the shot is, and the velocity match's
+// last-step mismatch (data-mismatch holds the number, as the CLI's report's velocityMatch.lastStepMismatch).
 import './preroll.css';
+import { MAX_SHOT_URL_FRAMES, shotUrlProblem } from './preroll-state.mjs';
 
 /** A fraction as a percentage for the readout ('–' when unknown). */
 const percent = (x) => (Number.isFinite(x) ? `${(100 * x).toFixed(1)}%` : '–');
 
 /**
- * gui: the panel's lil-gui; store: the app store; view: the pre-roll view (loadShot); notice: the
+ * gui: the panel's lil-gui; store: the app store; view: the pre-roll view (loadShot, fetchShot); notice: the
  * page's notice; legend: the legend's element (the readout line goes in it).
  * Returns { update(state), readout(numbers) }.
  */
@@ -21,16 +23,32 @@ export function createShotControls(gui, store, view, notice, legend) {
     const files = await Promise.all([...input.files].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));
     input.value = '';
     if (!files.length) return;
-    const r = view.loadShot(files);
-    if (!r.ok) return notice.error(`Shot: ${r.error}. The previous shot stays.`);
-    notice.info(`${r.shot.name} is the shot: ${r.shot.frames.length} frames${r.shot.fps ? ` at ${+r.shot.fps.toFixed(3)} fps` : ''}, its first frame the target. A link cannot carry this local file: whoever opens it is told to load it.`);
-    const s = store.get();
-    // Loaded again under the same name the state would not change, and so not rebuild: step off the file first.
-    if (s.params['preroll.shot'] === 'file' && s.preroll.shotFile === r.shot.name) store.set({ params: { 'preroll.shot': 'none' } }, 'loaded');
-    store.set({ params: { 'preroll.shot': 'file' }, preroll: { ...store.get().preroll, shotFile: r.shot.name } });
+    took(view.loadShot(files), { shotFile: '', shotUrl: '', shotFrames: 0 }, 'A link cannot carry this local file: whoever opens it is told to load it.');
   });
+  /** A shot loaded (r: loadShot's answer) becomes the state's (where: its preroll fields; the name a local file's). */
+  function took(r, where, linkable) {
+    if (!r.ok) return notice.error(`Shot: ${r.error}. The previous shot stays.`);
+    notice.info(`${r.shot.name} is the shot: ${r.shot.frames.length} frames${r.shot.fps ? ` at ${+r.shot.fps.toFixed(3)} fps` : ''}, its first frame the target. ${linkable}`);
+    const s = store.get();
+    const next = { ...s.preroll, ...where, shotFile: where.shotUrl ? '' : r.shot.name };
+    // Loaded again from the same place the state would not change, and so not rebuild: step off the file first.
+    if (s.params['preroll.shot'] === 'file' && ['shotFile', 'shotUrl', 'shotFrames'].every((k) => s.preroll[k] === next[k])) store.set({ params: { 'preroll.shot': 'none' } }, 'loaded');
+    store.set({ params: { 'preroll.shot': 'file' }, preroll: next });
+  }
   const load = folder.add({ load: () => input.click() }, 'load').name('Load shot… (GLB or OBJ sequence)');
   load.domElement.dataset.edit = 'shot.load';
+  // By URL: frames 0 for one GLB/glTF, the count of a name.%04d.obj pattern's frames 0 .. count-1.
+  const typed = { url: '', frames: 0 };
+  const urlCtl = folder.add(typed, 'url').name('shot URL (GLB or name.%04d.obj)').onFinishChange(async (value) => {
+    const url = value.trim();
+    if (!url) return;
+    const problem = shotUrlProblem(url, typed.frames);
+    if (problem) return notice.error(`Shot URL: ${problem}. The previous shot stays.`);
+    took(await view.fetchShot(url, typed.frames), { shotUrl: url, shotFrames: typed.frames }, 'By URL: the link carries it.');
+  });
+  urlCtl.domElement.dataset.edit = 'shot.url';
+  const framesCtl = folder.add(typed, 'frames', 0, MAX_SHOT_URL_FRAMES, 1).name('frames of a %04d URL');
+  framesCtl.domElement.dataset.edit = 'shot.frames';
 
   const line = document.createElement('div');
   line.id = 'preroll-shot';
@@ -40,9 +58,9 @@ export function createShotControls(gui, store, view, notice, legend) {
   return {
     update(s) {
       folder.show(s.mode === 'preroll');
-      // The toolbar's flag (also set by the pre-roll edits): a local shot file cannot be carried by a link.
-      const flag = document.getElementById('local-flag');
-      if (flag && s.mode === 'preroll' && s.params['preroll.shot'] === 'file') flag.hidden = false;
+      if (s.preroll.shotUrl) Object.assign(typed, { url: s.preroll.shotUrl, frames: s.preroll.shotFrames }); // a link's
+      urlCtl.updateDisplay();
+      framesCtl.updateDisplay();
     },
     /** numbers: the view's numbers (shot: { name, frames, fps, match, matchFrames, why, lastStepMismatch } or null). */
     readout(numbers) {

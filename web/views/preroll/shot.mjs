@@ -4,18 +4,22 @@
 //            target); the tube is a generated pair with no motion to continue into, so it has none;
 //   'none'   no shot: the pre-roll stops at the target;
 //   'file'   a GLB/glTF with a skinned or morph-target animation (its first clip), or an OBJ sequence
-//            (several files, one frame each, in natural name order), loaded in this page; a link only
-//            names it (preroll.shotFile).
+//            (several files, one frame each, in natural name order), loaded in this page (a link only
+//            names it: preroll.shotFile) or fetched from http(s) URLs (preroll.shotUrl: a GLB/glTF, or
+//            an OBJ sequence's pattern name.%04d.obj of preroll.shotFrames frames; a link reopens it).
 // No DOM here: the view and its tests call it with the core.
 import { skinAssetMesh } from '../../../wasm/js/autorig.mjs';
 import { shapeOfAsset } from '../../../wasm/js/preroll.mjs';
-import { topologyDifference } from './shapes.mjs';
+import { fetchBytes } from '../../app/content.mjs';
+import { SHOT_PATTERN } from './preroll-state.mjs';
+import { topologyDifference, urlName } from './shapes.mjs';
 
 /** At most this many floats of shot frames are kept (frames × vertices × 3: 128 MB). */
 export const MAX_SHOT_FLOATS = 32 * 1024 * 1024;
 
-/** The shot loaded from files in this page: { name, fps (null: an OBJ sequence has none), frames, triangles } or null. */
+/** The shot loaded in this page: { name, url ('' for local files), fps (null: an OBJ sequence has none), frames, triangles } or null. */
 export const loadedShot = { shot: null, version: 0 };
+const failedUrls = new Map(); // shot URL → why it could not be fetched or read (a link's)
 
 let walk = null; // the mannequin's walk, skinned once: a shot or the failure
 
@@ -112,7 +116,7 @@ function objSequence(core, files) {
  * (another topology, no animation, one OBJ alone). files: [{ bytes: Uint8Array, name }].
  * Kept as loadedShot only when it is good: a refused file loses nothing.
  */
-export function loadShot(core, files, of) {
+export function loadShot(core, files, of, url = '') {
   if (!files.length) return { ok: false, error: 'no file picked' };
   const objs = files.filter((f) => /\.obj$/i.test(f.name));
   let r;
@@ -123,6 +127,7 @@ export function loadShot(core, files, of) {
   if (!r.ok) return r;
   const problem = topologyProblem(r.shot, of);
   if (problem) return { ok: false, error: problem };
+  r.shot.url = url;
   loadedShot.shot = r.shot;
   loadedShot.version++;
   return r;
@@ -134,25 +139,67 @@ export function topologyProblem(shot, of) {
   return d && `the shot ${shot.name} has ${d}, the pre-roll's shapes have ${of.neutral.length / 3} and ${of.triangles.length / 3}: a shot must share the target's topology`;
 }
 
-/** The key of the shot a state picks (equal keys, equal shots). */
-export function shotKey(params) {
+/** The key of the shot a state picks (equal keys, equal shots); shotUrl: state.preroll.shotUrl. */
+export function shotKey(params, shotUrl = '') {
   const source = params['preroll.shot'];
-  return JSON.stringify(source === 'sample' ? [source, params['preroll.shape']] : source === 'file' ? [source, loadedShot.version] : [source]);
+  return JSON.stringify(source === 'sample' ? [source, params['preroll.shape']] : source === 'file' ? [source, loadedShot.version, shotUrl] : [source]);
+}
+
+/** The URLs of a shot URL: the URL itself (frames 0), or its pattern's frames 0 .. frames-1 (name.%04d.obj → name.0000.obj …). */
+export function shotUrls(url, frames) {
+  const m = url.match(SHOT_PATTERN);
+  if (!m) return [url];
+  const width = m[1] ? Number(m[1].slice(1)) : 0;
+  return Array.from({ length: frames }, (_, i) => url.replace(SHOT_PATTERN, String(i).padStart(width, '0')));
 }
 
 /**
- * The shot of a state: params (preroll.shot, preroll.shape), shotFile (the name a link recorded)
- * → { ok, shot: null (none) | { name, fps, frames, triangles } } or { ok: false, error }.
+ * Fetches a shot URL (url, frames: as state.preroll.shotUrl, shotFrames; validated) and loads it as
+ * the shot of `of` (as loadShot) → loadShot's answer, or { ok: false, error } naming the URL that failed
+ * (nothing kept: the previous shot stays).
  */
-export function shotOf(core, params, shotFile) {
+export async function fetchShot(core, url, frames, of) {
+  const list = shotUrls(url, frames);
+  const fetched = await Promise.all(list.map((u) => fetchBytes(u)));
+  const failed = fetched.find((f) => !f.ok);
+  const r = failed ?? loadShot(core, fetched.map((f, i) => ({ bytes: f.bytes, name: urlName(list[i]) })), of, url);
+  if (r.ok) failedUrls.delete(url);
+  return r.ok || failed ? r : { ok: false, error: `${url}: ${r.error}` };
+}
+
+/** Fetches the shot state s gives by URL (a link's) when it is not the loaded one; a failure is remembered for shotOf. of: the state's shapes. */
+export async function fetchLinkedShot(core, s, of) {
+  const { shotUrl, shotFrames } = s.preroll;
+  if (s.params['preroll.shot'] !== 'file' || !shotUrl || loadedShot.shot?.url === shotUrl) return;
+  const r = await fetchShot(core, shotUrl, shotFrames, of);
+  if (!r.ok) failedUrls.set(shotUrl, r.error);
+}
+
+/**
+ * The shot of a state: params (preroll.shot, preroll.shape), shotFile (the name a link recorded),
+ * shotUrl (state.preroll.shotUrl: then only the shot fetched from there)
+ * → { ok, shot: null (none) | { name, url, fps, frames, triangles } } or { ok: false, error }.
+ */
+export function shotOf(core, params, shotFile, shotUrl = '') {
   const source = params['preroll.shot'];
   if (source === 'none') return { ok: true, shot: null };
+  if (source === 'file' && shotUrl) {
+    if (loadedShot.shot?.url === shotUrl) return { ok: true, shot: loadedShot.shot };
+    return { ok: false, error: failedUrls.get(shotUrl) ?? `${shotUrl} is not loaded yet` };
+  }
   if (source === 'file') {
-    if (loadedShot.shot) return { ok: true, shot: loadedShot.shot };
+    if (loadedShot.shot && !loadedShot.shot.url) return { ok: true, shot: loadedShot.shot };
     return { ok: false, error: shotFile ? `the shot was a local file (${shotFile}): a link cannot carry files, load it again (Shot: Load shot…)` : 'load a shot first (Shot: Load shot…)' };
   }
   return params['preroll.shape'] === 'mannequin' ? walkShot(core) : { ok: true, shot: null };
 }
+
+/**
+ * The timeline index that shows the same frame after the pre-roll's N changes from `from` to `to`
+ * before a shot: a shot frame (index ≥ from, label ≥ 0: the target is the shot's frame 0) keeps its
+ * label; a pre-roll frame keeps its index, at most the new target's.
+ */
+export const keptFrame = (frame, from, to) => (frame >= from ? frame + to - from : Math.min(frame, to));
 
 /**
  * The velocity match a state asks of a shot: params (preroll.frames, hold, match, matchFrames), via

@@ -19,7 +19,7 @@ import { alignMatrix } from './preroll-state.mjs';
 import { RigRoute, rigKey } from './rig-route.mjs';
 import { externalIntermediate, fetchLinkedShapes, fileIntermediates, loadIntermediate, loadShape, sampleShapes, shapeKey } from './shapes.mjs';
 import { objSequenceZip } from './export.mjs';
-import { loadShot, shotKey, shotOf, topologyProblem, velocityMatch } from './shot.mjs';
+import { fetchLinkedShot, fetchShot, keptFrame, loadShot, shotKey, shotOf, topologyProblem, velocityMatch } from './shot.mjs';
 import { createShotControls } from './shot-controls.mjs';
 import { SkeletonOverlay } from './skeleton.mjs';
 import { frameLabel } from '../../app/timeline.mjs';
@@ -53,6 +53,7 @@ function prerollOptions(s, shapes, via = [], velocity = null) {
  * overlay: the element the legend and the key strip go in.
  * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
  *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name, url), fetchShapes(state),
+ *   loadShot(files), fetchShot(url, frames),
  *   exportGlb(state), exportObj(state), exportObjSequence() }.
  */
 export function createPrerollView(core, scene, overlay) {
@@ -170,7 +171,7 @@ export function createPrerollView(core, scene, overlay) {
       const what = i === 0 ? 'the aligned neutral' : poisson.shot ? `the shot's first frame (${poisson.shot.name})` : 'the target';
       out.push({ kind: 'key', frame, index: i, label: `frame ${labelOf(frame)}: ${what}`, selected: false });
     });
-    via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${v.frame} (${viaLabel(v)})`, selected: sel.via === i }));
+    via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${labelOf(v.frame)} (${viaLabel(v)})`, selected: sel.via === i }));
     if (rig?.route && s.params['preroll.method'] === 'rig')
       rig.route.keys.forEach((k, i) => out.push({ kind: 'pose', frame: k.frame, index: i, label: `key pose ${i} at frame ${+k.frame.toFixed(2)} (Pose Fix)`, selected: sel.key === i }));
     return out;
@@ -254,9 +255,9 @@ export function createPrerollView(core, scene, overlay) {
         baseShapes = { key: sk, neutral: r.neutral, triangles: r.triangles, target: r.target, targetTriangles: r.targetTriangles };
       }
       // The shot, said once per choice and not as a failure of the pre-roll (a link keeps its other parameters).
-      const hk = JSON.stringify([shotKey(s.params), sk]);
+      const hk = JSON.stringify([shotKey(s.params, s.preroll.shotUrl), sk]);
       if (shot?.key !== hk) {
-        const r = shotOf(core, s.params, s.preroll.shotFile);
+        const r = shotOf(core, s.params, s.preroll.shotFile, s.preroll.shotUrl);
         const problem = r.ok ? (r.shot ? topologyProblem(r.shot, baseShapes) : '') : r.error;
         if (problem) pageNotice?.error(`Shot: ${problem}. The pre-roll stops at the target.`);
         shot = { key: hk, shot: problem ? null : r.shot };
@@ -280,6 +281,7 @@ export function createPrerollView(core, scene, overlay) {
       }
       const velocity = velocityMatch(s.params, s.preroll.via, shot.shot);
       const key = JSON.stringify([poissonKey(s), ek, velocity && [hk, velocity.on, velocity.frames]]);
+      let frame; // the frame to show when N changed before a shot (keptFrame), else undefined
       if (poisson?.key !== key && failedKey !== key) {
         const r = buildPoisson(s, nextShapes, shot.shot);
         if (!r.ok) {
@@ -288,6 +290,7 @@ export function createPrerollView(core, scene, overlay) {
           if (nextShapes !== shapes) dropRig(); // keep the shown shapes consistent
         } else {
           failedKey = '';
+          if (poisson?.shot && r.shot && poisson.frames !== r.frames) frame = keptFrame(s.frame, poisson.frames, r.frames);
           poisson?.preroll.dispose();
           poisson = { key, ...r };
           if (nextShapes !== shapes || !mesh) {
@@ -304,7 +307,7 @@ export function createPrerollView(core, scene, overlay) {
       }
       view.setVisible(s.mode === 'preroll');
       shownKey = '';
-      return errors.length ? { ok: false, error: errors.join(' ') } : { ok: true };
+      return errors.length ? { ok: false, error: errors.join(' '), frame } : { ok: true, frame };
     },
     get shown() {
       return !!poisson;
@@ -425,6 +428,11 @@ export function createPrerollView(core, scene, overlay) {
       if (!baseShapes) return { ok: false, error: 'no pre-roll is shown' };
       return loadShot(core, files, baseShapes);
     },
+    /** Fetches a shot URL (a GLB/glTF, or a pattern of `frames` OBJ files) as the shot → the same answer (a refused one keeps the shot). */
+    async fetchShot(url, frames) {
+      if (!baseShapes) return { ok: false, error: 'no pre-roll is shown' };
+      return fetchShot(core, url, frames, baseShapes);
+    },
     /** The shown frame's deviation numbers and every route's figures, or null. */
     get numbers() {
       return numbers;
@@ -457,9 +465,11 @@ export function createPrerollView(core, scene, overlay) {
     loadShape(which, bytes, name, url = '') {
       return loadShape(core, which, bytes, name, url);
     },
-    /** Fetches the shapes state s gives by URL (a link's) that are not loaded; sync reports what failed. */
-    fetchShapes(s) {
-      return fetchLinkedShapes(core, s);
+    /** Fetches the shapes and the shot state s gives by URL (a link's) that are not loaded; sync reports what failed. */
+    async fetchShapes(s) {
+      await fetchLinkedShapes(core, s);
+      const of = sampleShapes(core, s.params, s.preroll); // the shot is checked against them
+      if (of.ok) await fetchLinkedShot(core, s, of);
     },
     /** The shown route as GLB bytes: Poisson / linear morph-target animation, or the rig route's skinned clip. */
     exportGlb() {
