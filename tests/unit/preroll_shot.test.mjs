@@ -1,7 +1,8 @@
 // The pre-roll view's shot (web/views/preroll/shot.mjs) and the timeline's frame labels: the
 // mannequin's walk as the sample's shot, shots from a skinned GLB, a morph-target GLB and an OBJ
 // sequence (natural name order), and every refusal (another topology, one OBJ, mixed files) keeping
-// the loaded shot.
+// the loaded shot; a shot URL's files (one, or a name.%04d.obj pattern's) and which state takes a shot
+// by URL; the frame a new N keeps on the timeline.
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
