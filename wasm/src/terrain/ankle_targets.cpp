@@ -260,13 +260,14 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     // Height and tilt: the foot plane through the down points at their clearances. While only one
     // point is down the tilt is free: a point about to touch down joins the fit over B frames
     // with a target fading from where the foot would hold it to its lock, so the foot tilts onto
-    // it without a jump; after a lift the last tilt correction fades out over B frames.
+    // it without a jump; after a lift the foot keeps the last tilt correction while it rolls on
+    // one point (fading it back would turn the foot about that point and slide the others' spots).
     // Every turn is followed by the rigid fit along the ground again (the height kept): on a
     // slope a turn about the centre moves the points along the ground too (by the turn times
     // their height over the centre), which would slide the locked points.
     Vec3 held = Vec3::Zero();  // (pitch, roll) correction on the last frame with 2+ points down
-    int held_frame = -1;
-    bool held_pair = false;    // ...and two of them were not the bent toe
+    bool has_held = false;
+    float toe_share = 1.0f;    // the bent toe's weight in the fit: once out, it stays out while others are down
     for (int f = s; f <= ph.last; ++f) {
       Vec3& a = contact_pos[f];
       Quat& q = contact_rot[f];
@@ -281,31 +282,30 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       std::vector<float> heights, weights;
       std::vector<std::pair<const Lock*, float>> ramps;  // lock, share of its target
       // The bent toe leaves the fit as two other locks (heel and ball) settle after their touch
-      // down (weight 1 - the least of their weights), as they then fix the pitch alone. When one
-      // of them lifts, the foot keeps their tilt, fading over B frames, and the toe comes back
-      // as a point about to touch down does (its target fading from where the foot holds it),
-      // so the foot's pitch does not jump; the toe bend rests the tip meanwhile.
+      // down (weight 1 - the least of their weights), as they then fix the pitch alone. While
+      // only one of them is down (the heel lifted, or the ball came down first) the toe stays
+      // out: the foot keeps its pitch and the toe bend rests the tip. A tip that the input bends
+      // below its clearance would otherwise tilt the whole foot onto it, heel down and ball up
+      // (CMU 131_01 rolling on the ball: the ball 6.5 cm over its lock); a heel touching down
+      // again meanwhile does not bring it back.
       int others = 0;
       float settled = 1.0f;
       for (const Lock& l : locks)
         if (l.point != leg.bent_toe && f >= l.first && f <= l.last)
           ++others, settled = std::min(settled, smoothstep(float(f - l.first + 1) / float(B + 1)));
-      const float toe_weight = others >= 2 ? 1.0f - settled : 1.0f;
-      const bool release = leg.bent_toe >= 0 && others == 1 && held_pair && f - held_frame <= B;
-      auto toe_out = [&](const Lock& l) { return l.point == leg.bent_toe && (toe_weight <= 1e-4f || release); };
+      const bool release = leg.bent_toe >= 0 && others == 1;
+      toe_share = others == 0 ? 1.0f : release ? 0.0f : std::min(toe_share, 1.0f - settled);
+      auto toe_out = [&](const Lock& l) { return l.point == leg.bent_toe && toe_share <= 1e-4f; };
       auto in_fit = [&](const Lock& l) { return f >= l.first && f <= l.last && !toe_out(l); };
       for (const Lock& l : locks) {
         if (toe_out(l)) {
-          if (f >= l.first && f <= l.last) {
-            toe_placed[f] = 1;
-            if (release) ramps.push_back({&l, smoothstep(float(f - held_frame) / float(B + 1))});
-          }
+          if (f >= l.first && f <= l.last) toe_placed[f] = 1;
           continue;
         }
         if (f >= l.first && f <= l.last) {
           pts.push_back(point_at(l.point, f, a, q));
           heights.push_back(l.at.y());
-          weights.push_back(l.point == leg.bent_toe ? toe_weight : 1.0f);
+          weights.push_back(l.point == leg.bent_toe ? toe_share : 1.0f);
         } else if (f < l.first && f >= l.first - B) {
           ramps.push_back({&l, smoothstep(float(f - (l.first - B - 1)) / float(B + 1))});
         }
@@ -316,8 +316,8 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       along.normalize();
       const Vec3 side = along.cross(Vec3::UnitY());
       if (pts.size() == 1 && (ramps.empty() || release)) {
-        if (held_frame >= 0 && f - held_frame <= B) {
-          turn_foot(held * (1.0f - smoothstep(float(f - held_frame) / float(B + 1))), c, along, side, a, q);
+        if (has_held) {
+          turn_foot(held, c, along, side, a, q);
           refit();
         }
         for (const Lock& l : locks)
@@ -349,7 +349,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         for (const Lock& l : locks)
           if (in_fit(l)) pts[i++] = point_at(l.point, f, a, q);
       }
-      if (pts.size() >= 2) held = total, held_frame = f, held_pair = others >= 2;
+      if (pts.size() >= 2) held = total, has_held = true;
       // A point touching down is locked where the tilted foot puts it, not where the untilted
       // fit did, so the foot does not slide onto the lock as its weight grows.
       for (Lock& l : locks)

@@ -1,0 +1,116 @@
+// The second real walk of issue 4's quality figures: CMU 131_01, a stylised start-walk-stop in
+// the 3ds Max release (LeftHip/LeftKnee/LeftAnkle/LeftToe, 994 frames, no T-pose frame, hips low),
+// over the same generated grounds as CMU 02_01 (terrain_adapt.test.mjs), used where it stands.
+// Targets the pipeline does not reach yet are `it.fails` with the measured value.
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadCore } from '../../wasm/js/core.mjs';
+import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
+import { hasData, readData } from './data.mjs';
+
+const file = 'mocap/cmu_131_01_start_walk_stop.bvh';
+const grounds = {
+  flat: { kind: 'flat' },
+  'stairs up': { kind: 'stairs', riser: 0.17, tread: 0.3, count: 10 },
+  'stairs down': { kind: 'stairs', riser: -0.17, tread: 0.3, count: 10 },
+  'slope 12°': { kind: 'slope', slopeDegrees: 12, slopeLength: 10 },
+  bumps: { kind: 'bumps', amplitude: 0.05, wavelength: 1 },
+};
+const runs = {};
+let input;
+
+// Per frame, the height over the ground minus the clearance of every point that has no
+// offset from its joint (ball and toe joints), with its contact flag: { name, leg, role, err: [], down: [] }.
+function jointPointErrors({ asset, report, ground }) {
+  const names = asset.info.jointNames;
+  const pos = asset.modelPositions(0);
+  const J = names.length, n = asset.info.clips[0].frames;
+  const out = [];
+  for (const p of report.points) {
+    if (p.derived || Math.hypot(...p.offset) > 1e-6) continue;
+    const j = names.indexOf(p.joint);
+    const pts = new Float32Array(3 * n);
+    for (let f = 0; f < n; f++) for (let a = 0; a < 3; a++) pts[3 * f + a] = pos[3 * (f * J + j) + a];
+    const hit = ground.project(pts);
+    const down = new Uint8Array(n);
+    for (const [a, b] of p.ranges) down.fill(1, a, b + 1);
+    const err = Array.from({ length: n }, (_, f) => (hit.hit[f] ? pts[3 * f + 1] - hit.points[3 * f + 1] - p.clearance : NaN));
+    out.push({ name: p.name, leg: p.leg, role: p.role, err, down });
+  }
+  return out;
+}
+
+describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated ground', () => {
+  beforeAll(async () => {
+    const core = await loadCore();
+    input = core.loadAsset(readData(file), file).asset;
+    for (const [name, preset] of Object.entries(grounds)) {
+      const placed = placePreset(core, input, preset, { ahead: 1 });
+      const { ground } = groundFromPreset(core, placed.preset);
+      const r = adapt(core, input, ground);
+      if (!r.ok) throw new Error(`${name}: ${r.error}`);
+      runs[name] = { ...r, ground };
+    }
+  });
+
+  it('maps both feet from the 3ds Max names, derives the heels, keeps frames and joint names', () => {
+    const { asset, report } = runs.flat;
+    expect(report.firstFrame).toBe(0); // no T-pose frame in this release
+    expect(report.legs.map((l) => l.ankle).sort()).toEqual(['LeftAnkle', 'RightAnkle']);
+    expect(report.points.filter((p) => p.derived && p.role === 'heel')).toHaveLength(2);
+    expect(asset.info.jointNames).toEqual(input.info.jointNames);
+    expect(asset.info.clips[0].frames).toBe(994);
+  });
+
+  it.each(Object.keys(grounds))('%s: no step in the root height, bones within the stretch limits, knees forward', (name) => {
+    const { metrics, params } = runs[name].report;
+    expect(metrics.rootAccelOutput).toBeLessThanOrEqual(metrics.rootAccelInput + 0.01);
+    expect(metrics.boneScaleMin).toBeGreaterThanOrEqual(params.stretchMin - 1e-4);
+    expect(metrics.boneScaleMax).toBeLessThanOrEqual(params.stretchMax + 1e-4);
+    expect(metrics.minKneeAgreement).toBeGreaterThan(0);
+  });
+
+  it.each(Object.keys(grounds))('%s: no foot joint sinks more than 1 cm beyond its own dip', (name) => {
+    // stairs down: 15.9 cm before (the left heel at frame 775, the toe tip pulled back into the fit
+    // by a heel touching down again tilted the foot into the step)
+    expect(runs[name].report.metrics.maxSink).toBeLessThan(0.01);
+  });
+
+  it.each(Object.keys(grounds))('%s: rolling on the ball (heel up, ball and toe tip down) the ball stays on its clearance', (name) => {
+    // The right foot turns on its ball for 30 frames (404-435) while the input bends the toe tip
+    // 2.6 cm below its clearance: the tip, fitted into the foot plane with the ball, tilted the
+    // whole foot heel down, and the clearance lift then raised the locked ball 6.5 cm. The foot
+    // now keeps its pitch and the toe bend rests the tip.
+    const { report } = runs[name];
+    let worst = 0, frames = 0;
+    for (const ball of jointPointErrors(runs[name]).filter((p) => p.role === 'ball')) {
+      const downOf = (role) => {
+        const down = new Uint8Array(ball.down.length);
+        for (const [a, b] of report.points.find((p) => p.leg === ball.leg && p.role === role).ranges) down.fill(1, a, b + 1);
+        return down;
+      };
+      const heel = downOf('heel'), tip = downOf('toe');
+      for (let f = 0; f < ball.down.length; f++)
+        if (ball.down[f] && tip[f] && !heel[f] && Number.isFinite(ball.err[f])) (worst = Math.max(worst, Math.abs(ball.err[f]))), frames++;
+    }
+    expect(frames).toBeGreaterThan(100);
+    expect(worst).toBeLessThan(0.01);
+  });
+
+  it('flat: contact error and drift no worse than after the ball-roll fix (2.6 cm, 1.15 cm; 6.5 cm, 2.6 cm before)', () => {
+    const m = runs.flat.report.metrics;
+    expect(m.maxContactError).toBeLessThan(0.03);
+    expect(m.maxDrift).toBeLessThan(0.015);
+  });
+
+  // Targets of the issue not reached on this clip (measured at this commit, mm).
+  it.fails.each(Object.keys(grounds))('target: %s: in contact every foot joint within 1 cm of its clearance', (name) => {
+    // flat / stairs up / slope 26.3 (RightToe at frame 0: the clip starts mid-contact), stairs down 131.8, bumps 33.3
+    expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
+  });
+  it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
+    // flat / stairs 11.5, slope 13.5, bumps 13.3: the toe tips (bent about the ball joint by the
+    // toe bend, slow but mostly not detected down: the input tips slide 1-3 cm there) and the left
+    // heel as it lifts (frame 632: the foot then turns on the short ball-tip pair)
+    expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
+  });
+});
