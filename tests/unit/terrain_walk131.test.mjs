@@ -96,19 +96,31 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the ball-roll fix (2.6 cm, 1.15 cm; 6.5 cm, 2.6 cm before)', () => {
+  it('flat: contact error and drift no worse than after the ball-roll fixes (2.24 cm, 1.14 cm; 6.5 cm, 2.6 cm before)', () => {
     const m = runs.flat.report.metrics;
-    expect(m.maxContactError).toBeLessThan(0.03);
+    expect(m.maxContactError).toBeLessThan(0.025);
     expect(m.maxDrift).toBeLessThan(0.015);
+  });
+
+  it('stairs down: turning on the spot at a step edge, the foot rises onto its locked toe instead of lifting it', () => {
+    // Left foot, frames 769-778: the clip turns on the toe tip while the heel swings back over the
+    // higher tread; the clearance lift raised the whole foot to clear the heel, the locked tip
+    // 13.5 cm over its clearance. Now the foot turns about the tip (the tip's contact error is
+    // the clip's flat-ground worst again).
+    const m = runs['stairs down'].report.metrics;
+    expect(m.maxContactError).toBeLessThan(runs.flat.report.metrics.maxContactError + 0.005);
+    expect(m.maxSink).toBeLessThan(0.01);
   });
 
   // Targets of the issue not reached on this clip (measured at this commit, mm).
   it.fails.each(Object.keys(grounds))('target: %s: in contact every foot joint within 1 cm of its clearance', (name) => {
-    // flat / stairs up / slope 26.3 (RightToe at frame 0: the clip starts mid-contact), stairs down 131.8, bumps 33.3
+    // flat / stairs 22.4 (the left toe tip at frame 989; the right tip 18.5 at frame 2, the balls
+    // 13.2 at frame 441): the toe bend stops at its 30° limit where the input holds a tip 2-5 cm
+    // below its clearance (the right tip 3 cm while standing at the start); slope 23.7, bumps 33.3
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // flat / stairs 11.5, slope 13.5, bumps 13.3: the toe tips (bent about the ball joint by the
+    // flat / stairs 11.4, slope 13.5, bumps 13.3: the toe tips (bent about the ball joint by the
     // toe bend, slow but mostly not detected down: the input tips slide 1-3 cm there) and the left
     // heel as it lifts (frame 632: the foot then turns on the short ball-tip pair)
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);

@@ -276,6 +276,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   ao.blend_out = params.blend_out;
   ao.clearance = params.clearance;
   ao.project = project;
+  ao.first = an.first_frame;
   int k0 = 0;
   for (int l = 0; l < L; ++l) {
     const Leg& leg = fm.legs[l];

@@ -282,7 +282,8 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       std::vector<float> heights, weights;
       std::vector<std::pair<const Lock*, float>> ramps;  // lock, share of its target
       // The bent toe leaves the fit as two other locks (heel and ball) settle after their touch
-      // down (weight 1 - the least of their weights), as they then fix the pitch alone. While
+      // down (weight 1 - the least of their weights; settled from the start when down on the
+      // first analysed frame, a clip that starts standing), as they then fix the pitch alone. While
       // only one of them is down (the heel lifted, or the ball came down first) the toe stays
       // out: the foot keeps its pitch and the toe bend rests the tip. A tip that the input bends
       // below its clearance would otherwise tilt the whole foot onto it, heel down and ball up
@@ -292,7 +293,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       float settled = 1.0f;
       for (const Lock& l : locks)
         if (l.point != leg.bent_toe && f >= l.first && f <= l.last)
-          ++others, settled = std::min(settled, smoothstep(float(f - l.first + 1) / float(B + 1)));
+          ++others, settled = std::min(settled, l.first <= options.first ? 1.0f : smoothstep(float(f - l.first + 1) / float(B + 1)));
       const bool release = leg.bent_toe >= 0 && others == 1;
       toe_share = others == 0 ? 1.0f : release ? 0.0f : std::min(toe_share, 1.0f - settled);
       auto toe_out = [&](const Lock& l) { return l.point == leg.bent_toe && toe_share <= 1e-4f; };
@@ -392,6 +393,38 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       }
       const Quat r = Quat::Identity().slerp(keep, r_prev).slerp(w_in, r_next);
       out.rotation[f] = (r * leg.ankle_rotation[f]).normalized();
+    }
+  }
+
+  // A foot in contact whose lifted points would go below their floor (turning on the spot on
+  // stairs, the heel swings back over the higher tread while the ball stays on the lower one)
+  // turns about its locked point, up onto it (within 45 degrees), instead of taking the locked
+  // point off its spot with the lift below.
+  for (int f = 0; f < n; ++f) {
+    const int piv = out.pivot[f];
+    if (piv < 0) continue;
+    for (int round = 0; round < 3; ++round) {
+      const Vec3 c = point_at(piv, f, out.position[f], out.rotation[f]);
+      float worst = 1e-3f, angle = 0.0f;
+      Vec3 axis = Vec3::Zero();
+      for (int k = 0; k < P; ++k) {
+        if (leg.down[k][f]) continue;
+        const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
+        const float need = floor_of(k, f, p) - p.y();
+        Vec3 d = p - c;
+        d.y() = 0.0f;
+        const float h = d.norm(), v = p.y() - c.y();
+        if (need <= worst || h < 0.02f) continue;
+        // Turning by t about the horizontal axis across d raises p to v cos t + h sin t over c.
+        const float radius = std::hypot(h, v), phase = std::atan2(v, h);
+        worst = need;
+        angle = std::min(0.7854f, std::asin(std::clamp((v + need) / radius, -1.0f, 1.0f)) - phase);
+        axis = (d / h).cross(Vec3::UnitY());
+      }
+      if (angle <= 1e-4f) break;
+      const Quat turn(Eigen::AngleAxisf(angle, axis));
+      out.position[f] = c + turn * (out.position[f] - c);
+      out.rotation[f] = (turn * out.rotation[f]).normalized();
     }
   }
 

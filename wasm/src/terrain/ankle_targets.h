@@ -18,6 +18,7 @@ struct AnkleTargetOptions {
   int blend_out = 8;       // frames to blend out of a contact, >= 0
   float clearance = 0.0f;  // metres kept over each point's own clearance while the foot is up
   ProjectOptions project;  // ray casts to the ground
+  int first = 0;           // first analysed frame: a point down there was already settled before it
 };
 
 // One leg of the clip, already moved by the root projection. All model space.
