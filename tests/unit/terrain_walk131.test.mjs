@@ -116,7 +116,7 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
   it.fails.each(Object.keys(grounds))('target: %s: in contact every foot joint within 1 cm of its clearance', (name) => {
     // flat / stairs 22.4 (the left toe tip at frame 989; the right tip 18.5 at frame 2, the balls
     // 13.2 at frame 441): the toe bend stops at its 30° limit where the input holds a tip 2-5 cm
-    // below its clearance (the right tip 3 cm while standing at the start); slope 23.7, bumps 33.3
+    // below its clearance (the right tip 3 cm while standing at the start); slope 23.6, bumps 33.3
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
