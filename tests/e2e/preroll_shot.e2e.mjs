@@ -161,6 +161,8 @@ describe('a shot from files', () => {
     expect((await numbers(page)).shot.lastStepMismatch).toBeLessThan(0.03);
 
     // A link cannot carry the files: whoever opens it is told to load them; the pre-roll stays.
+    // Loading the same names again stepped through shot 'none', and the hash is written at most every 250 ms.
+    expect((await settled(page)).params['preroll.shot']).toBe('file');
     const hash = await page.evaluate(() => location.hash);
     await page.close();
     const again = await open(hash);
