@@ -15,6 +15,14 @@ void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& loca
 void model_positions(const Skeleton& skeleton, const Clip& clip, float frame,
                      std::vector<Vec3>& out_positions);
 
+// The rotation of a model matrix, its columns normalised (scale and stretch dropped).
+Quat rotation_of(const Mat4& model);
+
+// Gives joint j the model rotation `want` through its local rotation, under its parent's model
+// rotation as it is in `model` (#J model matrices of `local`; not recomputed).
+void set_model_rotation(const Skeleton& skeleton, const std::vector<Mat4>& model, int joint, const Quat& want,
+                        std::vector<Transform>& local);
+
 // Height of the figure in the rest pose: max minus min of the joint positions along Y.
 float rest_height(const Skeleton& skeleton);
 

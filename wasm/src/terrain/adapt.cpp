@@ -47,7 +47,6 @@ void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& 
                  std::vector<Transform>& local, std::vector<Mat4>& model) {
   local_to_model(sk, local, model);
   auto pos = [&](int j) { return Vec3(model[j].block<3, 1>(0, 3)); };
-  auto rot = [&](int j) { return Quat(model[j].block<3, 3>(0, 0).colwise().normalized().eval()).normalized(); };
   const Vec3 u = pos(leg.upper), k = pos(leg.knee), a = pos(leg.ankle);
   const Vec3 axis = (a - u).normalized();
   // The input's bend axis, carried over to the output's hip-ankle line: pole = axis x bend axis.
@@ -58,11 +57,9 @@ void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& 
   const Vec3 want = axis.cross(bend_in.normalized());
   const float angle = std::atan2(axis.dot(have.cross(want)), have.dot(want));
   const Quat turn(Eigen::AngleAxisf(angle, axis));
-  const int p = sk.parents[leg.upper];
-  const Quat parent = p < 0 ? Quat::Identity() : rot(p);
-  local[leg.upper].rotation = (parent.inverse() * turn * rot(leg.upper)).normalized();
+  set_model_rotation(sk, model, leg.upper, turn * rotation_of(model[leg.upper]), local);
   local_to_model(sk, local, model);
-  local[leg.ankle].rotation = (rot(leg.knee).inverse() * ankle_model_rot).normalized();
+  local[leg.ankle].rotation = (rotation_of(model[leg.knee]).inverse() * ankle_model_rot).normalized();
 }
 
 bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }

@@ -7,22 +7,6 @@
 #include "leg_bend.h"
 
 namespace rigless {
-namespace {
-
-Quat model_rotation(const std::vector<Mat4>& model, int j) {
-  return Quat(model[j].block<3, 3>(0, 0).colwise().normalized().eval()).normalized();
-}
-
-// Gives joint j the model rotation `want` (its parent's as it is now).
-void set_model_rotation(const Skeleton& sk, const std::vector<Mat4>& model, int j, const Quat& want,
-                        std::vector<Transform>& local) {
-  const int p = sk.parents[j];
-  const Quat parent = p < 0 ? Quat::Identity() : model_rotation(model, p);
-  local[j].rotation = (parent.inverse() * want).normalized();
-}
-
-}  // namespace
-
 void place_detached_leg(const Skeleton& sk, const Leg& leg, const Vec3& target, const Quat& rotation,
                         std::vector<Transform>& local, std::vector<Mat4>& model) {
   local_to_model(sk, local, model);

@@ -6,22 +6,6 @@
 #include "../core/fk.h"
 
 namespace rigless {
-namespace {
-
-Quat model_rotation(const std::vector<Mat4>& model, int j) {
-  return Quat(model[j].block<3, 3>(0, 0).colwise().normalized().eval()).normalized();
-}
-
-// Gives joint j the model rotation `want` (its parent's as it is now).
-void set_model_rotation(const Skeleton& sk, const std::vector<Mat4>& model, int j, const Quat& want,
-                        std::vector<Transform>& local) {
-  const int p = sk.parents[j];
-  const Quat parent = p < 0 ? Quat::Identity() : model_rotation(model, p);
-  local[j].rotation = (parent.inverse() * want).normalized();
-}
-
-}  // namespace
-
 void bend_knee_to(const Skeleton& sk, const Leg& leg, const Vec3& end_knee, const Vec3& target,
                   std::vector<Transform>& local, std::vector<Mat4>& model) {
   local_to_model(sk, local, model);
@@ -39,7 +23,7 @@ void bend_knee_to(const Skeleton& sk, const Leg& leg, const Vec3& end_knee, cons
   // Interior knee angle now and the one whose law of cosines gives distance d.
   const float now = std::atan2(v1.cross(v2).dot(n), v1.dot(v2));
   const float want = std::acos(std::clamp((a * a + b * b - d * d) / (2 * a * b), -1.0f, 1.0f));
-  set_model_rotation(sk, model, leg.knee, Quat(Eigen::AngleAxisf(want - now, n)) * model_rotation(model, leg.knee), local);
+  set_model_rotation(sk, model, leg.knee, Quat(Eigen::AngleAxisf(want - now, n)) * rotation_of(model[leg.knee]), local);
   local_to_model(sk, local, model);
 }
 
@@ -49,7 +33,7 @@ void reach_two_bone(const Skeleton& sk, const Leg& leg, const Vec3& end_knee, co
   const Vec3 u = model[leg.upper].block<3, 1>(0, 3);
   const Vec3 e = (model[leg.knee] * end_knee.homogeneous()).head<3>();
   const Quat turn = Quat::FromTwoVectors(e - u, target - u);
-  set_model_rotation(sk, model, leg.upper, turn * model_rotation(model, leg.upper), local);
+  set_model_rotation(sk, model, leg.upper, turn * rotation_of(model[leg.upper]), local);
   local_to_model(sk, local, model);
 }
 

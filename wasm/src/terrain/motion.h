@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "../core/clip.h"
+#include "../core/fk.h"
 #include "../core/skeleton.h"
 #include "feet.h"
 
@@ -16,9 +17,7 @@ struct ClipMotion {
 
   const Mat4& at(int frame, int joint) const { return model[static_cast<size_t>(frame) * joints + joint]; }
   Vec3 position(int frame, int joint) const { return at(frame, joint).block<3, 1>(0, 3); }
-  Quat rotation(int frame, int joint) const {
-    return Quat(at(frame, joint).block<3, 3>(0, 0).colwise().normalized().eval()).normalized();
-  }
+  Quat rotation(int frame, int joint) const { return rotation_of(at(frame, joint)); }
   Vec3 point(int frame, const FootPoint& p) const { return (at(frame, p.joint) * p.offset_local.homogeneous()).head<3>(); }
 };
 

@@ -13,7 +13,6 @@ float smoothstep(float x) {
   return x * x * (3.0f - 2.0f * x);
 }
 
-Quat rotation_of(const Mat4& m) { return Quat(m.block<3, 3>(0, 0).colwise().normalized().eval()).normalized(); }
 
 }  // namespace
 
