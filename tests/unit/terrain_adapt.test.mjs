@@ -3,31 +3,19 @@
 // the issue asks for.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
-import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
+import { adapt, groundFromPreset } from '../../wasm/js/terrain.mjs';
 import { hasData, readData } from './data.mjs';
+import { adaptOverGrounds, grounds } from './terrain_grounds.mjs';
 
 const file = 'mocap/cmu_02_01_walk.bvh';
-const grounds = {
-  flat: { kind: 'flat' },
-  'stairs up': { kind: 'stairs', riser: 0.17, tread: 0.3, count: 10 },
-  'stairs down': { kind: 'stairs', riser: -0.17, tread: 0.3, count: 10 },
-  'slope 12°': { kind: 'slope', slopeDegrees: 12, slopeLength: 10 },
-  bumps: { kind: 'bumps', amplitude: 0.05, wavelength: 1 },
-};
-const runs = {};
+let runs = {};
 let input;
 
 describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
   beforeAll(async () => {
     const core = await loadCore();
     input = core.loadAsset(readData(file), file).asset;
-    for (const [name, preset] of Object.entries(grounds)) {
-      const placed = placePreset(core, input, preset, { ahead: 1 });
-      const { ground } = groundFromPreset(core, placed.preset);
-      const r = adapt(core, input, ground);
-      if (!r.ok) throw new Error(`${name}: ${r.error}`);
-      runs[name] = { ...r, ground, preset: placed.preset };
-    }
+    runs = adaptOverGrounds(core, input);
   });
 
   it('keeps frames, fps and exactly the input joint names; every value finite', () => {

@@ -4,18 +4,11 @@
 // Targets the pipeline does not reach yet are `it.fails` with the measured value.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
-import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
 import { hasData, readData } from './data.mjs';
+import { adaptOverGrounds, grounds } from './terrain_grounds.mjs';
 
 const file = 'mocap/cmu_131_01_start_walk_stop.bvh';
-const grounds = {
-  flat: { kind: 'flat' },
-  'stairs up': { kind: 'stairs', riser: 0.17, tread: 0.3, count: 10 },
-  'stairs down': { kind: 'stairs', riser: -0.17, tread: 0.3, count: 10 },
-  'slope 12°': { kind: 'slope', slopeDegrees: 12, slopeLength: 10 },
-  bumps: { kind: 'bumps', amplitude: 0.05, wavelength: 1 },
-};
-const runs = {};
+let runs = {};
 let input;
 
 // Per frame, the height over the ground minus the clearance of every point that has no
@@ -43,13 +36,7 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
   beforeAll(async () => {
     const core = await loadCore();
     input = core.loadAsset(readData(file), file).asset;
-    for (const [name, preset] of Object.entries(grounds)) {
-      const placed = placePreset(core, input, preset, { ahead: 1 });
-      const { ground } = groundFromPreset(core, placed.preset);
-      const r = adapt(core, input, ground);
-      if (!r.ok) throw new Error(`${name}: ${r.error}`);
-      runs[name] = { ...r, ground };
-    }
+    runs = adaptOverGrounds(core, input);
   });
 
   it('maps both feet from the 3ds Max names, derives the heels, keeps frames and joint names', () => {
