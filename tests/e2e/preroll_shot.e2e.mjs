@@ -279,7 +279,8 @@ describe('a shot by URL, and the frame labels of the edits', () => {
     await frameInput.fill('-5');
     await frameInput.press('Enter');
     await expect.poll(async () => (await settled(page)).preroll.via[0].frame).toBe(N - 5);
-    expect((await numbers(page)).keyFrames).toEqual([0, N - 5, N]);
+    // The state is written before the pre-roll is rebuilt: wait for the rebuilt result.
+    await expect.poll(async () => (await numbers(page)).keyFrames, { timeout: 15_000 }).toEqual([0, N - 5, N]);
 
     // On shot frame 6, N from 12 to 20 and to 8: shot frame 6 stays shown.
     const six = await at(page, N + 6);
