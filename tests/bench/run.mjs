@@ -1,8 +1,9 @@
 #!/usr/bin/env node
 // npm run bench [-- --json FILE] [--only CASE]
 // Runs every tests/bench/cases/*.mjs in one process and prints one table; each row compares an
-// implementation (our WASM, our native build, JS peers) on the same case. Ratios are against
-// the row marked as the peer of each case, measured in this same run.
+// implementation (our WASM, our native build, peers) on the same case. Ratios, all measured in
+// this same run: each WASM row against our native build of the same work, and every row
+// against the fastest implementation of the case that is not ours (the peer).
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
@@ -62,10 +63,22 @@ for (const r of rows) {
   r.vs_peer = best ? r.ops_per_s / best.ops_per_s : null;
   r.peer = best?.impl ?? null;
 }
+// Each WASM row against the native build of the same work: the native row whose name after
+// 'rigless-native' is this row's after 'rigless-wasm', or its start before a parenthesis.
+const rest = (impl, prefix) => (impl.startsWith(prefix) ? impl.slice(prefix.length) : null);
+for (const r of rows) {
+  const w = rest(r.impl, 'rigless-wasm');
+  const native = w == null ? null : rows.find((n) => {
+    const k = n.case === r.case ? rest(n.impl, 'rigless-native') : null;
+    return k != null && n.ops_per_s > 0 && (w === k || w.startsWith(`${k} (`));
+  });
+  r.vs_native = native ? r.ops_per_s / native.ops_per_s : null;
+}
 
 const fmt = (x, d = 3) => (x == null ? '-' : Math.abs(x) >= 1000 ? x.toExponential(3) : x.toPrecision(d + 1));
-const header = ['case', 'impl', 'ops/s', 'error', 'vs fastest peer'];
-const table = rows.map((r) => [r.case, r.impl, fmt(r.ops_per_s), fmt(r.error), r.vs_peer == null ? '-' : `${r.vs_peer.toFixed(2)}x ${r.peer}`]);
+const header = ['case', 'impl', 'ops/s', 'error', 'vs native', 'vs fastest peer'];
+const table = rows.map((r) => [r.case, r.impl, fmt(r.ops_per_s), fmt(r.error), r.vs_native == null ? '-' : `${r.vs_native.toFixed(2)}x`,
+  r.vs_peer == null ? '-' : `${r.vs_peer.toFixed(2)}x ${r.peer}`]);
 const widths = header.map((h, i) => Math.max(h.length, ...table.map((t) => String(t[i]).length)));
 const line = (cells) => cells.map((c, i) => String(c).padEnd(widths[i])).join('  ');
 console.log(line(header));
