@@ -6,6 +6,7 @@
 // against the fastest implementation of the case that is not ours (the peer).
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, writeFileSync } from 'node:fs';
+import { cpus, loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import { loadCore } from '../../wasm/js/core.mjs';
@@ -40,6 +41,9 @@ const ctx = {
   runNative: (name, argv) => JSON.parse(execFileSync(ctx.nativeBin(name), argv, { encoding: 'utf8' })),
   timeIt,
 };
+// The machine may be shared: the load at the start and the end tells a slow run from a slow core.
+const load = () => loadavg().map((x) => x.toFixed(2)).join(' ');
+console.log(`${cpus().length} cores; load average (1, 5, 15 min) at the start ${load()}`);
 if (!ctx.hasData) console.warn(`*** ${dataDir} is absent: cases on real files are skipped ***`);
 
 const rows = [];
@@ -81,6 +85,7 @@ const table = rows.map((r) => [r.case, r.impl, fmt(r.ops_per_s), fmt(r.error), r
   r.vs_peer == null ? '-' : `${r.vs_peer.toFixed(2)}x ${r.peer}`]);
 const widths = header.map((h, i) => Math.max(h.length, ...table.map((t) => String(t[i]).length)));
 const line = (cells) => cells.map((c, i) => String(c).padEnd(widths[i])).join('  ');
+console.log(`\nload average (1, 5, 15 min) at the end ${load()}`);
 console.log(line(header));
 console.log(widths.map((w) => '-'.repeat(w)).join('  '));
 for (const t of table) console.log(line(t));
