@@ -37,6 +37,9 @@ const watch = (page) => page.evaluate(() => {
   new MutationObserver(() => el.dataset.stage && w.stages.at(-1) !== el.dataset.stage && w.stages.push(el.dataset.stage)).observe(el, { attributes: true });
 });
 const watched = (page) => page.evaluate(() => window.__watch);
+/** Files the page's own core has read so far (the worker's core reads its own). */
+const filesRead = (page) => page.evaluate(() => __rigless.filesRead);
+const editClearance = (page, v) => page.evaluate((v) => window.rigless.store.set({ params: { ...window.rigless.store.get().params, 'terrain.clearance': v } }, 'user'), v);
 // A level ground 0.3 m up (two triangles, 60 m across) and a ground file without triangles.
 const RAISED_OBJ = 'v -30 0.3 -30\nv 30 0.3 -30\nv 30 0.3 30\nv -30 0.3 30\nf 1 3 2\nf 1 4 3\n';
 const POINTS_OBJ = 'v 0 0 0\nv 1 0 0\nv 0 0 1\n';
@@ -49,10 +52,13 @@ describe('walk view worker', () => {
     await settled(page);
     const slopeLink = await page.evaluate(() => location.hash);
     await watch(page);
+    const read = await filesRead(page);
     await page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
     const loaded = await adaptedAfter(page, before.adapts);
     expect(await page.locator('#content-label').innerText()).toContain('walk.bvh');
     expect(loaded.adaptedIn).toBe('worker');
+    // The page read the file once, for its own view; the adapted clip came as the worker's arrays.
+    expect(await filesRead(page)).toBe(read + 1);
     const w = await watched(page);
     expect(w.stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
     expect(await page.locator('#adapt-status').isHidden()).toBe(true);
@@ -63,12 +69,26 @@ describe('walk view worker', () => {
     expect(fallback.logs.join('\n')).toContain('adapting on the page instead of a worker');
     expect((await notices(fallback.page, 'info')).join('\n')).toContain('cannot adapt in a Web Worker');
     const n = await fallback.page.evaluate(() => __rigless.adapts);
+    const readOnPage = await filesRead(fallback.page);
     await fallback.page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
     const onPage = await adaptedAfter(fallback.page, n);
     expect(onPage.adaptedIn).toBe('page');
     expect(onPage.metrics).toEqual(loaded.metrics);
     expect(onPage.rootY).toBe(loaded.rootY);
     expect(onPage.vertices).toBe(loaded.vertices);
+    expect(await filesRead(fallback.page)).toBe(readOnPage + 1); // nor does the page's own adapt read its result back
+
+    // An edit reads no file on the page, in the worker or without it: the same numbers.
+    await editClearance(page, 0.05);
+    await editClearance(fallback.page, 0.05);
+    const edited = await adaptedAfter(page, loaded.adapts);
+    const editedOnPage = await adaptedAfter(fallback.page, onPage.adapts);
+    expect(edited.adaptedIn).toBe('worker');
+    expect(editedOnPage.adaptedIn).toBe('page');
+    expect(editedOnPage.rootY).toBe(edited.rootY);
+    expect(editedOnPage.metrics).toEqual(edited.metrics);
+    expect(await filesRead(page)).toBe(read + 1);
+    expect(await filesRead(fallback.page)).toBe(readOnPage + 1);
     await page.close();
     await fallback.page.close();
   });
@@ -76,9 +96,11 @@ describe('walk view worker', () => {
   it.skipIf(!hasData)('the real CMU walk from the file input is adapted in the worker', async () => {
     const { page } = await open();
     await watch(page);
+    const read = await filesRead(page);
     await page.setInputFiles('#file-input', { name: 'cmu_02_01_walk.bvh', mimeType: 'text/plain', buffer: Buffer.from(readData('mocap/cmu_02_01_walk.bvh')) });
     const r = await adaptedAfter(page, 1);
     expect(r.adaptedIn).toBe('worker');
+    expect(await filesRead(page)).toBe(read + 1);
     expect(r.metrics.maxDrift).toBeLessThan(0.01);
     expect((await watched(page)).stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
     await page.close();
@@ -89,15 +111,17 @@ describe('walk view worker', () => {
     await page.selectOption('[data-terrain="kind"] select', 'flat');
     const flat = await adaptedAfter(page, 1);
     await watch(page);
+    const read = await filesRead(page);
     await page.setInputFiles('#ground-input', { name: 'raised.obj', mimeType: 'text/plain', buffer: Buffer.from(RAISED_OBJ) });
     const raised = await adaptedAfter(page, flat.adapts);
     expect(raised.adaptedIn).toBe('worker');
+    expect(await filesRead(page)).toBe(read); // the ground file is read in the worker only
     expect((await watched(page)).stages).toEqual(expect.arrayContaining(['loading', 'adapting']));
     expect(raised.rootY - flat.rootY).toBeCloseTo(0.3, 2); // the walk is lifted onto the plane
     expect(await page.evaluate(() => window.rigless.store.get().terrain)).toMatchObject({ kind: 'mesh', meshName: 'raised.obj' });
     // An edit (a terrain parameter) on the loaded ground: the worker still has it.
     await page.evaluate(() => window.__watch.stages.length = 0);
-    await page.evaluate(() => window.rigless.store.set({ params: { ...window.rigless.store.get().params, 'terrain.clearance': 0.05 } }, 'user'));
+    await editClearance(page, 0.05);
     const edited = await adaptedAfter(page, raised.adapts);
     expect(edited.adaptedIn).toBe('worker');
     expect((await watched(page)).stages).not.toContain('loading'); // neither file read again
@@ -128,7 +152,7 @@ describe('walk view worker', () => {
     expect(await probe(page)).toEqual(before);
     expect(await settled(page)).toEqual(state);
     // The good ground is still the worker's: an edit on it adapts with no file sent again.
-    await page.evaluate(() => window.rigless.store.set({ params: { ...window.rigless.store.get().params, 'terrain.clearance': 0.05 } }, 'user'));
+    await editClearance(page, 0.05);
     const edited = await adaptedAfter(page, before.adapts);
     expect(edited.adaptedIn).toBe('worker');
     expect(edited.rootY).toBeCloseTo(before.rootY, 1);

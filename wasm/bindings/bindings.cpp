@@ -233,6 +233,32 @@ val sampleNames() {
   return out;
 }
 
+// Fills `out` with the input's skeleton and meshes and, as its only clip, clip `clip` (name, fps,
+// morph weights) holding `local` (Float32Array #frames*#J*10, clipLocal's layout): a clip computed
+// by another core (the walk view's adapt worker) shown without reading an exported file back.
+val assetWithClipLocal(AssetHandle& out, const AssetHandle& input, int clip, const val& local) {
+  const Asset& in = input.asset();
+  if (clip < 0 || clip >= static_cast<int>(in.clips.size()))
+    return error_value("clip " + std::to_string(clip) + " does not exist (the asset has " + std::to_string(in.clips.size()) + ")");
+  Clip c = in.clips[clip];
+  const std::vector<float> v = emscripten::convertJSArrayToNumberVector<float>(local);
+  if (v.size() != c.local.size() * 10)
+    return error_value("clip '" + c.name + "': " + std::to_string(v.size()) + " local values, expected " +
+                       std::to_string(c.local.size() * 10) + " (#frames*#joints*10)");
+  for (size_t i = 0; i < c.local.size(); ++i) {
+    const float* f = &v[i * 10];
+    c.local[i].translation = Vec3(f[0], f[1], f[2]);
+    c.local[i].rotation = Quat(f[6], f[3], f[4], f[5]);  // w, x, y, z
+    c.local[i].scale = Vec3(f[7], f[8], f[9]);
+  }
+  const Status s = c.validate(in.skeleton);
+  if (!s) return error_value(s.message);
+  Asset a = in;
+  a.clips = {std::move(c)};
+  out.set_asset(std::move(a));
+  return ok_value();
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(rigless_core) {
@@ -249,6 +275,7 @@ EMSCRIPTEN_BINDINGS(rigless_core) {
       .function("mesh", &AssetHandle::mesh)
       .function("exportAs", &AssetHandle::exportAs);
   emscripten::function("sampleNames", &sampleNames);
+  emscripten::function("assetWithClipLocal", &assetWithClipLocal);
 }
 
 // ---- IK (issue 3): FABRIK solver handle ------------------------------------------------------

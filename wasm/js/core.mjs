@@ -80,12 +80,14 @@ export class Asset {
 export class Core {
   #module;
   broken = false;
+  filesRead = 0; // loadAsset calls so far (the page's tests check that it reads each file once)
   constructor(module) {
     this.#module = module;
   }
   /** Imports BVH / GLB / glTF / OBJ bytes → { ok, asset } or { ok: false, error }. */
   loadAsset(bytes, fileName, { unitScale = 0 } = {}) {
     if (!(bytes instanceof Uint8Array)) return failure(`${fileName}: expected file bytes`);
+    this.filesRead++;
     return this.#fill(fileName, (h) => h.load(bytes, fileName, unitScale));
   }
   /** A built-in sample made by the core ("walk", "mannequin"). */

@@ -10,7 +10,7 @@ import { createPrerollView } from '../views/preroll/view.mjs';
 import { createCrowdMode } from '../views/crowd/mode.mjs';
 import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
-import { adaptWalk, groundFromFile } from '../views/walk/adapt-job.mjs';
+import { adaptWalk, adaptedAsset, groundFromFile } from '../views/walk/adapt-job.mjs';
 import { startAdaptWorker } from '../views/walk/adapt-client.mjs';
 import { createAdaptStatus } from '../views/walk/adapt-status.mjs';
 import { GroundView, attachBrush } from '../views/walk/terrain.mjs';
@@ -163,12 +163,15 @@ async function start() {
     metrics.update(null);
   }
 
-  /** An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }. */
-  function showAdapted(s, { glb, report, groundMesh }, where) {
-    const loaded = core.loadAsset(glb, 'adapted.glb');
-    if (!loaded.ok) return { ok: false, error: `The adapted clip could not be read back: ${loaded.error}` };
+  /**
+   * An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }.
+   * Its clip goes on the shown content's asset: the page reads no file for it.
+   */
+  function showAdapted(s, { local, report, groundMesh }, where) {
+    const built = adaptedAsset(core, view.character.asset, s.clip, local);
+    if (!built.ok) return { ok: false, error: `The adapted clip could not be shown: ${built.error}` };
     clearAdapted();
-    const character = new Character(loaded.asset);
+    const character = new Character(built.asset);
     view.scene.add(character.group);
     adapted = { character, report };
     adaptedIn = where;
@@ -556,6 +559,8 @@ async function start() {
     get pending() { return adaptPending(); },
     /** Where the shown adapted result was computed: 'worker', 'page', or null (none shown). */
     get adaptedIn() { return adaptedIn; },
+    /** Files the page's own core has read (a clip file once, for its view; adapted results none). */
+    get filesRead() { return core.filesRead; },
     /** The adapt worker is running (false: edits are adapted on the page). */
     get worker() { return adaptWorker !== null; },
     get metrics() { return adapted?.report.metrics ?? null; },

@@ -1,7 +1,9 @@
 // The walk view's adapt: the state's terrain built as a ground (a preset laid along the walk, or a
-// loaded mesh, plus brush strokes as a height field), the clip adapted onto it, the result as GLB
-// bytes. Core calls only (no three.js, no DOM): the page runs it in a Web Worker (adapt-worker.mjs)
-// and on the main thread where no worker can start; both show the GLB, so both show the same result.
+// loaded mesh, plus brush strokes as a height field), the clip adapted onto it, the result as the
+// adapted clip's local transforms. Core calls only (no three.js, no DOM): the page runs it in a Web
+// Worker (adapt-worker.mjs) and on the main thread where no worker can start; both put those
+// transforms on the page's own asset of the input (adaptedAsset), so both show the same result.
+import { Asset, failure, guarded } from '../../../wasm/js/core.mjs';
 import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset } from '../../../wasm/js/terrain.mjs';
 import { paintedGround } from './painted-ground.mjs';
 import { presetOf } from './terrain-state.mjs';
@@ -68,9 +70,9 @@ function coreTags(core, asset, clip, params, tags) {
 
 /**
  * Adapts clip `clip` of `asset` onto the terrain state `terrain` with the terrain parameters
- * `params` ({ 'terrain.x': v }) → { ok, glb: Uint8Array (the adapted asset), report,
- * groundMesh: { positions, indices } } or { ok: false, error }. stage(name) is called as each
- * stage starts ('ground', 'adapting', 'exporting').
+ * `params` ({ 'terrain.x': v }) → { ok, local: Float32Array #frames*#J*10 (the adapted clip,
+ * clipLocal's layout), report, groundMesh: { positions, indices } } or { ok: false, error }.
+ * stage(name) is called as each stage starts ('ground', 'adapting', 'exporting').
  */
 export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, stage = () => {}) {
   stage('ground');
@@ -82,8 +84,24 @@ export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, st
   if (!g.shared) g.ground.dispose();
   if (!r.ok) return { ok: false, error: `Adapting to the terrain failed: ${r.error}` };
   stage('exporting');
-  const e = r.asset.export('glb');
+  const local = r.asset.clipLocal(0);
   r.asset.dispose();
-  if (!e.ok) return { ok: false, error: `The adapted clip could not be exported: ${e.error}` };
-  return { ok: true, glb: e.bytes, report: r.report, groundMesh };
+  return { ok: true, local, report: r.report, groundMesh };
+}
+
+/**
+ * The adapted asset on `core` without reading a file: `input` (the same content the adapt read,
+ * loaded in this core) with clip `clip` holding adaptWalk's `local` as its only clip
+ * → { ok, asset } or { ok: false, error }.
+ */
+export function adaptedAsset(core, input, clip, local) {
+  return guarded(core, () => {
+    const out = new core.module.AssetHandle();
+    const r = core.module.assetWithClipLocal(out, input.handle, clip, local);
+    if (!r.ok) {
+      out.delete();
+      return failure(r.error);
+    }
+    return { ok: true, asset: new Asset(core, out) };
+  });
 }

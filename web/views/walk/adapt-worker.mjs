@@ -4,7 +4,8 @@
 //
 // → { id, source: { key, sample } | { key, bytes?, name }, mesh: { key, bytes?, name } | null, clip, terrain, params }
 //   (bytes left out: the file of that key is already here, adapt-client.mjs sends each once)
-// ← { id, type: 'progress', stage } ('loading' when a file is read, then adaptWalk's) … then { id, type: 'done', glb, report, groundMesh } | { id, type: 'failed', error }
+// ← { id, type: 'progress', stage } ('loading' when a file is read, then adaptWalk's) … then { id, type: 'done', local, report, groundMesh } | { id, type: 'failed', error }
+//   (local: the adapted clip's transforms, which the page puts on its own asset of the same content)
 import { loadCore } from '../../../wasm/js/core.mjs';
 import { adaptWalk, groundFromFile } from './adapt-job.mjs';
 
@@ -48,6 +49,6 @@ async function run(m) {
 self.onmessage = async ({ data: m }) => {
   const r = await run(m).catch((e) => ({ ok: false, error: String(e?.message ?? e) }));
   if (!r.ok) return self.postMessage({ id: m.id, type: 'failed', error: r.error });
-  const { glb, report, groundMesh } = r;
-  self.postMessage({ id: m.id, type: 'done', glb, report, groundMesh }, [glb.buffer, groundMesh.positions.buffer, groundMesh.indices.buffer]);
+  const { local, report, groundMesh } = r;
+  self.postMessage({ id: m.id, type: 'done', local, report, groundMesh }, [local.buffer, groundMesh.positions.buffer, groundMesh.indices.buffer]);
 };

@@ -40,6 +40,11 @@ const groundMaterial = () => new THREE.ShaderMaterial({
     }`,
 });
 
+// One material for every ground of the page, never disposed: disposing a material releases its
+// shader program, and compiling this one again blocked the page's thread 0.36–0.62 s per result
+// (headless Chromium's SwiftShader).
+let sharedMaterial = null;
+
 /** The ground as a three.js mesh, replaced on each new ground. */
 export class GroundView {
   constructor(scene) {
@@ -57,7 +62,7 @@ export class GroundView {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(m.positions, 3));
     g.setIndex(new THREE.BufferAttribute(m.indices, 1));
-    this.mesh = new THREE.Mesh(g, groundMaterial());
+    this.mesh = new THREE.Mesh(g, (sharedMaterial ??= groundMaterial()));
     this.mesh.name = 'terrain';
     this.vertexCount = m.positions.length / 3;
     this.scene.add(this.mesh);
@@ -66,7 +71,6 @@ export class GroundView {
     if (!this.mesh) return;
     this.scene.remove(this.mesh);
     this.mesh.geometry.dispose();
-    this.mesh.material.dispose();
     this.mesh = null;
   }
 }
