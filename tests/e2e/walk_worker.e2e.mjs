@@ -194,6 +194,28 @@ describe('walk view worker', () => {
     await page.close();
   });
 
+  it('a corrupt clip file after a good one: its notice; the good one stays, adapted in the worker with no file read again', async () => {
+    const { page } = await open();
+    await page.keyboard.press('Space');
+    await page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
+    const loaded = await adaptedAfter(page, 1);
+    const read = await filesRead(page);
+    await page.setInputFiles('#file-input', { name: 'broken.bvh', mimeType: 'text/plain', buffer: Buffer.from('HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n') });
+    await expect.poll(async () => (await notices(page, 'error')).length, { timeout: 30_000 }).toBe(1);
+    expect((await notices(page, 'error'))[0]).toContain('broken.bvh');
+    expect(await page.locator('#content-label').innerText()).toContain('walk.bvh');
+    expect(await filesRead(page)).toBe(read + 1);
+    // Only the page read broken.bvh: the worker still has walk.bvh.
+    await watch(page);
+    await editClearance(page, 0.05);
+    const edited = await adaptedAfter(page, loaded.adapts);
+    expect(edited.adaptedIn).toBe('worker');
+    expect((await watched(page)).stages).not.toContain('loading');
+    expect(await notices(page, 'error')).toHaveLength(1);
+    expect(await filesRead(page)).toBe(read + 1);
+    await page.close();
+  });
+
   it('a clip without recognisable feet: the worker says why in the notice, the clip is shown as it is', async () => {
     const frames = Array.from({ length: 30 }, (_, i) => `${(i * 0.03).toFixed(3)} 0.9 0 0 0 0 0 0 0`).join('\n');
     const bvh = `HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT Chest\n  {\n    OFFSET 0 0.3 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 0.2 0\n    }\n  }\n}\nMOTION\nFrames: 30\nFrame Time: 0.033333\n${frames}\n`;
