@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { paramDefaults } from '../../wasm/js/params.mjs';
 import {
-  analyse, coreTerrainDefaults, groundFromPreset, hipOffsets, placePreset, rootOffsets, springFilter, terrainParams,
+  analyse, coreTerrainDefaults, groundFromPreset, hipOffsets, placePreset, rootOffsets, springFilter, terrainDefaults, terrainParams,
 } from '../../wasm/js/terrain.mjs';
 import { hasData, readData } from './data.mjs';
 
@@ -143,6 +143,32 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
     expect(an.ok).toBe(true);
     expect(an.legs.map((l) => l.ankle).sort()).toEqual(['lFoot', 'rFoot']);
     expect(an.points.filter((p) => p.leg === 0).map((p) => p.role)).toEqual(['heel', 'toe']);
+    asset.dispose();
+  });
+
+  it.skipIf(!hasData)('131_01: every contact comes down onto its clearance (a run that stays over the settle height is not down)', async () => {
+    // The stylised walk slows its toe tips 2-4 cm over their clearance (frame 989: 3.7 cm); such a
+    // run used to be kept as a one-frame contact at its lowest frame, so the foot was pulled there.
+    const { core, asset } = await load('mocap/cmu_131_01_start_walk_stop.bvh');
+    const an = analyse(core, asset);
+    const names = asset.info.jointNames, J = names.length, pos = asset.modelPositions(0);
+    const settle = 0.2 * terrainDefaults().heightThreshold;
+    let runs = 0;
+    for (const p of an.points) {
+      if (p.derived || Math.hypot(...p.offset) > 1e-6) continue;
+      const j = names.indexOf(p.joint);
+      const height = (f) => {
+        const [x, y, z] = pos.slice(3 * (f * J + j), 3 * (f * J + j) + 3);
+        return y - (an.floor.slopeX * x + an.floor.slopeZ * z + an.floor.offset) - p.clearance;
+      };
+      for (const [a, b] of p.ranges) {
+        let lowest = Infinity;
+        for (let f = a; f <= b; f++) lowest = Math.min(lowest, height(f));
+        expect(lowest, `${p.name} ${a}-${b}`).toBeLessThanOrEqual(settle + 1e-4);
+        runs++;
+      }
+    }
+    expect(runs).toBeGreaterThan(30);
     asset.dispose();
   });
 

@@ -1,6 +1,7 @@
 // The toe bend (wasm/src/terrain/toe_bend.cpp): heel and ball set the foot, the toe joint (the
 // ball joint of a heel/ball/toe foot) turns on its own so the toe tip rests on its own contact
-// height, within a 30° bend of the input's toe; away from its contacts the toe is the input's.
+// height, within 30° beyond the input's toe or the rest pose's (a toe the capture curls into the
+// floor may be straightened); away from its contacts the toe is the input's.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { adapt, groundFromPreset, placePreset } from '../../wasm/js/terrain.mjs';
@@ -72,6 +73,19 @@ describe('toe bend', () => {
       expect(Math.max(...t.bend)).toBeLessThanOrEqual((30 * Math.PI) / 180 + 1e-3);
       expect(t.far.length).toBeGreaterThan(10);
       expect(Math.max(...t.far)).toBeLessThan(1e-3); // the input's toe away from its contacts (0.06°: acos of a float32 dot near 1)
+    }
+    input.dispose();
+  });
+
+  it.skipIf(!hasData)('CMU 131_01 on bumps: toe tips the capture curls 3-6 cm into the floor rest on their clearance', () => {
+    // Left tip frames 385-439 and right tip 0-60 sit 2.7-5.9 cm under their clearance in the input:
+    // a bend limited to 30° of the input's left them up to 2.2 cm under (3.3 cm on bumps).
+    const input = core.loadAsset(readData('mocap/cmu_131_01_start_walk_stop.bvh'), 'cmu_131_01_start_walk_stop.bvh').asset;
+    const toes = toeFigures(input);
+    expect(toes.length).toBe(2);
+    for (const t of toes) {
+      expect(t.error).toBeLessThan(0.005);
+      expect(t.tipTurn).toBeLessThan(1e-3);
     }
     input.dispose();
   });

@@ -83,10 +83,20 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the ball-roll fixes (2.24 cm, 1.14 cm; 6.5 cm, 2.6 cm before)', () => {
+  it('flat: contact error and drift no worse than after the toe fixes (1.25 cm, 1.15 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
     const m = runs.flat.report.metrics;
-    expect(m.maxContactError).toBeLessThan(0.025);
-    expect(m.maxDrift).toBeLessThan(0.015);
+    expect(m.maxContactError).toBeLessThan(0.014);
+    expect(m.maxDrift).toBeLessThan(0.013);
+  });
+
+  it('turning on the ball as the toe tip lifts, the foot does not swing round at once', () => {
+    // Right foot, frames 436-446: the foot turns on ball and tip, then on the ball alone. The turn
+    // the two locks held snapped back to the input heading on the tip's last frame: the ankle
+    // target moved 2.8 cm in one frame (the heel 3.6 cm); the held turn now fades over the blend.
+    const t = runs.flat.report.ankleTargets[1];
+    let most = 0;
+    for (let f = 437; f <= 446; f++) most = Math.max(most, Math.hypot(t[3 * f] - t[3 * f - 3], t[3 * f + 2] - t[3 * f - 1]));
+    expect(most).toBeLessThan(0.01);
   });
 
   it('stairs down: turning on the spot at a step edge, the foot rises onto its locked toe instead of lifting it', () => {
@@ -101,15 +111,15 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
 
   // Targets of the issue not reached on this clip (measured at this commit, mm).
   it.fails.each(Object.keys(grounds))('target: %s: in contact every foot joint within 1 cm of its clearance', (name) => {
-    // flat / stairs 22.4 (the left toe tip at frame 989; the right tip 18.5 at frame 2, the balls
-    // 13.2 at frame 441): the toe bend stops at its 30° limit where the input holds a tip 2-5 cm
-    // below its clearance (the right tip 3 cm while standing at the start); slope 23.6, bumps 33.3
+    // 12.5 on flat, stairs and slope, 13.1 on bumps (22.4-33.3 before the toe tips were fixed):
+    // the right ball at frame 441, the last frame of its contact, as the foot turning on it
+    // lifts its toe tip
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // flat / stairs 11.4, slope 13.5, bumps 13.3: the toe tips (bent about the ball joint by the
+    // flat / stairs / bumps 11.5, slope 13.4: the toe tips (bent about the ball joint by the
     // toe bend, slow but mostly not detected down: the input tips slide 1-3 cm there) and the left
-    // heel as it lifts (frame 632: the foot then turns on the short ball-tip pair)
+    // heel as it lifts (frame 632, 10.7: the foot then turns on the short ball-tip pair)
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
   });
 });

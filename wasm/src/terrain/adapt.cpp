@@ -407,7 +407,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   tb.project = project;
   for (int l = 0, k = 0; l < L; k += static_cast<int>(fm.legs[l].points.size()), ++l) {
     const int toe = bendable_toe(sk, fm.legs[l]);
-    if (toe >= 0) bend_toe(sk, fm.legs[l], toe, an.down[k + toe], an.clearance[k + toe], *ground, an.floor, tb, out.clip);
+    if (toe < 0) continue;
+    std::vector<uint8_t> planted(n);
+    for (int f = 0; f < n; ++f) planted[f] = targets[l].pivot[f] >= 0;
+    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, an.clearance[k + toe], *ground, an.floor, tb, out.clip);
   }
   out.ms_ik = static_cast<float>(now_ms() - t2);
 

@@ -198,7 +198,16 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     };
     // Along the ground the foot is the rigid fit (a turn about the vertical and a shift) of its
     // locked points onto their locks, so a foot that turns in the input stays planted.
-    auto ankle_from = [&](int f, Quat& q, size_t count, Vec3& a, Vec3& centre) {
+    // One point down leaves the turn about the vertical free. In the placement pass (held given)
+    // the turn its locks last asked for fades out over the blend frames: back at the input
+    // heading at once, a foot turning on the spot on its ball would swing its heel round as the
+    // toe lifts (CMU 131_01: 3.6 cm in one frame); held on, a long turn on the ball would leave
+    // the foot far off its input when it lifts.
+    struct HeldTurn {
+      Quat turn = Quat::Identity();
+      int frame = 0;  // the last frame whose locks fixed the turn
+    };
+    auto ankle_from = [&](int f, Quat& q, size_t count, Vec3& a, Vec3& centre, HeldTurn* held = nullptr) {
       Vec3 sum = Vec3::Zero(), csum = Vec3::Zero(), psum = Vec3::Zero();
       float wsum = 0.0f, best = 0.0f;
       for (size_t i = 0; i < count; ++i) {
@@ -228,28 +237,34 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         cross += w * (v.x() * u.z() - v.z() * u.x());
       }
       // One point (or points on one spot) leaves the turn undefined: atan2 of rounding noise
-      // would spin the foot about the vertical, so it keeps its input heading.
-      if (std::hypot(dot, cross) < 1e-6f * wsum) return true;
-      const Quat yaw(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
+      // would spin the foot about the vertical.
+      const bool free = std::hypot(dot, cross) < 1e-6f * wsum;
+      if (free && !held) return true;
+      const float fade = held ? 1.0f - smoothstep(float(f - held->frame) / float(B + 1)) : 0.0f;
+      const Quat yaw = free ? Quat::Identity().slerp(fade, held->turn)
+                            : Quat(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
+      if (held && !free) *held = {yaw, f};
       Vec3 d = yaw * (a - pc);
       a = Vec3(centre.x() + d.x(), a.y(), centre.z() + d.z());
       q = (yaw * q).normalized();
       return true;
     };
     size_t placed = 0;
+    HeldTurn held_turn;
     for (int f = s; f <= ph.last; ++f) {
       const Quat q0 = (slope * leg.ankle_rotation[f]).normalized();
       for (; placed < locks.size() && locks[placed].first == f; ++placed) {
         Lock& l = locks[placed];
         Vec3 a = leg.ankle_position[f] + shift, c;
         Quat q = q0;
-        ankle_from(f, q, placed, a, c);
+        HeldTurn turn = held_turn;
+        ankle_from(f, q, placed, a, c, &turn);
         const Vec3 p = a + q * leg.point_offset[l.point][f];
         l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
       }
       Vec3 a = leg.ankle_position[f], c;
       Quat q = q0;
-      ankle_from(f, q, placed, a, c);
+      ankle_from(f, q, placed, a, c, &held_turn);
       contact_rot[f] = q;
       contact_pos[f] = a;
     }
@@ -435,7 +450,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<float> lift(n, 0.0f);
   for (int f = 0; f < n; ++f)
     for (int k = 0; k < P; ++k) {
-      if (k == leg.bent_toe && toe_placed[f]) continue;  // the toe bend places it
+      if (k == leg.bent_toe && (toe_placed[f] || out.pivot[f] >= 0)) continue;  // the toe bend places or raises it
       const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
       const float extra = out.pivot[f] < 0 ? options.clearance : 0.0f;
       lift[f] = std::max(lift[f], floor_of(k, f, p) + extra - p.y());

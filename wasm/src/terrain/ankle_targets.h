@@ -29,9 +29,10 @@ struct LegMotion {
   std::vector<std::vector<uint8_t>> down;         // #P x #frames contacts
   std::vector<float> clearance;                   // #P height of each point over the floor in contact
   std::vector<std::vector<float>> input_height;   // #P x #frames height over the capture floor (input)
-  // A toe tip that a toe bend places (toe_bend.h), -1 for none: it leaves the foot plane (and
-  // the clearance lift) as heel and ball settle after touching down, which then fit the foot
-  // alone, and rejoins it over the blend frames after one of them lifts.
+  // A toe tip that a toe bend places (toe_bend.h), -1 for none: it leaves the foot plane as heel
+  // and ball settle after touching down, which then fit the foot alone, and rejoins it over the
+  // blend frames after one of them lifts; while the foot is planted the clearance lift leaves it
+  // to the toe bend (a tip the capture curls into the floor would lift the locked foot).
   int bent_toe = -1;
 };
 

@@ -31,6 +31,10 @@ void detect_contacts(const std::vector<std::vector<Vec3>>& tracks, const std::ve
       int lo = r.first;
       for (int f = r.first; f <= r.last; ++f)
         if (heights[k][f] < heights[k][lo]) lo = f;
+      if (heights[k][lo] > options.settle_height) {  // never settles on its clearance: not down
+        std::fill(down.begin() + r.first, down.begin() + r.last + 1, 0);
+        continue;
+      }
       for (int f = r.first; f < lo && heights[k][f] > options.settle_height; ++f) down[f] = 0;
       for (int f = r.last; f > lo && heights[k][f] > options.settle_height; --f) down[f] = 0;
     }

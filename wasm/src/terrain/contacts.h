@@ -30,8 +30,8 @@ struct ContactRange {
 };
 
 // tracks  #P point tracks (#frames positions); heights  #P x #frames heights over the ground
-// under each point minus its clearance. Frames before `first` are never down; each run keeps
-// at least its lowest frame when trimmed by settle_height.
+// under each point minus its clearance. Frames before `first` are never down; a run is trimmed
+// to its frames within settle_height, and dropped when even its lowest frame is above it.
 // out_down  #P x #frames 0/1.
 void detect_contacts(const std::vector<std::vector<Vec3>>& tracks, const std::vector<std::vector<float>>& heights,
                      int first, float fps, const ContactOptions& options, const std::vector<ContactTag>& tags,

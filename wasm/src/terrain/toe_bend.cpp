@@ -43,7 +43,8 @@ float toe_bend_angle(const Vec3& ball, const Vec3& tip, float target_y) {
   return want - now;
 }
 
-float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vector<uint8_t>& down, float clearance,
+float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vector<uint8_t>& down,
+               const std::vector<uint8_t>& foot_down, float clearance,
                const Ground& ground, const CaptureFloor& floor, const ToeBendOptions& o, Clip& clip) {
   const int n = clip.frame_count, J = clip.joint_count;
   const FootPoint& toe = leg.points[toe_slot];
@@ -61,9 +62,17 @@ float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vect
     axis[f] = toe_bend_axis(ball_at[f], tip_at[f]);
     const GroundHit h = project_to_ground(ground, tip_at[f], o.project);
     const float target = (h.hit ? h.point.y() : floor.height(tip_at[f])) + clearance;
-    const float a = std::clamp(toe_bend_angle(ball_at[f], tip_at[f], target), -o.limit, o.limit);
+    // The bend may undo the input's own toe bend (a tip the capture curls into the floor goes
+    // back towards the rest pose's toe) and go `limit` beyond the input or the rest angle.
+    Transform rest_ball = local[ball];
+    rest_ball.rotation = sk.rest_local[ball].rotation;
+    const Mat4 rest_model = model[sk.parents[ball]] * rest_ball.matrix();
+    const Vec3 rest_tip = (rest_model * local[toe.joint].matrix() * toe.offset_local.homogeneous()).head<3>();
+    const float to_rest = toe_bend_angle(ball_at[f], tip_at[f], rest_tip.y());
+    const float a = std::clamp(toe_bend_angle(ball_at[f], tip_at[f], target), std::min(0.0f, to_rest) - o.limit,
+                               std::max(0.0f, to_rest) + o.limit);
     if (down[f]) need[f] = a;
-    else floor_bend[f] = std::min(0.0f, a);  // the most a swinging toe may bend down
+    else floor_bend[f] = foot_down[f] ? a : std::min(0.0f, a);  // a swinging toe bends down no further; on a planted foot it is raised to its clearance
   }
   // Up frames take a fading share of the bend of the contacts either side.
   std::vector<float> bend = need;
@@ -79,7 +88,7 @@ float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vect
         sum += need[g] * (1.0f - smoothstep(float(d) / float(B + 1)));
         break;
       }
-    bend[f] = sum < 0.0f ? std::max(sum, floor_bend[f]) : sum;
+    bend[f] = sum < 0.0f || foot_down[f] ? std::max(sum, floor_bend[f]) : sum;
   }
   float most = 0.0f;
   for (int f = 0; f < n; ++f) {

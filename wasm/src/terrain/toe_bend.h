@@ -27,14 +27,17 @@ Vec3 toe_bend_axis(const Vec3& ball, const Vec3& tip);  // unit, horizontal; zer
 
 struct ToeBendOptions {
   int blend = 8;           // frames the bend fades in before and out after a toe contact
-  float limit = 0.5236f;   // rad: the largest bend added to the input's toe
+  float limit = 0.5236f;   // rad: how far the bend may go beyond the input's toe, or beyond its rest angle
   ProjectOptions project;  // ray casts to the ground
 };
 
 // Bends the toe of `leg` (slot toe_slot, see bendable_toe) on every frame of `clip` (in place,
-// model space = world): down is #frames toe contacts, clearance the toe tip's height over the
-// ground in contact, floor the fallback where no ground is hit. Returns the largest |bend| (rad).
+// model space = world): down is #frames toe contacts, foot_down #frames the foot is planted on
+// another point (there a tip below its clearance is raised to it: the ankle targets leave it to
+// the toe), clearance the toe tip's height over the ground in contact, floor the fallback where
+// no ground is hit. Returns the largest |bend| (rad).
 float bend_toe(const Skeleton& skeleton, const Leg& leg, int toe_slot, const std::vector<uint8_t>& down,
+               const std::vector<uint8_t>& foot_down,
                float clearance, const Ground& ground, const CaptureFloor& floor, const ToeBendOptions& options,
                Clip& clip);
 
