@@ -89,6 +89,20 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(m.maxDrift).toBeLessThan(0.013);
   });
 
+  it.each(Object.keys(grounds))('%s: every ankle on its target within the IK tolerance, as the report counts it', (name) => {
+    // FABRIK's 32 iterations alone leave 54-149 frames short here; the two-bone finish places them.
+    const { asset, report } = runs[name];
+    const names = asset.info.jointNames, J = names.length, pos = asset.modelPositions(0);
+    let worst = 0;
+    report.legs.forEach((leg, l) => {
+      const j = names.indexOf(leg.ankle), t = report.ankleTargets[l];
+      for (let f = 0; f < asset.info.clips[0].frames; f++)
+        worst = Math.max(worst, Math.hypot(pos[3 * (f * J + j)] - t[3 * f], pos[3 * (f * J + j) + 1] - t[3 * f + 1], pos[3 * (f * J + j) + 2] - t[3 * f + 2]));
+    });
+    expect(worst).toBeLessThan(report.params.ikTolerance + 1e-4);
+    expect(report.metrics.ikUnconvergedFrames).toBe(0);
+  });
+
   it('turning on the ball as the toe tip lifts, the foot does not swing round at once', () => {
     // Right foot, frames 436-446: the foot turns on ball and tip, then on the ball alone. The turn
     // the two locks held snapped back to the input heading on the tip's last frame: the ankle

@@ -386,13 +386,20 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     } else {
       s = ik.run(r, ctx);
       if (!s) return Status::error("adapt: frame " + std::to_string(f) + ": " + s.message);
-      if (!r.converged) ++out.ik_unconverged_frames;
     }
     for (int l = 0; l < L; ++l) {
       const Leg& leg = fm.legs[l];
       if (!r.converged && !leg.detached) reach_two_bone(sk, leg, r.local[leg.ankle].translation, targets[l].position[f], r.local, model);  // FABRIK short
       if (leg.detached) place_detached_leg(sk, leg, targets[l].position[f], targets[l].rotation[f], r.local, model);
       else swivel_knee(sk, motion, f, leg, targets[l].rotation[f], r.local, model);
+    }
+    if (!r.converged) {  // counted after the two-bone finish: an ankle still off its target
+      local_to_model(sk, r.local, model);
+      for (int l : effector_leg)
+        if ((model[fm.legs[l].ankle].block<3, 1>(0, 3) - targets[l].position[f]).norm() > params.ik_tolerance) {
+          ++out.ik_unconverged_frames;
+          break;
+        }
     }
     for (int j = 0; j < sk.joint_count(); ++j) {
       const Transform& t = r.local[j];
