@@ -83,10 +83,10 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the toe fixes (1.25 cm, 1.15 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
+  it('flat: contact error and drift no worse than after the toe fixes (1.25 cm, 1.07 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
     const m = runs.flat.report.metrics;
     expect(m.maxContactError).toBeLessThan(0.014);
-    expect(m.maxDrift).toBeLessThan(0.013);
+    expect(m.maxDrift).toBeLessThan(0.012);
   });
 
   it.each(Object.keys(grounds))('%s: every ankle on its target within the IK tolerance, as the report counts it', (name) => {
@@ -101,6 +101,36 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     });
     expect(worst).toBeLessThan(report.params.ikTolerance + 1e-4);
     expect(report.metrics.ikUnconvergedFrames).toBe(0);
+  });
+
+  it.each(Object.keys(grounds))('%s: a toe tip slow in the input stays on its spot, down or not, while the foot is planted', (name) => {
+    // The issue counts every stretch of more than 5 frames under 0.15 m/s as a contact. The input
+    // moves the toes on the planted foot (the tips slide 1-3 cm): the tips slid 5-11.4 mm (the
+    // right tip over frames 79-125, the foot on its heel) before the toe bend held them.
+    const { asset, report } = runs[name];
+    const names = asset.info.jointNames, J = names.length, n = asset.info.clips[0].frames, fps = asset.info.clips[0].fps;
+    const pin = input.modelPositions(0), pout = asset.modelPositions(0);
+    let worst = 0, stretches = 0;
+    for (const tip of report.points.filter((p) => p.role === 'toe')) {
+      const j = names.indexOf(tip.joint), xz = (pos, f) => [pos[3 * (f * J + j)], pos[3 * (f * J + j) + 2]];
+      const speed = (f) => {
+        const a = Math.max(0, f - 1), b = Math.min(n - 1, f + 1), [x0, z0] = xz(pin, a), [x1, z1] = xz(pin, b);
+        return (Math.hypot(x1 - x0, z1 - z0) * fps) / (b - a);
+      };
+      for (let f = 0; f < n; ) {
+        let e = f;
+        while (e < n && speed(e) < 0.15) e++;
+        const planted = e - f > 5 && report.pivots[tip.leg].slice(f, e).every((p) => p >= 0);
+        if (planted) {
+          stretches++;
+          const [x0, z0] = xz(pout, f);
+          for (let g = f; g < e; g++) worst = Math.max(worst, Math.hypot(xz(pout, g)[0] - x0, xz(pout, g)[1] - z0));
+        }
+        f = Math.max(e, f + 1);
+      }
+    }
+    expect(stretches).toBeGreaterThan(10);
+    expect(worst).toBeLessThan(0.0075); // 6.3-6.6 mm (22 stretches)
   });
 
   it('turning on the ball as the toe tip lifts, the foot does not swing round at once', () => {
@@ -131,9 +161,10 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // flat / stairs / bumps 11.5, slope 13.4: the toe tips (bent about the ball joint by the
-    // toe bend, slow but mostly not detected down: the input tips slide 1-3 cm there) and the left
-    // heel as it lifts (frame 632, 10.7: the foot then turns on the short ball-tip pair)
+    // flat / stairs 10.7, slope 11.2, bumps 9.8: the left heel as it lifts (frame 632: the foot
+    // then turns on the short ball-tip pair) and as it touches down for 7 frames (491-501, 8.9);
+    // the right heel and ball standing at the start (6.4 / 6.6), the toe tips 5.1-6.6 (11.4-13.4
+    // before the toe bend held them where the foot is planted)
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
   });
 });

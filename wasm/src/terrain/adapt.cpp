@@ -415,9 +415,12 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   for (int l = 0, k = 0; l < L; k += static_cast<int>(fm.legs[l].points.size()), ++l) {
     const int toe = bendable_toe(sk, fm.legs[l]);
     if (toe < 0) continue;
-    std::vector<uint8_t> planted(n);
+    std::vector<uint8_t> planted(n), slow(n, 0);
     for (int f = 0; f < n; ++f) planted[f] = targets[l].pivot[f] >= 0;
-    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, an.clearance[k + toe], *ground, an.floor, tb, out.clip);
+    const std::vector<float> speed = track_speed(point_track(motion, fm.legs[l].points[toe]), fps, an.first_frame, true);
+    for (const auto& [a, b] : slow_stretches(speed, an.first_frame, 0.15f, 5)) std::fill(slow.begin() + a, slow.begin() + b + 1, 1);
+    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, slow, an.clearance[k + toe], *ground, an.floor, tb,
+             out.clip);
   }
   out.ms_ik = static_cast<float>(now_ms() - t2);
 

@@ -23,21 +23,11 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
         m.max_sink = std::max(m.max_sink, std::max(0.0f, c - h_out) - std::max(0.0f, c - h_in));
         if (in.down[k][f]) m.max_contact_error = std::max(m.max_contact_error, std::fabs(h_out - c));
       }
-      const std::vector<float> speed = track_speed(ta, a.fps, in.first, true);
-      for (int f = in.first; f < n;) {
-        if (speed[f] >= 0.15f) {
-          ++f;
-          continue;
+      for (const auto& [s, e] : slow_stretches(track_speed(ta, a.fps, in.first, true), in.first, 0.15f, 5))
+        for (int g = s; g <= e; ++g) {
+          const Vec3 d = tb[g] - tb[s];
+          m.max_drift = std::max(m.max_drift, std::hypot(d.x(), d.z()));
         }
-        int e = f;
-        while (e + 1 < n && speed[e + 1] < 0.15f) ++e;
-        if (e - f + 1 > 5)
-          for (int g = f; g <= e; ++g) {
-            const Vec3 d = tb[g] - tb[f];
-            m.max_drift = std::max(m.max_drift, std::hypot(d.x(), d.z()));
-          }
-        f = e + 1;
-      }
       ++k;
     }
   const int hip = in.feet->hip;

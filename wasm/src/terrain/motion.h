@@ -1,6 +1,7 @@
 // A clip evaluated once: model-space matrices of every joint on every frame, and the tracks of
 // foot points the terrain stages read.
 #pragma once
+#include <utility>
 #include <vector>
 
 #include "../core/clip.h"
@@ -28,5 +29,9 @@ std::vector<Vec3> point_track(const ClipMotion& motion, const FootPoint& point);
 
 // #frames speeds (m/s) by central differences (one-sided at the ends of [first, #frames)).
 std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int first, bool horizontal_only);
+
+// Inclusive frame runs from `first` on in which speed stays under `below` for more than
+// `longer_than` frames: issue 4 counts each as a contact of the point (0.15 m/s, 5 frames).
+std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below, int longer_than);
 
 }  // namespace rigless

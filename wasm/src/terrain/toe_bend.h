@@ -34,10 +34,12 @@ struct ToeBendOptions {
 // Bends the toe of `leg` (slot toe_slot, see bendable_toe) on every frame of `clip` (in place,
 // model space = world): down is #frames toe contacts, foot_down #frames the foot is planted on
 // another point (there a tip below its clearance is raised to it: the ankle targets leave it to
-// the toe), clearance the toe tip's height over the ground in contact, floor the fallback where
-// no ground is hit. Returns the largest |bend| (rad).
+// the toe), slow #frames the input tip is in a slow stretch (slow_stretches), clearance the toe
+// tip's height over the ground in contact, floor the fallback where no ground is hit. The tip is
+// held on its spot over each run of contact or slow frames on the planted foot (the toe turns
+// about the vertical too, within the limit). Returns the largest |bend| (rad).
 float bend_toe(const Skeleton& skeleton, const Leg& leg, int toe_slot, const std::vector<uint8_t>& down,
-               const std::vector<uint8_t>& foot_down,
+               const std::vector<uint8_t>& foot_down, const std::vector<uint8_t>& slow,
                float clearance, const Ground& ground, const CaptureFloor& floor, const ToeBendOptions& options,
                Clip& clip);
 
