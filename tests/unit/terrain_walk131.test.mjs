@@ -83,9 +83,9 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the toe fixes (1.25 cm, 1.07 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
+  it('flat: contact error and drift no worse than after the toe fixes (0.33 cm, 1.07 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
     const m = runs.flat.report.metrics;
-    expect(m.maxContactError).toBeLessThan(0.014);
+    expect(m.maxContactError).toBeLessThan(0.005);
     expect(m.maxDrift).toBeLessThan(0.012);
   });
 
@@ -153,11 +153,12 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(m.maxSink).toBeLessThan(0.01);
   });
 
-  // Targets of the issue not reached on this clip (measured at this commit, mm).
-  it.fails.each(Object.keys(grounds))('target: %s: in contact every foot joint within 1 cm of its clearance', (name) => {
-    // 12.5 on flat, stairs and slope, 13.1 on bumps (22.4-33.3 before the toe tips were fixed):
-    // the right ball at frame 441, the last frame of its contact, as the foot turning on it
-    // lifts its toe tip
+  // The target of the issue not reached on this clip (measured at this commit, mm).
+  it.each(Object.keys(grounds))('%s: in contact every foot joint within 1 cm of its clearance', (name) => {
+    // 2.8-3.8 mm. Before: 22.4-33.3 mm (the toe tips the capture curls 3-6 cm into the floor, held
+    // under by a bend limited to 30° of the input's; tips that never come down as one-frame
+    // contacts), then 12.5-13.1 (the right ball as its foot turned up about it for the curled tip,
+    // the heel into the ground and the lift raising the ball)
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {

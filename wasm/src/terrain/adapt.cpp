@@ -274,6 +274,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   ao.clearance = params.clearance;
   ao.project = project;
   ao.first = an.first_frame;
+  ao.toe_limit = ToeBendOptions{}.limit;
   int k0 = 0;
   for (int l = 0; l < L; ++l) {
     const Leg& leg = fm.legs[l];
@@ -288,6 +289,8 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
       lm.clearance.push_back(an.clearance[k0 + i]);
     }
     lm.bent_toe = bendable_toe(sk, leg);
+    for (int i = 0; i < P && lm.bent_toe >= 0; ++i)
+      if (leg.points[i].role == FootRole::ball) lm.bent_toe_ball = i;
     for (int f = 0; f < n; ++f) {
       const Vec3 a = motion.position(f, leg.ankle);
       const Quat q = motion.rotation(f, leg.ankle);

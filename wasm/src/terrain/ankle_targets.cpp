@@ -425,7 +425,15 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       for (int k = 0; k < P; ++k) {
         if (leg.down[k][f]) continue;
         const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
-        const float need = floor_of(k, f, p) - p.y();
+        float need = floor_of(k, f, p) - p.y();
+        if (k == leg.bent_toe && leg.bent_toe_ball >= 0) {
+          // Only as far as the toe bend cannot raise the tip (turning up for a tip the capture
+          // curls into the floor put the heel into the ground, and the lift below then raised
+          // the locked ball 1.2 cm: CMU 131_01).
+          const Vec3 v = p - point_at(leg.bent_toe_ball, f, out.position[f], out.rotation[f]);
+          const float r = v.norm(), elev = std::atan2(v.y(), std::hypot(v.x(), v.z()));
+          need -= r * (std::sin(std::min(elev + options.toe_limit, 1.5708f)) - std::sin(elev));
+        }
         Vec3 d = p - c;
         d.y() = 0.0f;
         const float h = d.norm(), v = p.y() - c.y();

@@ -19,6 +19,7 @@ struct AnkleTargetOptions {
   float clearance = 0.0f;  // metres kept over each point's own clearance while the foot is up
   ProjectOptions project;  // ray casts to the ground
   int first = 0;           // first analysed frame: a point down there was already settled before it
+  float toe_limit = 0.5236f;  // rad the toe bend (toe_bend.h) may raise a bent toe's tip by
 };
 
 // One leg of the clip, already moved by the root projection. All model space.
@@ -34,6 +35,7 @@ struct LegMotion {
   // blend frames after one of them lifts; while the foot is planted the clearance lift leaves it
   // to the toe bend (a tip the capture curls into the floor would lift the locked foot).
   int bent_toe = -1;
+  int bent_toe_ball = -1;  // the slot of the ball joint it hangs from
 };
 
 struct AnkleTargets {
