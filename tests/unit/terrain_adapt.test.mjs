@@ -103,6 +103,11 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     // bumps of 1 m wavelength (1.35 cm at worst): heel and ball now set the foot, the toe bends.
     expect(runs.bumps.report.metrics.maxContactError).toBeLessThan(0.01);
   });
+  it('every ground: in contact within 2 mm, no worse than since the foot stopped turning up for a lifted toe tip', () => {
+    // 0.9-1.0 mm; 2.0-3.9 mm before (a planted foot turned up about its locked point for a toe tip
+    // the toe bend raises, which took the other points off their heights)
+    for (const { report } of Object.values(runs)) expect(report.metrics.maxContactError).toBeLessThan(0.002);
+  });
   it('slope and bumps: a foot joint drifts less than 5 mm over every slow stretch', () => {
     // The foot's tilt onto the ground is followed by its fit along the ground again, and a point
     // touching down is locked where the tilted foot puts it (6.7 mm on the slope, 8.9 on bumps before).
