@@ -83,10 +83,10 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the toe fixes (0.33 cm, 1.07 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
+  it('flat: contact error and drift no worse than after the toe fixes (0.33 cm, 0.97 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
     const m = runs.flat.report.metrics;
     expect(m.maxContactError).toBeLessThan(0.005);
-    expect(m.maxDrift).toBeLessThan(0.012);
+    expect(m.maxDrift).toBeLessThan(0.0105);
   });
 
   it.each(Object.keys(grounds))('%s: every ankle on its target within the IK tolerance, as the report counts it', (name) => {
@@ -162,10 +162,11 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
   it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // flat / stairs 10.7, slope 11.2, bumps 9.8: the left heel as it lifts (frame 632: the foot
-    // then turns on the short ball-tip pair) and as it touches down for 7 frames (491-501, 8.9);
-    // the right heel and ball standing at the start (6.4 / 6.6), the toe tips 5.1-6.6 (11.4-13.4
-    // before the toe bend held them where the foot is planted)
+    // flat / stairs 9.6-9.7, slope 9.6, bumps 9.0: the left heel as it lifts at frame 632 (a
+    // rigid foot rolling onto its locked ball takes the rising heel towards the ball; the input's
+    // heel moves 18.9 mm in that stretch) and as it touches down for 7 frames right after a turn on
+    // the spot (491-501, 8.9); the toe tips at most 6.2 (11.4-13.4 before the toe bend held them
+    // where the foot is planted); 10.7-11.2 before the tip gave way to heel and ball
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
   });
 });

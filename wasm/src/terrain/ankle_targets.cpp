@@ -196,6 +196,20 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     auto weight = [&](const Lock& l, int f) {
       return 1e-3f + smoothstep(float(std::min(f - l.first, l.last - f) + 1) / float(B + 1));
     };
+    // The bent toe's tip moves on the foot as the input bends the toe (the toe bend holds it on
+    // its spot), so while two rigid points (heel, ball) hold the foot it gives way to them: its
+    // weight fades as the weaker of the two settles, and it joins the fit as the point of a rigid
+    // foot where it touched down (its offset then) as far as a rigid point holds the foot.
+    auto rigid_weights = [&](int f, size_t count, float& w1, float& w2) {
+      w1 = w2 = 0.0f;
+      for (size_t i = 0; i < count; ++i) {
+        const Lock& l = locks[i];
+        if (l.point == leg.bent_toe || f < l.first || f > l.last) continue;
+        const float w = weight(l, f);
+        if (w > w1) w2 = w1, w1 = w;
+        else w2 = std::max(w2, w);
+      }
+    };
     // Along the ground the foot is the rigid fit (a turn about the vertical and a shift) of its
     // locked points onto their locks, so a foot that turns in the input stays planted.
     // One point down leaves the turn about the vertical free. In the placement pass (held given)
@@ -209,12 +223,18 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     };
     auto ankle_from = [&](int f, Quat& q, size_t count, Vec3& a, Vec3& centre, HeldTurn* held = nullptr) {
       Vec3 sum = Vec3::Zero(), csum = Vec3::Zero(), psum = Vec3::Zero();
-      float wsum = 0.0f, best = 0.0f;
+      float wsum = 0.0f, best = 0.0f, w1, w2;
+      rigid_weights(f, count, w1, w2);
+      auto fit_weight = [&](const Lock& l) { return weight(l, f) * (l.point == leg.bent_toe ? 1.0f - std::min(1.0f, w2) : 1.0f); };
+      auto offset = [&](const Lock& l) -> Vec3 {
+        const std::vector<Vec3>& o = leg.point_offset[l.point];
+        return l.point == leg.bent_toe ? Vec3(o[f] + std::min(1.0f, w1) * (o[l.first] - o[f])) : o[f];
+      };
       for (size_t i = 0; i < count; ++i) {
         const Lock& l = locks[i];
         if (f < l.first || f > l.last) continue;
-        const float w = weight(l, f);
-        sum += w * (l.at - q * leg.point_offset[l.point][f]);
+        const float w = fit_weight(l);
+        sum += w * (l.at - q * offset(l));
         csum += w * l.at;
         wsum += w;
         if (w > best) best = w, out.pivot[f] = l.point;
@@ -224,15 +244,15 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       centre = csum / wsum;
       for (size_t i = 0; i < count; ++i) {
         const Lock& l = locks[i];
-        if (f >= l.first && f <= l.last) psum += weight(l, f) * (a + q * leg.point_offset[l.point][f]);
+        if (f >= l.first && f <= l.last) psum += fit_weight(l) * (a + q * offset(l));
       }
       const Vec3 pc = psum / wsum;
       float dot = 0.0f, cross = 0.0f;
       for (size_t i = 0; i < count; ++i) {
         const Lock& l = locks[i];
         if (f < l.first || f > l.last) continue;
-        const float w = weight(l, f);
-        const Vec3 u = a + q * leg.point_offset[l.point][f] - pc, v = l.at - centre;
+        const float w = fit_weight(l);
+        const Vec3 u = a + q * offset(l) - pc, v = l.at - centre;
         dot += w * (v.x() * u.x() + v.z() * u.z());
         cross += w * (v.x() * u.z() - v.z() * u.x());
       }
