@@ -15,6 +15,7 @@
 #include <iterator>
 #include <string>
 #include <thread>
+#include <numeric>
 #include <vector>
 
 #include "ground/presets.h"
@@ -65,7 +66,8 @@ int main(int argc, char** argv) {
 
   std::atomic<int> next{0}, failed{0};
   std::atomic<long> frames{0};
-  std::vector<float> drift(threads, 0.0f);
+  std::vector<float> drift(threads, 0.0f), sink(threads, 0.0f);
+  std::vector<int> sinking(threads, 0);  // agents with a foot point over 1 cm below its own dip
   auto work = [&](int t) {
     for (int i; (i = next++) < static_cast<int>(agents.size());) {
       const Agent& a = agents[i];
@@ -92,6 +94,8 @@ int main(int argc, char** argv) {
       }
       frames += placed.clips[0].frame_count;
       drift[t] = std::max(drift[t], r.metrics.max_drift);
+      sink[t] = std::max(sink[t], r.metrics.max_sink);
+      sinking[t] += r.metrics.max_sink > 0.01f;
     }
   };
   std::vector<std::thread> pool;
@@ -102,8 +106,10 @@ int main(int argc, char** argv) {
   getrusage(RUSAGE_SELF, &use);
   const auto seconds = [](const timeval& t) { return t.tv_sec + t.tv_usec / 1e6; };
   std::printf("{\"agents\": %zu, \"failed\": %d, \"agent_frames\": %ld, \"threads\": %d, \"wall_s\": %.3f, "
-              "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f}\n",
+              "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_sink\": %.5f, "
+              "\"agents_sinking\": %d}\n",
               agents.size(), failed.load(), frames.load(), threads, wall, seconds(use.ru_utime) + seconds(use.ru_stime), frames / wall / threads,
-              *std::max_element(drift.begin(), drift.end()));
+              *std::max_element(drift.begin(), drift.end()), *std::max_element(sink.begin(), sink.end()),
+              std::accumulate(sinking.begin(), sinking.end(), 0));
   return failed ? 1 : 0;
 }
