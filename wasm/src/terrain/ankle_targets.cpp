@@ -169,7 +169,6 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     else phases.push_back({f, f});
   }
   std::vector<Vec3> contact_pos(n);
-  std::vector<uint8_t> toe_placed(n, 0);  // frames the toe bend rests the bent toe, not the foot
   std::vector<Quat> contact_rot(n);
   const int B = std::max(1, options.blend_in);
   for (const Phase& ph : phases) {
@@ -334,10 +333,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       auto toe_out = [&](const Lock& l) { return l.point == leg.bent_toe && toe_share <= 1e-4f; };
       auto in_fit = [&](const Lock& l) { return f >= l.first && f <= l.last && !toe_out(l); };
       for (const Lock& l : locks) {
-        if (toe_out(l)) {
-          if (f >= l.first && f <= l.last) toe_placed[f] = 1;
-          continue;
-        }
+        if (toe_out(l)) continue;
         if (f >= l.first && f <= l.last) {
           pts.push_back(point_at(l.point, f, a, q));
           heights.push_back(l.at.y());
@@ -478,7 +474,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<float> lift(n, 0.0f);
   for (int f = 0; f < n; ++f)
     for (int k = 0; k < P; ++k) {
-      if (k == leg.bent_toe && (toe_placed[f] || out.pivot[f] >= 0)) continue;  // the toe bend places or raises it
+      if (k == leg.bent_toe && out.pivot[f] >= 0) continue;  // on a planted foot the toe bend places or raises it
       const Vec3 p = point_at(k, f, out.position[f], out.rotation[f]);
       const float extra = out.pivot[f] < 0 ? options.clearance : 0.0f;
       lift[f] = std::max(lift[f], floor_of(k, f, p) + extra - p.y());
