@@ -209,6 +209,21 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         else w2 = std::max(w2, w);
       }
     };
+    // How far the bent toe's tip keeps the heading it touched down with: in as a rigid point
+    // settles after its touch-down, held while one stays down, out over the blend frames after
+    // the last one lifts. The input turns the toe sideways on the foot as well as bending it
+    // (CMU 131_01); followed as the rigid points fade before their lift, that turned the foot
+    // about the vertical and swung the rising heel 5 mm round the ball.
+    auto toe_hold = [&](int f, size_t count) {
+      float h = 0.0f;
+      for (size_t i = 0; i < count; ++i) {
+        const Lock& l = locks[i];
+        if (l.point == leg.bent_toe || f < l.first) continue;
+        h = std::max(h, f <= l.last ? smoothstep(float(f - l.first + 1) / float(B + 1))
+                                    : 1.0f - smoothstep(float(f - l.last) / float(B + 1)));
+      }
+      return h;
+    };
     // Along the ground the foot is the rigid fit (a turn about the vertical and a shift) of its
     // locked points onto their locks, so a foot that turns in the input stays planted.
     // One point down leaves the turn about the vertical free. In the placement pass (held given)
@@ -225,9 +240,19 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       float wsum = 0.0f, best = 0.0f, w1, w2;
       rigid_weights(f, count, w1, w2);
       auto fit_weight = [&](const Lock& l) { return weight(l, f) * (l.point == leg.bent_toe ? 1.0f - std::min(1.0f, w2) : 1.0f); };
+      const float hold = toe_hold(f, count);
       auto offset = [&](const Lock& l) -> Vec3 {
         const std::vector<Vec3>& o = leg.point_offset[l.point];
-        return l.point == leg.bent_toe ? Vec3(o[f] + std::min(1.0f, w1) * (o[l.first] - o[f])) : o[f];
+        if (l.point != leg.bent_toe) return o[f];
+        // The tip's bend (its rise over the ball) follows the rigid points' weight; its heading
+        // about the vertical is held while one of them is down (see toe_hold).
+        const Vec3 ball = leg.point_offset[leg.bent_toe_ball][f];
+        const Vec3 bend = q * (o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]) - ball);
+        const Vec3 heading = q * (o[f] + hold * (o[l.first] - o[f]) - ball);
+        const float h = std::hypot(bend.x(), bend.z()), g = std::hypot(heading.x(), heading.z());
+        if (h < 1e-6f || g < 1e-6f) return Vec3(o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]));
+        const Vec3 turned(heading.x() * h / g, bend.y(), heading.z() * h / g);
+        return Vec3(ball + q.inverse() * turned);
       };
       for (size_t i = 0; i < count; ++i) {
         const Lock& l = locks[i];
@@ -384,9 +409,16 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       if (pts.size() >= 2) held = total, has_held = true;
       // A point touching down is locked where the tilted foot puts it, not where the untilted
       // fit did, so the foot does not slide onto the lock as its weight grows.
+      // While two rigid points hold the foot, the bent toe's lock follows the tip of the rigid
+      // foot (its touch-down offset): as the foot settles its pitch moves that tip a few mm, and
+      // a lock left where the tip first touched would turn the foot as the heel's weight fades
+      // (CMU 131_01: the heel swung 7 mm round the ball before it lifted).
+      float w1, w2;
+      rigid_weights(f, locks.size(), w1, w2);
       for (Lock& l : locks)
-        if (l.first == f) {
-          const Vec3 p = point_at(l.point, f, a, q);
+        if (l.first == f || (l.point == leg.bent_toe && f > l.first && f <= l.last && w2 >= 1.0f)) {
+          const Vec3 p = point_at(l.point, f, a, q) +
+                         (l.first == f ? Vec3::Zero() : Vec3(q * (leg.point_offset[l.point][l.first] - leg.point_offset[l.point][f])));
           l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
         }
     }
