@@ -291,6 +291,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     lm.bent_toe = bendable_toe(sk, leg);
     for (int i = 0; i < P && lm.bent_toe >= 0; ++i)
       if (leg.points[i].role == FootRole::ball) lm.bent_toe_ball = i;
+    lm.slow.assign(n, 0);
+    for (const FootPoint& pt : leg.points)
+      for (const auto& [a, b] : slow_stretches(track_speed(point_track(motion, pt), fps, an.first_frame, true), an.first_frame, 0.15f, 5))
+        std::fill(lm.slow.begin() + a, lm.slow.begin() + b + 1, 1);
     for (int f = 0; f < n; ++f) {
       const Vec3 a = motion.position(f, leg.ankle);
       const Quat q = motion.rotation(f, leg.ankle);

@@ -32,11 +32,11 @@ struct Lock {
 // frames just before and after it (a toe that sweeps forward as it lifts off must not go into
 // the riser ahead), each with a margin around it.
 Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int first, int last, const Quat& slope,
-                      const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project) {
+                      const Vec3& carry, const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project) {
   const int P = static_cast<int>(leg.point_offset.size());
   if (P < 2) return Vec3::Zero();
   auto at = [&](int k, int f) {
-    return Vec3(leg.ankle_position[f] + (slope * leg.ankle_rotation[f]).normalized() * leg.point_offset[k][f]);
+    return Vec3(leg.ankle_position[f] + carry + (slope * leg.ankle_rotation[f]).normalized() * leg.point_offset[k][f]);
   };
   std::vector<Vec3> down;
   struct Up {
@@ -171,7 +171,28 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
   std::vector<Vec3> contact_pos(n);
   std::vector<Quat> contact_rot(n);
   const int B = std::max(1, options.blend_in);
-  for (const Phase& ph : phases) {
+  auto slow = [&](int f) { return !leg.slow.empty() && leg.slow[f]; };
+  std::vector<Vec3> carried(phases.size(), Vec3::Zero());  // along the ground, into each contact from the last
+  for (size_t pi = 0; pi < phases.size(); ++pi) {
+    const Phase& ph = phases[pi];
+    // The swing before a contact releases at most as much of the last contact's displacement
+    // along the ground as the input ankle travels in it; the rest is carried into this contact,
+    // which comes down that much nearer to where the last one held the foot, and a later swing
+    // makes it up. A foot that shuffles after a turn on the spot (CMU 131_01: the turn slid the
+    // input ball 9.5 cm, and the ankle then travels 1 cm in a two-frame lift) popped by the whole
+    // displacement in those two frames.
+    Vec3& carry = carried[pi];
+    if (pi > 0) {
+      const int e = phases[pi - 1].last;
+      float travel = 0.0f;
+      for (int f = e; f < ph.first; ++f) {
+        const Vec3 d = leg.ankle_position[f + 1] - leg.ankle_position[f];
+        travel += std::hypot(d.x(), d.z());
+      }
+      Vec3 d = contact_pos[e] - leg.ankle_position[e];
+      d.y() = 0.0f;
+      if (d.norm() > travel) carry = d * (1.0f - travel / d.norm());
+    }
     // Every run of a point being down inside the phase locks that point where it touched down.
     std::vector<Lock> locks;
     for (int k = 0; k < P; ++k)
@@ -188,7 +209,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     Vec3 normal;
     ground_y(ground, p0, options.project, floor.height(p0), &normal);
     const Quat slope = Quat::FromTwoVectors(floor.normal(), normal);  // at contact the foot takes the ground's slope
-    const Vec3 shift = step_clear_shift(leg, locks, s, ph.last, slope, ground, floor, options.project);
+    const Vec3 shift = carry + step_clear_shift(leg, locks, s, ph.last, slope, carry, ground, floor, options.project);
     // Across: the ankle is the weighted mean of what each lock asks for, each lock fading in
     // after its touch-down and out before its lift, so the foot rolls heel -> ball -> toe
     // without jumps and a single point down is held exactly.
@@ -438,16 +459,25 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     if (gap <= 0) continue;
     const bool has_prev = i > 0, has_next = i < phases.size();
     const int e = has_prev ? phases[i - 1].last : 0, s = has_next ? phases[i].first : 0;
-    const Vec3 d_prev = has_prev ? Vec3(contact_pos[e] - leg.ankle_position[e]) : Vec3::Zero();
-    const Vec3 d_next = has_next ? Vec3(contact_pos[s] - leg.ankle_position[s]) : Vec3::Zero();
+    // What the next contact carried from the last is held across the gap, not blended.
+    const Vec3 common = has_prev && has_next ? carried[i] : Vec3::Zero();
+    const Vec3 d_prev = has_prev ? Vec3(contact_pos[e] - leg.ankle_position[e] - common) : Vec3::Zero();
+    const Vec3 d_next = has_next ? Vec3(contact_pos[s] - leg.ankle_position[s] - common) : Vec3::Zero();
     const Quat r_prev = has_prev ? Quat(contact_rot[e] * leg.ankle_rotation[e].inverse()) : Quat::Identity();
     const Quat r_next = has_next ? Quat(contact_rot[s] * leg.ankle_rotation[s].inverse()) : Quat::Identity();
-    const int n_out = std::min(options.blend_out, gap), n_in = std::min(options.blend_in, gap);
+    // The blends run over the frames in which the input foot moves: slow frames at either end
+    // of the gap still count as the contact's (issue 4), so they keep its displacement.
+    int m0 = gap_first, m1 = gap_last;
+    while (m0 <= gap_last && slow(m0)) ++m0;
+    while (m1 >= gap_first && slow(m1)) --m1;
+    if (m0 > m1) m0 = gap_first, m1 = gap_last;  // slow throughout: the contacts agree along the ground (carry above)
+    const int moving = m1 - m0 + 1;
+    const int n_out = std::min(options.blend_out, moving), n_in = std::min(options.blend_in, moving);
     for (int f = gap_first; f <= gap_last; ++f) {
-      const float w_out = has_prev && n_out > 0 ? 1.0f - smoothstep(float(f - e) / (n_out + 1)) : 0.0f;
-      const float w_in = has_next && n_in > 0 ? smoothstep(1.0f - float(s - f) / (n_in + 1)) : 0.0f;
+      const float w_out = !has_prev ? 0.0f : f < m0 ? 1.0f : n_out > 0 ? 1.0f - smoothstep(float(f - m0 + 1) / (n_out + 1)) : 0.0f;
+      const float w_in = !has_next ? 0.0f : f > m1 ? 1.0f : n_in > 0 ? smoothstep(1.0f - float(m1 - f + 1) / (n_in + 1)) : 0.0f;
       const float keep = (1.0f - w_in) * w_out;
-      out.position[f] = leg.ankle_position[f] + keep * d_prev + w_in * d_next;
+      out.position[f] = leg.ankle_position[f] + common + keep * d_prev + w_in * d_next;
       // Height changes across the whole swing, so a foot climbs (or descends) a step while it
       // travels instead of in the last blend frames.
       if (has_prev && has_next) {

@@ -36,6 +36,10 @@ struct LegMotion {
   // to the toe bend (a tip the capture curls into the floor would lift the locked foot).
   int bent_toe = -1;
   int bent_toe_ball = -1;  // the slot of the ball joint it hangs from
+  // #frames (or empty): inside a stretch in which one of the points moves slower than 0.15 m/s
+  // horizontally in the input for more than 5 frames, which issue 4 counts as a contact. The
+  // blends out of and into a contact run outside those frames.
+  std::vector<uint8_t> slow;
 };
 
 struct AnkleTargets {
