@@ -53,12 +53,15 @@ void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& 
   const Vec3 iu = input.position(f, leg.upper), ik = input.position(f, leg.knee), ia = input.position(f, leg.ankle);
   const Vec3 bend_in = (ik - iu).cross(ia - ik);
   const Vec3 have = (k - u) - axis * (k - u).dot(axis);
-  if (bend_in.norm() < 1e-3f * leg.length * leg.length || have.norm() < 1e-3f * leg.length) return;  // straight
-  const Vec3 want = axis.cross(bend_in.normalized());
-  const float angle = std::atan2(axis.dot(have.cross(want)), have.dot(want));
-  const Quat turn(Eigen::AngleAxisf(angle, axis));
-  set_model_rotation(sk, model, leg.upper, turn * rotation_of(model[leg.upper]), local);
-  local_to_model(sk, local, model);
+  if (bend_in.norm() >= 1e-3f * leg.length * leg.length && have.norm() >= 1e-3f * leg.length) {  // else straight
+    const Vec3 want = axis.cross(bend_in.normalized());
+    const float angle = std::atan2(axis.dot(have.cross(want)), have.dot(want));
+    const Quat turn(Eigen::AngleAxisf(angle, axis));
+    set_model_rotation(sk, model, leg.upper, turn * rotation_of(model[leg.upper]), local);
+    local_to_model(sk, local, model);
+  }
+  // Also on a straight leg: FABRIK's own foot rotation turned a standing foot 4 degrees off its
+  // locks (CMU 131_01 standing at the end on the slope: the ball slid 5.6 mm).
   local[leg.ankle].rotation = (rotation_of(model[leg.knee]).inverse() * ankle_model_rot).normalized();
 }
 

@@ -262,6 +262,16 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
       rigid_weights(f, count, w1, w2);
       auto fit_weight = [&](const Lock& l) { return weight(l, f) * (l.point == leg.bent_toe ? 1.0f - std::min(1.0f, w2) : 1.0f); };
       const float hold = toe_hold(f, count);
+      // The ball's lock while it is down (and over the blend frames after): the tip's reach
+      // along the ground from it is the two locks' distance.
+      const Lock* ball_lock = nullptr;
+      float reach_share = 0.0f;
+      for (size_t i = 0; i < count; ++i) {
+        const Lock& l = locks[i];
+        if (l.point != leg.bent_toe_ball || f < l.first) continue;
+        const float c = f <= l.last ? 1.0f : 1.0f - smoothstep(float(f - l.last) / float(B + 1));
+        if (c > reach_share) reach_share = c, ball_lock = &l;
+      }
       auto offset = [&](const Lock& l) -> Vec3 {
         const std::vector<Vec3>& o = leg.point_offset[l.point];
         if (l.point != leg.bent_toe) return o[f];
@@ -270,9 +280,22 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         const Vec3 ball = leg.point_offset[leg.bent_toe_ball][f];
         const Vec3 bend = q * (o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]) - ball);
         const Vec3 heading = q * (o[f] + hold * (o[l.first] - o[f]) - ball);
-        const float h = std::hypot(bend.x(), bend.z()), g = std::hypot(heading.x(), heading.z());
+        float h = std::hypot(bend.x(), bend.z());
+        const float g = std::hypot(heading.x(), heading.z()), r = bend.norm();
         if (h < 1e-6f || g < 1e-6f) return Vec3(o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]));
-        const Vec3 turned(heading.x() * h / g, bend.y(), heading.z() * h / g);
+        // While the ball is down too, the toe bends so that the tip reaches its lock from the
+        // ball's: the input's own toe bend (CMU 131_01 curls the toe as the heel lifts) would
+        // otherwise pull the ball 5 mm off its lock as the tip's weight grows.
+        float y = bend.y();
+        if (ball_lock) {
+          const Vec3 d = l.at - ball_lock->at;
+          const float reach = std::hypot(d.x(), d.z());
+          if (reach < r) {
+            h += reach_share * (reach - h);
+            y = std::copysign(std::sqrt(std::max(0.0f, r * r - h * h)), bend.y());
+          }
+        }
+        const Vec3 turned(heading.x() * h / g, y, heading.z() * h / g);
         return Vec3(ball + q.inverse() * turned);
       };
       for (size_t i = 0; i < count; ++i) {
