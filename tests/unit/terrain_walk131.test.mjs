@@ -1,7 +1,6 @@
 // The second real walk of issue 4's quality figures: CMU 131_01, a stylised start-walk-stop in
 // the 3ds Max release (LeftHip/LeftKnee/LeftAnkle/LeftToe, 994 frames, no T-pose frame, hips low),
 // over the same generated grounds as CMU 02_01 (terrain_adapt.test.mjs), used where it stands.
-// Targets the pipeline does not reach yet are `it.fails` with the measured value.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { hasData, readData } from './data.mjs';
@@ -83,10 +82,10 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(worst).toBeLessThan(0.01);
   });
 
-  it('flat: contact error and drift no worse than after the toe fixes (0.33 cm, 0.97 cm; 2.24 cm, 1.14 cm before them, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
+  it('flat: contact error and drift no worse than now (0.21 cm, 0.44 cm; 0.33 cm, 0.97 cm before the roll and toe-reach fixes, 2.24 cm, 1.14 cm before the toe fixes, 6.5 cm, 2.6 cm before the ball-roll fixes)', () => {
     const m = runs.flat.report.metrics;
-    expect(m.maxContactError).toBeLessThan(0.005);
-    expect(m.maxDrift).toBeLessThan(0.0105);
+    expect(m.maxContactError).toBeLessThan(0.003);
+    expect(m.maxDrift).toBeLessThan(0.005);
   });
 
   it.each(Object.keys(grounds))('%s: every ankle on its target within the IK tolerance, as the report counts it', (name) => {
@@ -153,20 +152,35 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(m.maxSink).toBeLessThan(0.01);
   });
 
-  // The target of the issue not reached on this clip (measured at this commit, mm).
+  // The issue's contact and drift targets (measured at this commit, mm).
   it.each(Object.keys(grounds))('%s: in contact every foot joint within 1 cm of its clearance', (name) => {
-    // 2.8-3.8 mm. Before: 22.4-33.3 mm (the toe tips the capture curls 3-6 cm into the floor, held
+    // 2.1 mm (3.3-3.8 before a straight leg's ankle took its target rotation). Before: 22.4-33.3 mm (the toe tips the capture curls 3-6 cm into the floor, held
     // under by a bend limited to 30° of the input's; tips that never come down as one-frame
     // contacts), then 12.5-13.1 (the right ball as its foot turned up about it for the curled tip,
     // the heel into the ground and the lift raising the ball)
     expect(runs[name].report.metrics.maxContactError).toBeLessThan(0.01);
   });
-  it.fails.each(Object.keys(grounds))('target: %s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // flat / stairs 9.6-9.7, slope 9.6, bumps 9.0: the left heel as it lifts at frame 632 (a
-    // rigid foot rolling onto its locked ball takes the rising heel towards the ball; the input's
-    // heel moves 18.9 mm in that stretch) and as it touches down for 7 frames right after a turn on
-    // the spot (491-501, 8.9); the toe tips at most 6.2 (11.4-13.4 before the toe bend held them
-    // where the foot is planted); 10.7-11.2 before the tip gave way to heel and ball
+
+  it.each(Object.keys(grounds))('%s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
+    // 4.4 mm on every ground (the right heel turning on its ball, frames 413-436). Before:
+    // 9.0-9.7 (the left heel at lift-off, frame 632, as the input rolled the planted foot and
+    // turned its toe sideways; the same heel touching down right after the turn on the spot,
+    // 491-501), 10.7-13.5 before the toe tips gave way to heel and ball.
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
+  });
+
+  it('after the turn on the spot the foot shuffles without a pop', () => {
+    // Left foot, frames 381-489: the input ball slides 9.5 cm while down, and the foot lifts for
+    // two frames only (the ankle travels 1 cm) before the heel comes down. The lock's displacement
+    // was released in those two frames, 46-50 mm per frame over the input's step; it is now
+    // carried into the next contact and released in the next swing.
+    const { asset, report } = runs.flat;
+    const names = asset.info.jointNames, J = names.length;
+    const j = names.indexOf(report.legs[0].ankle), pin = input.modelPositions(0), pout = asset.modelPositions(0);
+    const step = (p, f) => Math.hypot(p[3 * (f * J + j)] - p[3 * ((f - 1) * J + j)], p[3 * (f * J + j) + 2] - p[3 * ((f - 1) * J + j) + 2]);
+    let most = 0;
+    for (let f = 486; f <= 500; f++) most = Math.max(most, step(pout, f) - step(pin, f));
+    expect(report.legs[0].ankle).toBe('LeftAnkle');
+    expect(most).toBeLessThan(0.01);
   });
 });

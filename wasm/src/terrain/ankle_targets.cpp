@@ -103,7 +103,8 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
 // points[k] now, to heights[k], as a least-squares fit (weights[k]) with the held height
 // change `lift`; roll is damped where the points lie nearly on one line. Returns (pitch, roll, lift).
 Vec3 foot_plane_fit(const std::vector<Vec3>& points, const std::vector<float>& heights,
-                    const std::vector<float>& weights, const Vec3& centre, const Vec3& along, const Vec3& side) {
+                    const std::vector<float>& weights, const Vec3& centre, const Vec3& along, const Vec3& side,
+                    float roll_to = 0.0f) {
   Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
   Eigen::Vector3f b = Eigen::Vector3f::Zero();
   for (size_t k = 0; k < points.size(); ++k) {
@@ -114,6 +115,7 @@ Vec3 foot_plane_fit(const std::vector<Vec3>& points, const std::vector<float>& h
   }
   A(0, 0) += 1e-6f;  // (1 mm / m)^2: one point down leaves the input's pitch
   A(1, 1) += 4e-4f;  // (2 cm)^2: roll only where the down points span the foot's width
+  b(1) += 4e-4f * roll_to;
   A(2, 2) += 1e-9f;
   const Eigen::Vector3f x = A.ldlt().solve(b);
   return x.allFinite() ? Vec3(x[0], x[1], x[2]) : Vec3::Zero();
@@ -369,6 +371,12 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     // slope a turn about the centre moves the points along the ground too (by the turn times
     // their height over the centre), which would slide the locked points.
     Vec3 held = Vec3::Zero();  // (pitch, roll) correction on the last frame with 2+ points down
+    // While two rigid points (heel and ball) hold the foot, it keeps the roll it had when the
+    // second came down: the roll is damped towards that instead of the input's. The ball sits
+    // over the heel-toe line (2.6 cm on CMU 131_01), so the input rolling the planted foot moved
+    // the ball sideways against the heel, and the fit turned the foot about the vertical by up
+    // to 2.3 degrees as the heel's lock faded (the heel moved 5 mm before it lifted).
+    Vec3 side_ref = Vec3::Zero();  // the foot's side axis then, in the foot's frame
     bool has_held = false;
     float toe_share = 1.0f;    // the bent toe's weight in the fit: once out, it stays out while others are down
     for (int f = s; f <= ph.last; ++f) {
@@ -425,13 +433,18 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
           if (in_fit(l)) pts[0] = point_at(l.point, f, a, q);
       }
       Vec3 total = Vec3::Zero();
+      if (others < 2) side_ref = Vec3::Zero();
+      auto roll_back = [&]() {  // the roll that levels the side axis heel and ball came down with
+        if (side_ref == Vec3::Zero()) return 0.0f;
+        return -std::asin(std::clamp(Vec3(q * side_ref).y(), -1.0f, 1.0f));
+      };
       for (int pass = 0; pass < 2; ++pass) {
         std::vector<Vec3> all = pts;
         std::vector<float> target = heights, w_all = weights;
         if (pts.size() == 1 && !ramps.empty()) {  // where the down point alone would put the others
           Vec3 a1 = a;
           Quat q1 = q;
-          const Vec3 x = foot_plane_fit(pts, heights, weights, c, along, side);
+          const Vec3 x = foot_plane_fit(pts, heights, weights, c, along, side, roll_back());
           turn_foot(x, c, along, side, a1, q1);
           a1.y() += x.z();
           for (const auto& [l, w] : ramps) {
@@ -441,7 +454,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
             w_all.push_back(1.0f);
           }
         }
-        const Vec3 x = foot_plane_fit(all, target, w_all, c, along, side);
+        const Vec3 x = foot_plane_fit(all, target, w_all, c, along, side, roll_back());
         turn_foot(x, c, along, side, a, q);
         a.y() += x.z();
         refit();
@@ -451,6 +464,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
           if (in_fit(l)) pts[i++] = point_at(l.point, f, a, q);
       }
       if (pts.size() >= 2) held = total, has_held = true;
+      if (others >= 2 && side_ref == Vec3::Zero()) side_ref = q.inverse() * side;
       // A point touching down is locked where the tilted foot puts it, not where the untilted
       // fit did, so the foot does not slide onto the lock as its weight grows.
       // While two rigid points hold the foot, the bent toe's lock follows the tip of the rigid
