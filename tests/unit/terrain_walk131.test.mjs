@@ -129,7 +129,7 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
       }
     }
     expect(stretches).toBeGreaterThan(10);
-    expect(worst).toBeLessThan(0.0075); // 6.3-6.6 mm (22 stretches)
+    expect(worst).toBeLessThan(0.004); // 0.8-2.6 mm (6.3-6.6 before the roll and toe-reach fixes)
   });
 
   it('turning on the ball as the toe tip lifts, the foot does not swing round at once', () => {
