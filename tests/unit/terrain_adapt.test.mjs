@@ -113,6 +113,24 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     // touching down is locked where the tilted foot puts it (6.7 mm on the slope, 8.9 on bumps before).
     expect(Math.max(runs['slope 12°'].report.metrics.maxDrift, runs.bumps.report.metrics.maxDrift)).toBeLessThan(0.005);
   });
+  it('bumps are one level: a planted foot is not moved along its length to a crest or trough', () => {
+    // How far a contact holds the ankle from the input's, along the ground: 6.7 cm on flat ground
+    // (the input's feet slide), 7.7 cm on bumps. The step-edge move took the plain spread of the
+    // ground's heights under the foot for two levels and moved the right foot 19 cm to a flat
+    // spot; its swing then made that up at 6 cm per frame.
+    const most = (name) => {
+      const { asset, report } = runs[name];
+      const names = asset.info.jointNames, J = names.length, n = asset.info.clips[0].frames, pin = input.modelPositions(0);
+      let m = 0;
+      report.legs.forEach((leg, l) => {
+        const j = names.indexOf(leg.ankle), t = report.ankleTargets[l];
+        for (let f = 0; f < n; f++)
+          if (report.pivots[l][f] >= 0) m = Math.max(m, Math.hypot(t[3 * f] - pin[3 * (f * J + j)], t[3 * f + 2] - pin[3 * (f * J + j) + 2]));
+      });
+      return m;
+    };
+    expect(most('bumps')).toBeLessThan(most('flat') + 0.03);
+  });
   it('stairs down without a foot joint inside a step (a foot across an edge moves clear of it)', () => {
     expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
   });

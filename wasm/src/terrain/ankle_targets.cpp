@@ -64,20 +64,36 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
   const float margin = 0.015f;
   const Vec3 side = along.cross(Vec3::UnitY());
   const Vec3 around[] = {Vec3::Zero(), along * margin, -along * margin, side * margin, -side * margin};
+  // Levels are told apart from the plane that best fits the ground under the down points, so a
+  // smooth slope or bump is one level: measured as the plain spread of heights, a foot on the
+  // bumps' flanks (5 cm over 1 m) was moved up to 30 cm to a crest or trough, and its swing then
+  // made that up at 6 cm per frame (CMU 02_01).
   auto fits = [&](const Vec3& shift, float& spread) {
-    float lo = 1e30f, hi = -1e30f;
+    const Vec3 o = down[0] + shift;  // the plane's origin
+    std::vector<Vec3> samples;
+    Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f b = Eigen::Vector3f::Zero();
     for (const Vec3& x : down)
       for (const Vec3& m : around) {
         const Vec3 y = x + shift + m;
-        const float g = ground_y(ground, y, project, floor.height(y));
-        lo = std::min(lo, g), hi = std::max(hi, g);
+        const Vec3 s(y.x(), ground_y(ground, y, project, floor.height(y)), y.z());
+        const Eigen::Vector3f row(1.0f, s.x() - o.x(), s.z() - o.z());
+        A += row * row.transpose();
+        b += row * s.y();
+        samples.push_back(s);
       }
+    A(1, 1) += 1e-6f, A(2, 2) += 1e-6f;
+    Eigen::Vector3f plane = A.ldlt().solve(b);
+    if (!plane.allFinite()) plane = Eigen::Vector3f(samples[0].y(), 0.0f, 0.0f);
+    auto level = [&](const Vec3& y) { return plane[0] + plane[1] * (y.x() - o.x()) + plane[2] * (y.z() - o.z()); };
+    float lo = 1e30f, hi = -1e30f;
+    for (const Vec3& s : samples) lo = std::min(lo, s.y() - level(s)), hi = std::max(hi, s.y() - level(s));
     spread = hi - lo;
     if (spread >= 0.02f) return false;
     for (const Up& u : up)
       for (const Vec3& m : around) {  // the margin too: a toe sweeping past a riser's top edge
         const Vec3 y = u.p + shift + m;
-        if (ground_y(ground, y, project, floor.height(y)) > hi + std::max(0.0f, u.above) + 0.01f) return false;
+        if (ground_y(ground, y, project, floor.height(y)) > level(y) + hi + std::max(0.0f, u.above) + 0.01f) return false;
       }
     return true;
   };
