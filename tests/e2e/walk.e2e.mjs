@@ -136,7 +136,7 @@ describe('walk view', () => {
     await page.selectOption('[data-terrain="kind"] select', 'slope');
     const slope = await adaptedAfter(page, before.adapts);
     expect(Math.abs(slope.rootY - before.rootY)).toBeGreaterThan(0.05);
-    expect(await page.evaluate(() => __stages)).toEqual(expect.arrayContaining(['waiting', 'ground', 'adapting', 'exporting']));
+    expect(await page.evaluate(() => __stages)).toEqual(expect.arrayContaining(['waiting', 'ground', 'adapting', 'copying the result']));
     expect(await page.locator('#adapt-status').isHidden()).toBe(true);
     // A second edit while the first one is in the worker: the result shown is the last edit's.
     const seen = await page.evaluate(() => __stages.length);

@@ -60,7 +60,7 @@ describe('walk view worker', () => {
     // The page read the file once, for its own view; the adapted clip came as the worker's arrays.
     expect(await filesRead(page)).toBe(read + 1);
     const w = await watched(page);
-    expect(w.stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
+    expect(w.stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'copying the result']);
     expect(await page.locator('#adapt-status').isHidden()).toBe(true);
     expect(await notices(page, 'error')).toEqual([]);
 
@@ -102,7 +102,7 @@ describe('walk view worker', () => {
     expect(r.adaptedIn).toBe('worker');
     expect(await filesRead(page)).toBe(read + 1);
     expect(r.metrics.maxDrift).toBeLessThan(0.01);
-    expect((await watched(page)).stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'exporting']);
+    expect((await watched(page)).stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'copying the result']);
     await page.close();
   });
 

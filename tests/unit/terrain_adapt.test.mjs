@@ -131,6 +131,17 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     };
     expect(most('bumps')).toBeLessThan(most('flat') + 0.03);
   });
+  it('bumps: the foot rolls from its ball onto the toe tip without a drop (right foot, frames 276-285)', () => {
+    // The ball lifts before the tip. While the ball held the foot alone the toe bend rested the
+    // tip; back in the fit alone, the tip put the input's bent toe on its height at once: the
+    // ankle target dropped 8 mm and turned up about the tip, 29 mm along the ground in one frame.
+    const { report } = runs.bumps;
+    const t = report.ankleTargets[1];
+    let most = 0;
+    for (let f = 277; f <= 285; f++) most = Math.max(most, Math.hypot(t[3 * f] - t[3 * f - 3], t[3 * f + 1] - t[3 * f - 2], t[3 * f + 2] - t[3 * f - 1]));
+    expect(report.legs[1].ankle).toBe('RightFoot');
+    expect(most).toBeLessThan(0.015);
+  });
   it('stairs down without a foot joint inside a step (a foot across an edge moves clear of it)', () => {
     expect(runs['stairs down'].report.metrics.maxSink).toBeLessThan(0.01);
   });

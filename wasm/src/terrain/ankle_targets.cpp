@@ -395,6 +395,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     Vec3 side_ref = Vec3::Zero();  // the foot's side axis then, in the foot's frame
     bool has_held = false;
     float toe_share = 1.0f;    // the bent toe's weight in the fit: once out, it stays out while others are down
+    const Lock* last_alone = nullptr;  // the rigid point that last held the foot alone, the toe released
     for (int f = s; f <= ph.last; ++f) {
       Vec3& a = contact_pos[f];
       Quat& q = contact_rot[f];
@@ -480,6 +481,17 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
           if (in_fit(l)) pts[i++] = point_at(l.point, f, a, q);
       }
       if (pts.size() >= 2) held = total, has_held = true;
+      // The bent toe's tip back in the fit alone after a release (the ball lifted last) would put
+      // the input's bent toe on its height at once: the foot dropped 8 mm in one frame and turned
+      // up about the tip, 29 mm along the ground (CMU 02_01 on the bumps). The height moves there
+      // over the blend frames from where the lifted point's lock held it.
+      if (release) last_alone = nullptr;
+      for (const Lock& l : locks)
+        if (release && in_fit(l)) last_alone = &l;
+      if (others == 0 && last_alone && f > last_alone->last && f <= last_alone->last + B) {
+        const float held_y = a.y() + last_alone->at.y() - point_at(last_alone->point, f, a, q).y();
+        a.y() += (1.0f - smoothstep(float(f - last_alone->last) / float(B + 1))) * (held_y - a.y());
+      }
       if (others >= 2 && side_ref == Vec3::Zero()) side_ref = q.inverse() * side;
       // A point touching down is locked where the tilted foot puts it, not where the untilted
       // fit did, so the foot does not slide onto the lock as its weight grows.
@@ -525,7 +537,22 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     while (m1 >= gap_first && slow(m1)) --m1;
     if (m0 > m1) m0 = gap_first, m1 = gap_last;  // slow throughout: the contacts agree along the ground (carry above)
     const int moving = m1 - m0 + 1;
-    const int n_out = std::min(options.blend_out, moving), n_in = std::min(options.blend_in, moving);
+    // A displacement that the blend frames would release faster than the input ankle moves (a
+    // foot moved 20 cm off a step edge, released over 8 frames: 35 mm/frame over the input's
+    // step, CMU 131_01 on the stairs) takes more of the swing, so the foot moves at most about
+    // twice as fast as the input's (smoothstep's steepest slope is 1.5 times its mean).
+    float travel = 0.0f;
+    for (int f = m0; f <= m1 && f > 0; ++f) {
+      const Vec3 d = leg.ankle_position[f] - leg.ankle_position[f - 1];
+      travel += std::hypot(d.x(), d.z());
+    }
+    auto frames_for = [&](const Vec3& d, int blend) {
+      const float release = std::hypot(d.x(), d.z()), step = travel / float(std::max(1, moving));
+      const int need = step > 1e-6f ? static_cast<int>(std::ceil(1.5f * release / step)) : blend;
+      return std::min(std::max(blend, need), moving);
+    };
+    const int n_out = has_prev ? frames_for(d_prev, options.blend_out) : 0;
+    const int n_in = has_next ? frames_for(d_next, options.blend_in) : 0;
     for (int f = gap_first; f <= gap_last; ++f) {
       const float w_out = !has_prev ? 0.0f : f < m0 ? 1.0f : n_out > 0 ? 1.0f - smoothstep(float(f - m0 + 1) / (n_out + 1)) : 0.0f;
       const float w_in = !has_next ? 0.0f : f > m1 ? 1.0f : n_in > 0 ? smoothstep(1.0f - float(m1 - f + 1) / (n_in + 1)) : 0.0f;

@@ -72,7 +72,7 @@ function coreTags(core, asset, clip, params, tags) {
  * Adapts clip `clip` of `asset` onto the terrain state `terrain` with the terrain parameters
  * `params` ({ 'terrain.x': v }) → { ok, local: Float32Array #frames*#J*10 (the adapted clip,
  * clipLocal's layout), report, groundMesh: { positions, indices } } or { ok: false, error }.
- * stage(name) is called as each stage starts ('ground', 'adapting', 'exporting').
+ * stage(name) is called as each stage starts ('ground', 'adapting', 'copying the result').
  */
 export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, stage = () => {}) {
   stage('ground');
@@ -83,7 +83,7 @@ export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, st
   const r = adapt(core, asset, g.ground, { clip, params, tags: coreTags(core, asset, clip, params, terrain.tags) });
   if (!g.shared) g.ground.dispose();
   if (!r.ok) return { ok: false, error: `Adapting to the terrain failed: ${r.error}` };
-  stage('exporting');
+  stage('copying the result');
   const local = r.asset.clipLocal(0);
   r.asset.dispose();
   return { ok: true, local, report: r.report, groundMesh };
