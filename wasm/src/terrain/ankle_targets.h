@@ -1,6 +1,7 @@
 // Ankle targets by foot-step phase (§4.1.3): foot up keeps every foot point at least its
 // clearance over the ground under it; into and out of foot down blend the displacement to the
-// contact target over a number of frames [Kovar et al. 2002]; foot down locks the joint in
+// contact target over a number of frames [Kovar et al. 2002], while the input foot moves, and a
+// swing that is too short for the displacement carries the rest into the next contact; foot down locks the joint in
 // contact (no sliding) and rolls the foot about it, heel -> ball -> toe, tilted onto the plane
 // of its down points at their clearances (the rotation between the foot planes). At contact the
 // foot takes the ground's slope; a foot across a step edge moves along its length onto one tread.
