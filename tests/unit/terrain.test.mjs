@@ -172,6 +172,17 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
     asset.dispose();
   });
 
+  it.skipIf(!hasData)('131_01 (120 fps): no contact of 1-2 frames is left after the settle trim; the Fox (24 fps) keeps its short ones', async () => {
+    // The right heel came down for frames 436-437 as the foot turned on its ball (trimmed from a
+    // longer run that hovered over the settle height): its lock jumped the foot 4.5 mm.
+    const { core, asset } = await load('mocap/cmu_131_01_start_walk_stop.bvh');
+    const an = analyse(core, asset);
+    const shortest = Math.min(...an.points.flatMap((p) => p.ranges.map(([a, b]) => b - a + 1)));
+    expect(shortest).toBeGreaterThanOrEqual(3);
+    asset.dispose();
+    // The Fox's own test (terrain_adapt.test.mjs) asserts a contact on every paw point.
+  });
+
   it.skipIf(!hasData)('detached foot controllers (Quaternius Foot.L beside UpperLeg.L > LowerLeg.L) map to their leg', async () => {
     const { core, asset } = await load('gltf/Quaternius_robot.glb');
     const clip = asset.info.clips.findIndex((c) => c.name === 'Robot_Walking');

@@ -162,7 +162,8 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
   });
 
   it.each(Object.keys(grounds))('%s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
-    // 4.4 mm on every ground (the right heel turning on its ball, frames 413-436). Before:
+    // 2.9 mm on every ground; 4.4 before 1-2-frame contacts were dropped (the right heel down
+    // for frames 436-437 as the foot turned on its ball). Before:
     // 9.0-9.7 (the left heel at lift-off, frame 632, as the input rolled the planted foot and
     // turned its toe sideways; the same heel touching down right after the turn on the spot,
     // 491-501), 10.7-13.5 before the toe tips gave way to heel and ball.

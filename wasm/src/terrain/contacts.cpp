@@ -35,8 +35,13 @@ void detect_contacts(const std::vector<std::vector<Vec3>>& tracks, const std::ve
         std::fill(down.begin() + r.first, down.begin() + r.last + 1, 0);
         continue;
       }
-      for (int f = r.first; f < lo && heights[k][f] > options.settle_height; ++f) down[f] = 0;
-      for (int f = r.last; f > lo && heights[k][f] > options.settle_height; --f) down[f] = 0;
+      int a = r.first, b = r.last;
+      while (a < lo && heights[k][a] > options.settle_height) down[a++] = 0;
+      while (b > lo && heights[k][b] > options.settle_height) down[b--] = 0;
+      // Trimmed shorter than the median filter lets a run be, and under 25 ms: a flicker, not a
+      // step (a heel down for 2 frames at 120 fps while CMU 131_01 turns on its ball jumped the
+      // foot 4.5 mm). At 24 fps 2 frames are a real step (the Fox's).
+      if (b - a + 1 < half + 1 && (b - a + 1) < 0.025f * fps) std::fill(down.begin() + a, down.begin() + b + 1, 0);
     }
   }
   for (const ContactTag& t : tags) {
