@@ -4,17 +4,9 @@
 #include <cmath>
 
 #include "../core/fk.h"
+#include "blend_math.h"
 
 namespace rigless {
-namespace {
-
-float smoothstep(float x) {
-  x = std::clamp(x, 0.0f, 1.0f);
-  return x * x * (3.0f - 2.0f * x);
-}
-
-
-}  // namespace
 
 int bendable_toe(const Skeleton& sk, const Leg& leg) {
   int ball = -1, toe = -1;
