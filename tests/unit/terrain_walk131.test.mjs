@@ -170,6 +170,20 @@ describe.skipIf(!hasData)('adapt: CMU 131_01 start-walk-stop over generated grou
     expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
   });
 
+  it('stairs up: a foot moved off a step edge is released over more of its swing', () => {
+    // Right foot, frames 700-720: its contact was moved 20 cm along its length off a step edge.
+    // Released over the 8 blend frames, the ankle outran the input's by 35 mm per frame; the
+    // blend now takes as many frames as keep it to about twice the input ankle's speed.
+    const { asset, report } = runs['stairs up'];
+    const names = asset.info.jointNames, J = names.length;
+    const j = names.indexOf('RightAnkle'), pin = input.modelPositions(0), pout = asset.modelPositions(0);
+    const step = (p, f) => Math.hypot(p[3 * (f * J + j)] - p[3 * ((f - 1) * J + j)], p[3 * (f * J + j) + 2] - p[3 * ((f - 1) * J + j) + 2]);
+    let most = 0;
+    for (let f = 700; f <= 720; f++) most = Math.max(most, step(pout, f) - step(pin, f));
+    expect(report.legs.map((l) => l.ankle)).toContain('RightAnkle');
+    expect(most).toBeLessThan(0.03); // 24 mm
+  });
+
   it('after the turn on the spot the foot shuffles without a pop', () => {
     // Left foot, frames 381-489: the input ball slides 9.5 cm while down, and the foot lifts for
     // two frames only (the ankle travels 1 cm) before the heel comes down. The lock's displacement
