@@ -279,6 +279,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   ao.first = an.first_frame;
   ao.toe_limit = ToeBendOptions{}.limit;
   int k0 = 0;
+  std::vector<std::vector<uint8_t>> slow(an.down.size());  // #points x #frames: in a slow stretch of the input
   for (int l = 0; l < L; ++l) {
     const Leg& leg = fm.legs[l];
     const int P = static_cast<int>(leg.points.size());
@@ -295,9 +296,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     for (int i = 0; i < P && lm.bent_toe >= 0; ++i)
       if (leg.points[i].role == FootRole::ball) lm.bent_toe_ball = i;
     lm.slow.assign(n, 0);
-    for (const FootPoint& pt : leg.points)
-      for (const auto& [a, b] : slow_stretches(track_speed(point_track(motion, pt), fps, an.first_frame, true), an.first_frame, 0.15f, 5))
-        std::fill(lm.slow.begin() + a, lm.slow.begin() + b + 1, 1);
+    for (int i = 0; i < P; ++i) {
+      slow[k0 + i] = slow_frames(motion, leg.points[i], an.first_frame);
+      for (int f = 0; f < n; ++f) lm.slow[f] |= slow[k0 + i][f];
+    }
     for (int f = 0; f < n; ++f) {
       const Vec3 a = motion.position(f, leg.ankle);
       const Quat q = motion.rotation(f, leg.ankle);
@@ -425,11 +427,9 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   for (int l = 0, k = 0; l < L; k += static_cast<int>(fm.legs[l].points.size()), ++l) {
     const int toe = bendable_toe(sk, fm.legs[l]);
     if (toe < 0) continue;
-    std::vector<uint8_t> planted(n), slow(n, 0);
+    std::vector<uint8_t> planted(n);
     for (int f = 0; f < n; ++f) planted[f] = targets[l].pivot[f] >= 0;
-    const std::vector<float> speed = track_speed(point_track(motion, fm.legs[l].points[toe]), fps, an.first_frame, true);
-    for (const auto& [a, b] : slow_stretches(speed, an.first_frame, 0.15f, 5)) std::fill(slow.begin() + a, slow.begin() + b + 1, 1);
-    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, slow, an.clearance[k + toe], *ground, an.floor, tb,
+    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, slow[k + toe], an.clearance[k + toe], *ground, an.floor, tb,
              out.clip);
   }
   out.ms_ik = static_cast<float>(now_ms() - t2);

@@ -62,6 +62,7 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
   auto fits = [&](const Vec3& shift, float& spread) {
     const Vec3 o = down[0] + shift;  // the plane's origin
     std::vector<Vec3> samples;
+    samples.reserve(down.size() * 5);
     Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
     Eigen::Vector3f b = Eigen::Vector3f::Zero();
     for (const Vec3& x : down)
@@ -176,11 +177,7 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
     Vec3& carry = ph.carried;
     if (pi > 0) {
       const int e = phases[pi - 1].last;
-      float travel = 0.0f;
-      for (int f = e; f < ph.first; ++f) {
-        const Vec3 d = leg.ankle_position[f + 1] - leg.ankle_position[f];
-        travel += std::hypot(d.x(), d.z());
-      }
+      const float travel = ground_travel(leg.ankle_position, e, ph.first);
       Vec3 d = contact_pos[e] - leg.ankle_position[e];
       d.y() = 0.0f;
       if (d.norm() > travel) carry = d * (1.0f - travel / d.norm());

@@ -1,6 +1,8 @@
 // Small shared helpers of the foot stages: the blend curve and the ground's height under a point.
 #pragma once
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "../ground/ground.h"
 
@@ -17,6 +19,13 @@ inline float ground_y(const Ground& g, const Vec3& p, const ProjectOptions& o, f
   const GroundHit h = project_to_ground(g, p, o);
   if (normal) *normal = h.hit ? h.normal : Vec3::UnitY();
   return h.hit ? h.point.y() : fallback;
+}
+
+// Length along the ground of the path track[first] .. track[last].
+inline float ground_travel(const std::vector<Vec3>& track, int first, int last) {
+  float t = 0.0f;
+  for (int f = std::max(first, 0); f < last; ++f) t += std::hypot(track[f + 1].x() - track[f].x(), track[f + 1].z() - track[f].z());
+  return t;
 }
 
 }  // namespace rigless

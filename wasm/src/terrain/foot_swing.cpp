@@ -38,11 +38,7 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
     // foot moved 20 cm off a step edge, released over 8 frames: 35 mm/frame over the input's
     // step, CMU 131_01 on the stairs) takes more of the swing, so the foot moves at most about
     // twice as fast as the input's (smoothstep's steepest slope is 1.5 times its mean).
-    float travel = 0.0f;
-    for (int f = m0; f <= m1 && f > 0; ++f) {
-      const Vec3 d = leg.ankle_position[f] - leg.ankle_position[f - 1];
-      travel += std::hypot(d.x(), d.z());
-    }
+    const float travel = ground_travel(leg.ankle_position, m0 - 1, m1);
     auto frames_for = [&](const Vec3& d, int blend) {
       const float release = std::hypot(d.x(), d.z()), step = travel / float(std::max(1, moving));
       const int need = step > 1e-6f ? static_cast<int>(std::ceil(1.5f * release / step)) : blend;

@@ -23,7 +23,7 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
         m.max_sink = std::max(m.max_sink, std::max(0.0f, c - h_out) - std::max(0.0f, c - h_in));
         if (in.down[k][f]) m.max_contact_error = std::max(m.max_contact_error, std::fabs(h_out - c));
       }
-      for (const auto& [s, e] : slow_stretches(track_speed(ta, a.fps, in.first, true), in.first, 0.15f, 5))
+      for (const auto& [s, e] : slow_stretches(track_speed(ta, a.fps, in.first, true), in.first, kSlowSpeed, kSlowLongerThan))
         for (int g = s; g <= e; ++g) {
           const Vec3 d = tb[g] - tb[s];
           m.max_drift = std::max(m.max_drift, std::hypot(d.x(), d.z()));

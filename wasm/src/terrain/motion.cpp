@@ -56,4 +56,12 @@ std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed,
   return out;
 }
 
+std::vector<uint8_t> slow_frames(const ClipMotion& motion, const FootPoint& point, int first) {
+  std::vector<uint8_t> out(motion.frames, 0);
+  for (const auto& [a, b] : slow_stretches(track_speed(point_track(motion, point), motion.fps, first, true), first,
+                                           kSlowSpeed, kSlowLongerThan))
+    std::fill(out.begin() + a, out.begin() + b + 1, 1);
+  return out;
+}
+
 }  // namespace rigless

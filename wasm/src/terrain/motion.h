@@ -1,6 +1,7 @@
 // A clip evaluated once: model-space matrices of every joint on every frame, and the tracks of
 // foot points the terrain stages read.
 #pragma once
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -33,5 +34,12 @@ std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int fi
 // Inclusive frame runs from `first` on in which speed stays under `below` for more than
 // `longer_than` frames: issue 4 counts each as a contact of the point (0.15 m/s, 5 frames).
 std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below, int longer_than);
+
+// Issue 4's contact rule for drift: a point slower than this horizontally for more than this many frames.
+constexpr float kSlowSpeed = 0.15f;
+constexpr int kSlowLongerThan = 5;
+
+// #frames flags, 1 inside the slow stretches of one foot point's horizontal track (issue 4's rule).
+std::vector<uint8_t> slow_frames(const ClipMotion& motion, const FootPoint& point, int first);
 
 }  // namespace rigless
