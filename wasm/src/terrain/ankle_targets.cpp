@@ -267,11 +267,12 @@ void ankle_targets(const LegMotion& leg, const Ground& ground, const CaptureFloo
         // The tip's bend (its rise over the ball) follows the rigid points' weight; its heading
         // about the vertical is held while one of them is down (see toe_hold).
         const Vec3 ball = leg.point_offset[leg.bent_toe_ball][f];
-        const Vec3 bend = q * (o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]) - ball);
+        const Vec3 bent = o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]);
+        const Vec3 bend = q * (bent - ball);
         const Vec3 heading = q * (o[f] + hold * (o[l.first] - o[f]) - ball);
         float h = std::hypot(bend.x(), bend.z());
         const float g = std::hypot(heading.x(), heading.z()), r = bend.norm();
-        if (h < 1e-6f || g < 1e-6f) return Vec3(o[f] + std::min(1.0f, w1) * (o[l.first] - o[f]));
+        if (h < 1e-6f || g < 1e-6f) return bent;
         // While the ball is down too, the toe bends so that the tip reaches its lock from the
         // ball's: the input's own toe bend (CMU 131_01 curls the toe as the heel lifts) would
         // otherwise pull the ball 5 mm off its lock as the tip's weight grows.
