@@ -40,7 +40,7 @@ describe('terrain parameters', () => {
     const registry = paramDefaults();
     for (const [k, v] of Object.entries(cpp)) {
       const r = registry[`terrain.${k}`];
-      if (typeof v === 'boolean') expect([k, r]).toEqual([k, v]);
+      if (typeof v !== 'number') expect([k, r]).toEqual([k, v]);
       else expect([k, Math.abs(r - v) < 1e-6 * Math.max(1, Math.abs(v))]).toEqual([k, true]);
     }
     expect(Object.keys(registry).filter((k) => k.startsWith('terrain.')).length).toBe(Object.keys(cpp).length);
@@ -112,8 +112,23 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
       'LeftFoot heel (derived)', 'LeftToeBase', 'LeftToeBase_end', 'RightFoot heel (derived)', 'RightToeBase', 'RightToeBase_end',
     ]);
     expect(an.notes.some((n) => /no heel joint/.test(n))).toBe(true);
-    expect(Math.min(...an.points.map((p) => p.clearance))).toBe(0);
+    // The floor is the file's own y = 0, tilted: CMU joint centres sit inside the foot, so the
+    // lowest contact is 3-6 cm over it, and the report warns of it (more than 3 cm).
+    expect(an.floor.level).toBe('file');
+    expect(an.floor.offset).toBe(0);
+    expect(an.floor.lowestContact).toBeGreaterThan(0.03);
+    expect(an.floor.lowestContact).toBeLessThan(0.06);
+    expect(Math.min(...an.points.map((p) => p.clearance))).toBeCloseTo(an.floor.lowestContact, 6);
+    expect(an.notes.some((n) => /^warning: the feet's lowest contacts sit 4\.\d cm off the file's floor/.test(n))).toBe(true);
     for (const p of an.points) expect(p.clearance).toBeLessThan(0.1);
+    // floorLevel contacts: the lowest point's contacts are the floor; a height: that level.
+    const byContacts = analyse(core, asset, { params: { floorLevel: 'contacts' } });
+    expect(byContacts.floor.offset).toBeCloseTo(an.floor.lowestContact, 6);
+    expect(Math.min(...byContacts.points.map((p) => p.clearance))).toBe(0);
+    const byHeight = analyse(core, asset, { params: { floorLevel: 'height', floorHeight: 0.02 } });
+    expect(byHeight.floor.offset).toBeCloseTo(0.02, 6);
+    for (const [i, p] of byHeight.points.entries()) expect(p.clearance).toBeCloseTo(an.points[i].clearance - 0.02, 5);
+    expect(byHeight.notes.some((n) => /level from the given height at 0\.020 m/.test(n))).toBe(true);
     // 343 analysed frames at 120 fps of a walk: 2-4 stance phases per foot joint, none on frame 0,
     // and every foot is down for 45-75 % of the time.
     for (const p of an.points) {
@@ -205,9 +220,10 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
     expect(an.ok).toBe(true);
     expect(an.legs.length).toBe(4);
     expect(an.notes.some((n) => /analysed in metres at 0\.01/.test(n))).toBe(true);
-    // The capture floor lies under the paws in file units (the fox stands about 1 unit above y = 0).
-    expect(Math.abs(an.floor.offset)).toBeGreaterThan(0.1);
-    expect(Math.abs(an.floor.offset)).toBeLessThan(5);
+    // The paws' contacts lie about 1 unit (1 cm) over the file's floor: reported in file units.
+    expect(an.floor.offset).toBe(0);
+    expect(Math.abs(an.floor.lowestContact)).toBeGreaterThan(0.1);
+    expect(Math.abs(an.floor.lowestContact)).toBeLessThan(5);
     // Clearances in file units too: every paw within 10 units (10 cm) of the floor in contact.
     for (const p of an.points) expect(p.clearance).toBeLessThan(10);
     asset.dispose();

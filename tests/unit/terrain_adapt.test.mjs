@@ -35,6 +35,27 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
     expect(metrics.minKneeAgreement).toBeGreaterThan(0.9);
   });
 
+  // Crouch (how far the hips sit below the root projection or the legs' reach with the input's
+  // knee bend) and knee flexion, against issue 13's goals: median crouch <= 2 cm, 95th
+  // percentile <= 5 cm, no knee past 110 degrees. Stairs taken two treads a stride still crouch
+  // and fold the leading knee further: held where they are.
+  const crouchLimits = {
+    flat: { p95: 0.05, knee: 110 },
+    'stairs up': { p95: 0.095, knee: 133 },
+    'stairs down': { p95: 0.072, knee: 114 },
+    'slope 12°': { p95: 0.05, knee: 110 },
+    bumps: { p95: 0.05, knee: 110 },
+  };
+  it.each(Object.keys(grounds))('%s: the hips crouch no lower than the legs need, knees within their limits', (name) => {
+    const m = runs[name].report.metrics;
+    console.log(`02_01 ${name}: crouch ${(100 * m.crouchMedian).toFixed(1)} cm median, ${(100 * m.crouchP95).toFixed(1)} cm p95; ` +
+      `knee flexion ${m.kneeFlexionInputMedian.toFixed(0)} -> ${m.kneeFlexionOutputMedian.toFixed(0)} deg median, max ${m.kneeFlexionInputMax.toFixed(0)} -> ${m.kneeFlexionOutputMax.toFixed(0)}`);
+    expect(m.crouchMedian).toBeLessThanOrEqual(0.02);
+    expect(m.crouchP95).toBeLessThanOrEqual(crouchLimits[name].p95);
+    expect(m.kneeFlexionOutputMax).toBeLessThanOrEqual(crouchLimits[name].knee);
+    expect(m.rootAccelOutput).toBeLessThanOrEqual(1.5 * m.rootAccelInput + 0.001);
+  });
+
   it.each(['flat', 'stairs up', 'slope 12°', 'bumps'])('%s: no foot joint sinks more than 1 cm beyond its own dip', (name) => {
     expect(runs[name].report.metrics.maxSink).toBeLessThan(0.01);
   });

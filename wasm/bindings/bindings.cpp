@@ -1007,6 +1007,9 @@ TerrainParams terrain_params(const val& o) {
   p.speed_threshold = num(o, "speedThreshold", p.speed_threshold);
   p.height_threshold = num(o, "heightThreshold", p.height_threshold);
   p.median_window = integer(o, "medianWindow", p.median_window);
+  const std::string level = text(o, "floorLevel", "file");
+  p.floor_level = level == "contacts" ? FloorLevel::contacts : level == "height" ? FloorLevel::height : FloorLevel::file;
+  p.floor_height = num(o, "floorHeight", p.floor_height);
   p.root_halflife = num(o, "rootHalflife", p.root_halflife);
   p.hip_halflife = num(o, "hipHalflife", p.hip_halflife);
   p.blend_in = integer(o, "blendIn", p.blend_in);
@@ -1029,11 +1032,17 @@ TerrainParams terrain_params(const val& o) {
   return p;
 }
 
+const char* floor_level_name(FloorLevel l) {
+  return l == FloorLevel::file ? "file" : l == FloorLevel::contacts ? "contacts" : "height";
+}
+
 val terrain_params_js(const TerrainParams& p) {
   val o = val::object();
   o.set("speedThreshold", p.speed_threshold);
   o.set("heightThreshold", p.height_threshold);
   o.set("medianWindow", p.median_window);
+  o.set("floorLevel", std::string(floor_level_name(p.floor_level)));
+  o.set("floorHeight", p.floor_height);
   o.set("rootHalflife", p.root_halflife);
   o.set("hipHalflife", p.hip_halflife);
   o.set("blendIn", p.blend_in);
@@ -1161,6 +1170,8 @@ val analysis_js(const Skeleton& sk, const TerrainAnalysis& an) {
   floor.set("slopeX", an.floor.slope_x);
   floor.set("slopeZ", an.floor.slope_z);
   floor.set("offset", an.floor.offset);
+  floor.set("level", std::string(floor_level_name(an.floor.level)));
+  floor.set("lowestContact", an.floor.lowest_contact);
   out.set("floor", floor);
   out.set("hip", sk.names[an.feet.hip]);
   val legs = val::array();
@@ -1247,21 +1258,36 @@ val terrainRootOffsets(const AssetHandle& asset, int clip, const GroundHandle& g
   return out;
 }
 
-// Stage 6 alone. sockets, targets: Float32Array #L*#frames*3; radius: #L.
-val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& radius_js, float halflife, float fps) {
-  const std::vector<float> s = float_array(sockets_js), t = float_array(targets_js), radius = float_array(radius_js);
+// Stage 6 alone. sockets, targets: Float32Array #L*#frames*3; radius: #L; bent: #L*#frames the
+// input's socket-ankle distances (empty: the straight legs'); max_accel m/frame^2 (<= 0: none).
+val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& radius_js, const val& bent_js, float halflife,
+                      float fps, float max_accel) {
+  const std::vector<float> s = float_array(sockets_js), t = float_array(targets_js), radius = float_array(radius_js),
+                           bent = float_array(bent_js);
   const size_t L = radius.size();
   if (!L || s.size() != t.size() || s.size() % (3 * L)) return error_value("hip offsets: expected #L*#frames*3 sockets and targets");
   const size_t n = s.size() / (3 * L);
-  std::vector<std::vector<Vec3>> sockets(L, std::vector<Vec3>(n)), targets(L, std::vector<Vec3>(n));
+  if (!bent.empty() && bent.size() != L * n) return error_value("hip offsets: expected #L*#frames bent leg lengths");
+  if (!(halflife >= 0.0f && halflife <= 2.0f) || !(fps > 0.0f && fps <= 1000.0f))
+    return error_value("hip offsets: halflife must be in [0, 2] s and fps in (0, 1000]");
+  HipReach in;
+  in.sockets.assign(L, std::vector<Vec3>(n));
+  in.targets.assign(L, std::vector<Vec3>(n));
+  in.bent.assign(L, std::vector<float>(n));
+  in.radius = radius;
+  in.max_radius = radius;
+  in.halflife = halflife;
+  in.fps = fps;
+  in.max_accel = max_accel > 0.0f ? max_accel : 1e30f;
   for (size_t l = 0; l < L; ++l)
     for (size_t f = 0; f < n; ++f) {
       const size_t i = 3 * (l * n + f);
-      sockets[l][f] = Vec3(s[i], s[i + 1], s[i + 2]);
-      targets[l][f] = Vec3(t[i], t[i + 1], t[i + 2]);
+      in.sockets[l][f] = Vec3(s[i], s[i + 1], s[i + 2]);
+      in.targets[l][f] = Vec3(t[i], t[i + 1], t[i + 2]);
+      in.bent[l][f] = bent.empty() ? radius[l] : bent[l * n + f];
     }
   std::vector<Vec3> out;
-  hip_offsets(sockets, targets, radius, radius, halflife, fps, out);
+  hip_offsets(in, out);
   val r = val::object();
   r.set("ok", true);
   r.set("offsets", vec3s_js(out));
@@ -1326,6 +1352,12 @@ val terrainAdapt(AssetHandle& out, const AssetHandle& input, int clip, const Gro
   q.set("boneScaleMin", m.bone_scale_min);
   q.set("boneScaleMax", m.bone_scale_max);
   q.set("minKneeAgreement", m.min_knee_agreement);
+  q.set("crouchMedian", m.crouch_median);
+  q.set("crouchP95", m.crouch_p95);
+  q.set("kneeFlexionInputMedian", m.knee_flexion_input_median);
+  q.set("kneeFlexionOutputMedian", m.knee_flexion_output_median);
+  q.set("kneeFlexionInputMax", m.knee_flexion_input_max);
+  q.set("kneeFlexionOutputMax", m.knee_flexion_output_max);
   q.set("ikUnconvergedFrames", r.ik_unconverged_frames);
   o.set("metrics", q);
   val t = val::object();

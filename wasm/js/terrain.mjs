@@ -114,10 +114,14 @@ export function rootOffsets(core, asset, ground, { clip = 0, params = {} } = {})
   return guarded(core, () => core.module.terrainRootOffsets(asset.handle, clip, ground.handle, p));
 }
 
-/** Stage 6: sockets, targets Float32Array #L*#frames*3, radius #L → { ok, offsets: Float32Array #frames*3 }. */
-export const hipOffsets = (core, sockets, targets, radius, halflife, fps) =>
+/**
+ * Stage 6: sockets, targets Float32Array #L*#frames*3, radius #L; bent #L*#frames the input's
+ * socket-ankle distances (default: straight legs); maxAccel m/frame² of the drop (0: none)
+ * → { ok, offsets: Float32Array #frames*3 }.
+ */
+export const hipOffsets = (core, sockets, targets, radius, halflife, fps, { bent = [], maxAccel = 0 } = {}) =>
   guarded(core, () =>
-    core.module.terrainHipOffsets(Float32Array.from(sockets), Float32Array.from(targets), Float32Array.from(radius), halflife, fps),
+    core.module.terrainHipOffsets(Float32Array.from(sockets), Float32Array.from(targets), Float32Array.from(radius), Float32Array.from(bent), halflife, fps, maxAccel),
   );
 
 /**

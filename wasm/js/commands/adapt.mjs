@@ -167,8 +167,11 @@ export async function run(argv, ctx) {
       `adapted ${clips[clip].frames} frames over ${flags.terrain} (${ground.triangleCount} triangles): ` +
         `sink ${(m.maxSink * 100).toFixed(2)} cm, contact error ${(m.maxContactError * 100).toFixed(2)} cm, ` +
         `drift ${(m.maxDrift * 1000).toFixed(1)} mm, root accel ${(m.rootAccelOutput * 100).toFixed(2)} cm/frame² ` +
-        `(input ${(m.rootAccelInput * 100).toFixed(2)})`,
+        `(input ${(m.rootAccelInput * 100).toFixed(2)}), crouch ${(m.crouchMedian * 100).toFixed(1)} cm median / ` +
+        `${(m.crouchP95 * 100).toFixed(1)} cm p95, knee flexion ${m.kneeFlexionInputMedian.toFixed(0)}° -> ` +
+        `${m.kneeFlexionOutputMedian.toFixed(0)}° median (max ${m.kneeFlexionOutputMax.toFixed(0)}°)`,
     );
+    for (const n of r.notes.filter((n) => n.startsWith('warning:'))) ctx.log(n);
     if (flags.report) {
       const report = {
         clip: clipPath,

@@ -8,6 +8,8 @@ export default {
     { name: 'speedThreshold', default: 0.5, min: 0.01, max: 10, step: 0.01, unit: 'm/s', help: 'A foot joint slower than this may be in contact' },
     { name: 'heightThreshold', default: 0.05, min: 0.001, max: 1, step: 0.001, unit: 'm', help: 'A foot joint lower than this over its own clearance may be in contact' },
     { name: 'medianWindow', default: 5, min: 1, max: 61, step: 2, unit: 'frames', help: 'Median filter over the contact flags (odd); a contact shorter than half of it plus one frame and under 25 ms is dropped' },
+    { name: 'floorLevel', default: 'file', options: ['file', 'contacts', 'height'], help: "Level of the capture floor (its tilt is fitted to the contacts): the file's own y = 0, the lowest foot contact (clips exported with an offset root), or floorHeight" },
+    { name: 'floorHeight', default: 0, min: -100, max: 100, step: 0.005, unit: 'm', help: 'Capture floor level when floorLevel is height' },
     { name: 'rootHalflife', default: 0.15, min: 0, max: 2, step: 0.01, unit: 's', help: 'Half-life of the spring smoothing the projected root height (0 = none)' },
     { name: 'hipHalflife', default: 0.1, min: 0, max: 2, step: 0.01, unit: 's', help: 'Smoothing of the hip correction: spring half-life across, width of the look-ahead ramp of its drop' },
     { name: 'blendIn', default: 8, min: 0, max: 120, step: 1, unit: 'frames', help: 'Frames blended into a foot contact, ending where the input foot slows under 0.15 m/s (at least this many; more when the contact moved the foot further than the input ankle travels in them)' },

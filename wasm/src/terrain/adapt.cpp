@@ -3,6 +3,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "../core/fk.h"
 #include "../ik/fabrik_solver.h"
@@ -67,6 +68,25 @@ void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& 
 
 bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }
 
+// Contacts farther than this from the file's floor hint at an offset root.
+constexpr float kFloorWarnDistance = 0.03f;
+
+std::string centimetres(float metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f cm", metres * 100.0f);
+  return buf;
+}
+
+std::string floor_note(const CaptureFloor& floor) {
+  const char* level = floor.level == FloorLevel::file       ? "the file's floor (y = 0)"
+                      : floor.level == FloorLevel::contacts ? "the lowest foot contact"
+                                                            : "the given height";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "capture floor: level from %s at %.3f m, tilt %.2f%% along x and %.2f%% along z", level,
+                floor.offset, floor.slope_x * 100.0f, floor.slope_z * 100.0f);
+  return buf;
+}
+
 }  // namespace
 
 Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& params, const std::vector<FootSpec>& feet,
@@ -88,6 +108,7 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
                        std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
     out.feet = fm;
     out.floor.offset /= unit;
+    out.floor.lowest_contact /= unit;
     for (float& c : out.clearance) c /= unit;
     return Status::success();
   }
@@ -108,7 +129,8 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
   auto detect = [&]() -> Status {
     std::vector<std::vector<Vec3>> tracks;
     for (int k = 0; k < out.point_count(); ++k) tracks.push_back(point_track(motion, out.point(k)));
-    Status st = fit_capture_floor(tracks, out.first_frame, clip.fps, params.speed_threshold, out.floor, out.clearance);
+    Status st = fit_capture_floor(tracks, out.first_frame, clip.fps, params.speed_threshold, params.floor_level,
+                                  params.floor_height, out.floor, out.clearance);
     if (!st) return st;
     std::vector<std::vector<float>> heights(tracks.size());
     for (size_t k = 0; k < tracks.size(); ++k) {
@@ -146,7 +168,12 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
       break;
     }
   }
-  if (moved) return detect();
+  if (moved) s = detect();
+  if (!s) return s;
+  out.feet.notes.push_back(floor_note(out.floor));
+  if (std::fabs(out.floor.lowest_contact) > kFloorWarnDistance)
+    out.feet.notes.push_back("warning: the feet's lowest contacts sit " + centimetres(out.floor.lowest_contact) +
+                             " off the file's floor (y = 0); if the clip was exported with an offset root, set floorLevel to contacts");
   return Status::success();
 }
 
@@ -165,6 +192,7 @@ Status TerrainAdaptJob::validate() const {
       {"speedThreshold", in_range(p.speed_threshold, 0.01f, 10.0f)},
       {"heightThreshold", in_range(p.height_threshold, 0.001f, 1.0f)},
       {"medianWindow", p.median_window >= 1 && p.median_window <= 61},
+      {"floorHeight", in_range(p.floor_height, -100.0f, 100.0f)},
       {"rootHalflife", in_range(p.root_halflife, 0.0f, 2.0f)},
       {"hipHalflife", in_range(p.hip_halflife, 0.0f, 2.0f)},
       {"blendIn", p.blend_in >= 0 && p.blend_in <= 120},
@@ -220,6 +248,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
                            std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
     out.analysis.feet = mapped;
     out.analysis.floor.offset *= inv;
+    out.analysis.floor.lowest_contact *= inv;
     for (float& c : out.analysis.clearance) c *= inv;
     return Status::success();
   }
@@ -316,17 +345,33 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     k0 += P;
   }
 
-  // 6, 7. Hip target within the legs' stretch limits; 8a. counter-balancing shifts it further.
-  std::vector<std::vector<Vec3>> sockets(L, std::vector<Vec3>(n)), ankle(L);
-  std::vector<float> radius(L), max_radius(L);
+  // 6, 7. Hip target within the legs' reach; 8a. counter-balancing shifts it further.
+  HipReach reach;
+  reach.sockets.assign(L, std::vector<Vec3>(n));
+  reach.bent.assign(L, std::vector<float>(n));
+  reach.halflife = params.hip_halflife;
+  reach.fps = fps;
+  // The hips' vertical acceleration stays within 1.5 times the input's plus 1 mm/frame^2: half
+  // the input's and 1 mm/frame^2 are the drop's budget.
+  float accel_in = 0.0f;
+  for (int f = an.first_frame + 1; f + 1 < n; ++f) accel_in = std::max(accel_in, std::fabs(hip[f + 1].y() - 2 * hip[f].y() + hip[f - 1].y()));
+  reach.max_accel = 0.5f * accel_in + 0.001f;
   for (int l = 0; l < L; ++l) {
-    for (int f = 0; f < n; ++f) sockets[l][f] = motion.position(f, fm.legs[l].upper) + up * out.root_offset[f];
-    ankle[l] = targets[l].position;
-    radius[l] = fm.legs[l].length;
-    max_radius[l] = fm.legs[l].length * params.stretch_max;
+    for (int f = 0; f < n; ++f) {
+      reach.sockets[l][f] = motion.position(f, fm.legs[l].upper) + up * out.root_offset[f];
+      // Each leg may straighten before the hips drop: holding a planted leg to the input's knee
+      // bend drops the hips for every centimetre a contact target lies farther than the input's
+      // ankle, which bends the other knee more (stairs, where the feet land two treads apart).
+      reach.bent[l][f] = fm.legs[l].length;
+    }
+    reach.targets.push_back(targets[l].position);
+    reach.radius.push_back(fm.legs[l].length);
+    reach.max_radius.push_back(fm.legs[l].length * params.stretch_max);
   }
+  std::vector<std::vector<Vec3>>& sockets = reach.sockets;
+  const std::vector<std::vector<Vec3>>& ankle = reach.targets;
   std::vector<Vec3> balance_shift(n, Vec3::Zero());
-  hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
+  hip_offsets(reach, out.hip_offset);
   if (params.balance) {  // then the legs' reach again, from the balanced hips
     BalanceInput bi;
     bi.legs = &fm.legs;
@@ -341,7 +386,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     balance_offsets(bi, balance_shift);
     for (int l = 0; l < L; ++l)
       for (int f = 0; f < n; ++f) sockets[l][f] += balance_shift[f];
-    hip_offsets(sockets, ankle, radius, max_radius, params.hip_halflife, fps, out.hip_offset);
+    hip_offsets(reach, out.hip_offset);
   }
   for (int f = 0; f < n; ++f) out.hip_offset[f] += balance_shift[f];
   out.ms_targets = static_cast<float>(now_ms() - t1);
@@ -447,6 +492,7 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   mi.down = an.down;
   mi.first = an.first_frame;
   mi.project = project;
+  mi.root_offset = out.root_offset;
   out.metrics = terrain_metrics(mi);
   return Status::success();
 }

@@ -25,7 +25,7 @@ int first_analysed_frame(const ClipMotion& m, int root) {
 }
 
 Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first, float fps, float speed_threshold,
-                         CaptureFloor& out_floor, std::vector<float>& out_clearance) {
+                         FloorLevel floor_level, float height, CaptureFloor& out_floor, std::vector<float>& out_clearance) {
   const int P = static_cast<int>(tracks.size());
   if (P == 0) return Status::error("capture floor: no foot points");
   struct Sample {
@@ -79,9 +79,10 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
       if (std::fabs(A(2 + k, 2 + k)) > 1e-6) level[k] = static_cast<float>(x[2 + k]);
   }
   const float lowest = *std::min_element(level.begin(), level.end());
-  out_floor = CaptureFloor{sx, sz, lowest};
+  const float offset = floor_level == FloorLevel::file ? 0.0f : floor_level == FloorLevel::contacts ? lowest : height;
+  out_floor = CaptureFloor{sx, sz, offset, floor_level, lowest};
   out_clearance.resize(P);
-  for (int k = 0; k < P; ++k) out_clearance[k] = level[k] - lowest;
+  for (int k = 0; k < P; ++k) out_clearance[k] = level[k] - offset;
   return Status::success();
 }
 

@@ -8,6 +8,7 @@
 #include "../core/skeleton.h"
 #include "../core/status.h"
 #include "motion.h"
+#include "params.h"
 
 namespace rigless {
 
@@ -17,6 +18,8 @@ int first_analysed_frame(const ClipMotion& motion, int root_joint);
 
 struct CaptureFloor {
   float slope_x = 0.0f, slope_z = 0.0f, offset = 0.0f;  // y = slope_x * x + slope_z * z + offset (model space)
+  FloorLevel level = FloorLevel::file;  // where offset came from
+  float lowest_contact = 0.0f;          // m: the lowest foot point's contact level over the file's floor
   float height(const Vec3& p) const { return slope_x * p.x() + slope_z * p.z() + offset; }
   Vec3 normal() const { return Vec3(-slope_x, 1.0f, -slope_z).normalized(); }
 };
@@ -24,9 +27,11 @@ struct CaptureFloor {
 // tracks  #P foot point tracks (#frames positions each); frames before `first` are ignored.
 // Samples slower than speed_threshold (m/s) are the candidates; a robust least-squares fit of
 // one plane with a height per point (the clearance) keeps, over 4 rounds, the samples within
-// `band` metres above the current fit. The floor passes through the lowest point's contacts,
-// so the lowest clearance is 0. Fails when a point has no slow sample.
+// `band` metres above the current fit. The floor's level is the file's own (offset 0), the
+// lowest point's contacts (its clearance 0) or `height`, as `level` says; every clearance is a
+// point's contact level over it (negative where a point's contacts sit below the floor).
+// Fails when a point has no slow sample.
 Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first, float fps, float speed_threshold,
-                         CaptureFloor& out_floor, std::vector<float>& out_clearance);
+                         FloorLevel level, float height, CaptureFloor& out_floor, std::vector<float>& out_clearance);
 
 }  // namespace rigless

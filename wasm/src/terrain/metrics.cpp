@@ -4,6 +4,50 @@
 #include <cmath>
 
 namespace rigless {
+namespace {
+
+float quantile(std::vector<float> v, float q) {
+  if (v.empty()) return 0.0f;
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
+  std::nth_element(v.begin(), v.begin() + i, v.end());
+  return v[i];
+}
+
+float knee_flexion_degrees(const ClipMotion& c, int f, const Leg& leg) {
+  const Vec3 thigh = c.position(f, leg.knee) - c.position(f, leg.upper), shin = c.position(f, leg.ankle) - c.position(f, leg.knee);
+  const float cosine = thigh.dot(shin) / std::max(1e-12f, thigh.norm() * shin.norm());
+  return std::acos(std::clamp(cosine, -1.0f, 1.0f)) * 57.2957795f;
+}
+
+// The crouch figures and knee flexions of TerrainMetrics.
+void posture_metrics(const MetricsInput& in, TerrainMetrics& m) {
+  const ClipMotion& a = *in.input;
+  const ClipMotion& b = *in.output;
+  const int hip = in.feet->hip;
+  std::vector<float> crouch, flex_in, flex_out;
+  for (int f = in.first; f < a.frames; ++f) {
+    const float root = f < static_cast<int>(in.root_offset.size()) ? in.root_offset[f] : 0.0f;
+    float reference = a.position(f, hip).y() + root;
+    for (const Leg& leg : in.feet->legs) {
+      const float d = (a.position(f, leg.upper) - a.position(f, leg.ankle)).norm();
+      const Vec3 s = b.position(f, leg.upper), k = b.position(f, leg.ankle);
+      const float across2 = (s.x() - k.x()) * (s.x() - k.x()) + (s.z() - k.z()) * (s.z() - k.z());
+      const float socket_y = k.y() + std::sqrt(std::max(0.0f, d * d - across2));
+      reference = std::min(reference, b.position(f, hip).y() + socket_y - s.y());
+      flex_in.push_back(knee_flexion_degrees(a, f, leg));
+      flex_out.push_back(knee_flexion_degrees(b, f, leg));
+    }
+    crouch.push_back(std::max(0.0f, reference - b.position(f, hip).y()));
+  }
+  m.crouch_median = quantile(crouch, 0.5f);
+  m.crouch_p95 = quantile(crouch, 0.95f);
+  m.knee_flexion_input_median = quantile(flex_in, 0.5f);
+  m.knee_flexion_output_median = quantile(flex_out, 0.5f);
+  m.knee_flexion_input_max = flex_in.empty() ? 0.0f : *std::max_element(flex_in.begin(), flex_in.end());
+  m.knee_flexion_output_max = flex_out.empty() ? 0.0f : *std::max_element(flex_out.begin(), flex_out.end());
+}
+
+}  // namespace
 
 TerrainMetrics terrain_metrics(const MetricsInput& in) {
   TerrainMetrics m;
@@ -61,6 +105,7 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
       if (ba.norm() > scale && bb.norm() > scale)
         m.min_knee_agreement = std::min(m.min_knee_agreement, ba.normalized().dot(bb.normalized()));
     }
+  posture_metrics(in, m);
   return m;
 }
 

@@ -21,6 +21,15 @@ struct TerrainMetrics {
   float bone_scale_min = 1.0f;     // leg bone length over its input length, extremes over all frames
   float bone_scale_max = 1.0f;
   float min_knee_agreement = 1.0f; // min cosine between output and input knee bend axes (< 0: bent backwards)
+  // Crouch: how far the hips sit below the lower of the root projection (the input's hip height
+  // over its floor carried onto the ground) and the height at which every output leg reaches
+  // its output ankle with the input's socket-ankle distance at that frame; 0 where they sit higher.
+  float crouch_median = 0.0f;      // m
+  float crouch_p95 = 0.0f;         // m
+  float knee_flexion_input_median = 0.0f;   // degrees (0 = straight), over every leg and frame
+  float knee_flexion_output_median = 0.0f;
+  float knee_flexion_input_max = 0.0f;
+  float knee_flexion_output_max = 0.0f;
 };
 
 struct MetricsInput {
@@ -33,6 +42,7 @@ struct MetricsInput {
   std::vector<std::vector<uint8_t>> down;      // #points x #frames
   int first = 0;                               // first analysed frame
   ProjectOptions project;
+  std::vector<float> root_offset;              // #frames root projection (vertical, m)
 };
 
 TerrainMetrics terrain_metrics(const MetricsInput& in);

@@ -7,10 +7,19 @@
 
 namespace rigless {
 
+// Where the capture floor's level comes from (its tilt is always fitted to the contacts).
+enum class FloorLevel {
+  file,      // y = 0 through the file's origin: the ground the capture stood on
+  contacts,  // the lowest foot point's contact level: clips exported with an offset root
+  height,    // floor_height metres
+};
+
 struct TerrainParams {
   float speed_threshold = 0.5f;     // m/s: a foot point slower than this may be down
   float height_threshold = 0.05f;   // m over its own clearance: a foot point lower than this may be down
   int median_window = 5;            // frames of the contact median filter (odd)
+  FloorLevel floor_level = FloorLevel::file;
+  float floor_height = 0.0f;        // m: the capture floor's level with FloorLevel::height
   float root_halflife = 0.15f;      // s: spring smoothing the projected root height
   float hip_halflife = 0.1f;        // s: spring smoothing the hip correction across; ramp width of its drop
   int blend_in = 8;                 // frames blended into a contact

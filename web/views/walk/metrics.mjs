@@ -5,6 +5,11 @@ const ROWS = [
   ['maxContactError', 'contact height error', 1000, 'mm'],
   ['rootAccelOutput', 'root Δ vertical speed', 1000, 'mm/f²'],
   ['rootAccelInput', '… input on flat', 1000, 'mm/f²'],
+  ['crouchMedian', 'crouch (median)', 1000, 'mm'],
+  ['crouchP95', 'crouch (95th pct)', 1000, 'mm'],
+  ['kneeFlexionInputMedian', 'knee flexion in (median)', 1, '°'],
+  ['kneeFlexionOutputMedian', 'knee flexion out (median)', 1, '°'],
+  ['kneeFlexionOutputMax', 'knee flexion out (max)', 1, '°'],
   ['boneScaleMin', 'bone scale min', 1, '×'],
   ['boneScaleMax', 'bone scale max', 1, '×'],
   ['ikUnconvergedFrames', 'IK unconverged', 1, 'frames'],
@@ -25,7 +30,7 @@ export function createMetrics() {
         const tr = document.createElement('tr');
         tr.dataset.metric = k;
         const v = report.metrics[k] * scale;
-        tr.innerHTML = `<td>${label}</td><td style="text-align:right;padding-left:8px">${v.toFixed(scale === 1 && unit === 'frames' ? 0 : 3)}</td><td>${unit}</td>`;
+        tr.innerHTML = `<td>${label}</td><td style="text-align:right;padding-left:8px">${v.toFixed(unit === 'frames' ? 0 : unit === '°' ? 1 : 3)}</td><td>${unit}</td>`;
         return tr;
       });
       const total = Object.values(report.timings ?? {}).reduce((a, b) => a + b, 0);
