@@ -157,11 +157,17 @@ Status PoissonInterpolator::prepare() {
   }
   factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Per key: per-face rotation and stretch relative to the reference; component centroids.
+  // Per key: per-face rotation and stretch relative to the reference; component centroids,
+  // volumes and the positions of unused vertices.
   const size_t nk = keys.size();
-  face_keys_.assign(nk, std::vector<FaceKey>(static_cast<size_t>(nf)));
-  key_centroids_.assign(nk, Eigen::MatrixX3d::Zero(component_count_, 3));
-  key_volumes_.assign(nk, Eigen::VectorXd());
+  std::vector<std::vector<Eigen::Quaterniond>> q(nk, std::vector<Eigen::Quaterniond>(static_cast<size_t>(nf)));
+  face_coordinates_.assign(nk, KeyRows(nf, kFaceCoordinates));
+  key_centroids_.assign(nk, KeyRows::Zero(component_count_, 3));
+  key_volumes_.assign(nk, KeyRows());
+  unused_.clear();
+  for (Eigen::Index v = 0; v < nv; ++v)
+    if (component_[v] < 0) unused_.push_back(static_cast<int>(v));
+  key_unused_.assign(nk, KeyRows(static_cast<Eigen::Index>(unused_.size()), 3));
   component_closed_ = closed_components(F, component_, component_count_);
   std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
   for (Eigen::Index v = 0; v < nv; ++v)
@@ -172,27 +178,55 @@ Status PoissonInterpolator::prepare() {
     for (Eigen::Index f = 0; f < nf; ++f) {
       Eigen::Matrix3d R, S;
       polar_decompose(D[f], R, S);
-      face_keys_[k][f] = {Eigen::Quaterniond(R).normalized(), S};
+      q[k][f] = Eigen::Quaterniond(R).normalized();
+      face_coordinates_[k].row(f).tail<6>() << S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2);
     }
     for (Eigen::Index v = 0; v < nv; ++v)
       if (component_[v] >= 0) key_centroids_[k].row(component_[v]) += keys[k].row(v) / count[component_[v]];
     key_volumes_[k] = component_volumes(keys[k], F, component_, component_count_);
+    for (size_t i = 0; i < unused_.size(); ++i) key_unused_[k].row(static_cast<Eigen::Index>(i)) = keys[k].row(unused_[i]);
   }
 
+  // Rotation vectors: key 0 is the reference (no rotation); each later key's vector is the
+  // branch of its rotation nearest the earlier key's vector plus the segment's path, so a face
+  // carried past pi by the path keeps its turn in the curve through the keys.
   face_neighbours_ = edge_neighbours(F);
-  face_segments_.assign(nk - 1, std::vector<FaceSegment>(static_cast<size_t>(nf)));
   segment_angles.assign(nk - 1, Eigen::VectorXd(nf));
   shortest_angles.assign(nk - 1, Eigen::VectorXd(nf));
-  for (size_t s = 0; s + 1 < nk; ++s) choose_paths(static_cast<int>(s));
+  face_coordinates_[0].leftCols<3>().setZero();
+  for (size_t s = 0; s + 1 < nk; ++s) {
+    const std::vector<Eigen::Quaterniond> r = choose_paths(static_cast<int>(s), q[s], q[s + 1]);
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      const Eigen::Vector3d from = face_coordinates_[s].row(f).head<3>().transpose();
+      const double step_sin = r[f].vec().norm();  // the path: angle in [0, 2 pi) about r's axis
+      const Eigen::Vector3d step = step_sin > 1e-300 ? Eigen::Vector3d(r[f].vec() / step_sin * segment_angles[s][f])
+                                                     : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d guess = from + step;
+      const Eigen::Vector3d v = q[s + 1][f].vec() * (q[s + 1][f].w() < 0 ? -1.0 : 1.0);
+      const double sin_half = v.norm();
+      const double angle = 2.0 * std::atan2(sin_half, std::abs(q[s + 1][f].w()));  // in [0, pi]
+      const Eigen::Vector3d axis = sin_half > 1e-12 ? Eigen::Vector3d(v / sin_half)
+                                   : guess.norm() > 1e-12 ? Eigen::Vector3d(guess.normalized())
+                                                          : Eigen::Vector3d::UnitX();
+      // axis * (angle + 2 pi n) for the whole n nearest the guess along the axis.
+      const double turns = std::round((axis.dot(guess) - angle) / (2.0 * M_PI));
+      face_coordinates_[s + 1].row(f).head<3>() = (axis * (angle + 2.0 * M_PI * turns)).transpose();
+    }
+  }
+  monotone_tangents(key_times, face_coordinates_, face_tangents_);
+  monotone_tangents(key_times, key_centroids_, centroid_tangents_);
+  monotone_tangents(key_times, key_volumes_, volume_tangents_);
+  monotone_tangents(key_times, key_unused_, unused_tangents_);
   prepared_ = true;
   return Status::success();
 }
 
-void PoissonInterpolator::choose_paths(int segment) {
+std::vector<Eigen::Quaterniond> PoissonInterpolator::choose_paths(int segment, const std::vector<Eigen::Quaterniond>& q_from,
+                                                                  const std::vector<Eigen::Quaterniond>& q_to) {
   const size_t nf = static_cast<size_t>(F.rows());
   std::vector<Eigen::Quaterniond> r(nf);
   for (size_t f = 0; f < nf; ++f) {
-    r[f] = (face_keys_[segment + 1][f].q * face_keys_[segment][f].q.conjugate()).normalized();
+    r[f] = (q_to[f] * q_from[f].conjugate()).normalized();
     if (r[f].w() < 0) r[f].coeffs() = -r[f].coeffs();  // shortest arc
     shortest_angles[segment][f] = 2.0 * std::acos(std::min(1.0, r[f].w()));
   }
@@ -218,14 +252,14 @@ void PoissonInterpolator::choose_paths(int segment) {
       }
     }
   }
-  for (size_t f = 0; f < nf; ++f) {
-    const Eigen::Vector3d v = r[f].vec();
-    const double sin_half = v.norm();
-    FaceSegment& seg = face_segments_[segment][f];
-    seg.half_angle = std::atan2(sin_half, r[f].w());  // in [0, pi]
-    seg.axis = sin_half > 1e-300 ? Eigen::Vector3d(v / sin_half) : Eigen::Vector3d::UnitX();
-    segment_angles[segment][f] = 2.0 * seg.half_angle;
-  }
+  for (size_t f = 0; f < nf; ++f) segment_angles[segment][f] = 2.0 * std::atan2(r[f].vec().norm(), r[f].w());
+  return r;
+}
+
+void PoissonInterpolator::curve_rows(const HermiteWeights& w, const std::vector<KeyRows>& P, const std::vector<KeyRows>& M,
+                                     KeyRows& out) {
+  const int k = w.segment;
+  out = w.v0 * P[k] + w.m0 * M[k] + w.v1 * P[k + 1] + w.m1 * M[k + 1];
 }
 
 // solver_.solve(rhs) with the C columns interleaved: P^T L^-T D^-1 L^-1 P rhs in one pass over
@@ -265,13 +299,12 @@ Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor> PoissonInterpolator::s
   return solver_.permutationPinv() * x;
 }
 
-// The least area-weighted displacement that gives each closed component c the linear
-// interpolation of the keys' volumes: x = x0 + lambda_c y on c with y = M^-1 g (M the lumped
+// The least area-weighted displacement that gives each closed component c its goal volume: x = x0 + lambda_c y on c with y = M^-1 g (M the lumped
 // vertex areas of the reference, g the volume gradient: an even offset along the normals), and
 // lambda_c making the volume, linearised at x0, meet its goal: lambda_c = (goal - V_c(x0)) /
 // (g(x0)^T y)_c. g in y is taken from the interpolated faces (no second solve); L^-1 g (the
 // energy-cheapest direction) measured the same on the tube at 1.6x the time per frame.
-void PoissonInterpolator::keep_volumes(int segment, double t, Eigen::Ref<RowsX3> x0, const RowsX3& y) const {
+void PoissonInterpolator::keep_volumes(const Eigen::VectorXd& goal, Eigen::Ref<RowsX3> x0, const RowsX3& y) const {
   auto at = [&](int v) -> Eigen::Vector3d {  // pinned vertices sit at the origin in the solve
     return reduced_[v] >= 0 ? Eigen::Vector3d(x0.row(reduced_[v])) : Eigen::Vector3d::Zero();
   };
@@ -286,63 +319,95 @@ void PoissonInterpolator::keep_volumes(int segment, double t, Eigen::Ref<RowsX3>
   }
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(component_count_);
   for (int c = 0; c < component_count_; ++c) {
-    const double goal = (1.0 - t) * key_volumes_[segment][c] + t * key_volumes_[segment + 1][c];
-    if (component_closed_[c] && gy[c] > 0) lambda[c] = (goal - volume[c]) / gy[c];
+    if (component_closed_[c] && gy[c] > 0) lambda[c] = (goal[c] - volume[c]) / gy[c];
   }
   for (size_t v = 0; v < reduced_.size(); ++v)
     if (const int i = reduced_[v]; i >= 0) x0.row(i) += lambda[component_[v]] * y.row(i);
 }
 
-void PoissonInterpolator::evaluate(double u, Vertices& X) const {
-  double t = 0.0;
-  const int k = key_segment(key_times, u, t);
-  const Eigen::Index nv = keys[0].rows(), nf = F.rows();
-  const std::vector<FaceKey>& a = face_keys_[k];
-  const std::vector<FaceKey>& b = face_keys_[k + 1];
-  const std::vector<FaceSegment>& seg = face_segments_[k];
+void PoissonInterpolator::curve_deformations(const HermiteWeights& w, bool rotate, std::vector<Eigen::Matrix3d>& D) const {
+  const Eigen::Index nf = F.rows();
+  const int k = w.segment;
+  const KeyRows &P0 = face_coordinates_[k], &P1 = face_coordinates_[k + 1];
+  const KeyRows &M0 = face_tangents_[k], &M1 = face_tangents_[k + 1];
+  D.resize(static_cast<size_t>(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const Eigen::Matrix<double, 1, kFaceCoordinates> c =
+        w.v0 * P0.row(f) + w.m0 * M0.row(f) + w.v1 * P1.row(f) + w.m1 * M1.row(f);
+    Eigen::Matrix3d S;
+    S << c[3], c[6], c[7], c[6], c[4], c[8], c[7], c[8], c[5];
+    const Eigen::Vector3d omega = c.head<3>().transpose();
+    const double angle = omega.norm();
+    D[f] = rotate && angle > 1e-300 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * S : S;
+  }
+}
 
-  // rhs: div of the interpolated gradients; normal (keep_volume): the volume gradient of the
-  // interpolated faces, sum over a vertex's faces of (D e1 x D e2) / 6.
+void PoissonInterpolator::evaluate(double u, Vertices& X) const {
+  const HermiteWeights w = hermite_weights(key_times, u);
+  std::vector<Eigen::Matrix3d> D;
+  curve_deformations(w, true, D);
+  integrate(w, D, X);
+}
+
+void PoissonInterpolator::fit_rigid(double u, int iterations, Vertices& X) const {
+  const HermiteWeights w = hermite_weights(key_times, u);
+  std::vector<Eigen::Matrix3d> S, D, current;
+  curve_deformations(w, false, S);
+  D.resize(S.size());
+  for (int it = 0; it < iterations; ++it) {
+    deformation_gradients(keys[0], X, F, current);
+    for (size_t f = 0; f < S.size(); ++f) {
+      Eigen::Matrix3d R, unused;
+      polar_decompose(current[f] * S[f], R, unused);  // the rotation nearest to D(X) S^-1, weighted by S
+      D[f] = R * S[f];
+    }
+    integrate(w, D, X);
+  }
+}
+
+void PoissonInterpolator::integrate(const HermiteWeights& w, const std::vector<Eigen::Matrix3d>& D, Vertices& X) const {
+  const Eigen::Index nv = keys[0].rows(), nf = F.rows();
+  // rhs: div of the deformations; normal (keep_volume): the volume gradient of the deformed faces,
+  // sum over a vertex's faces of (D e1 x D e2) / 6.
   const bool volume = keep_volume && std::find(component_closed_.begin(), component_closed_.end(), 1) != component_closed_.end();
   RowsX3 rhs = RowsX3::Zero(solver_.rows(), 3), normal = RowsX3::Zero(volume ? solver_.rows() : 0, 3);
   const Vertices& X0 = keys[0];
   for (Eigen::Index f = 0; f < nf; ++f) {
-    const double h = seg[f].half_angle * t;
-    const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(2.0 * h, seg[f].axis)) * a[f].q;
-    const Eigen::Matrix3d D = q.toRotationMatrix() * ((1.0 - t) * a[f].S + t * b[f].S);
-    const Eigen::Matrix3d C = D * corner_grad_[f];
-    for (int c = 0; c < 3; ++c)
-      if (const int i = reduced_[F(f, c)]; i >= 0) rhs.row(i) += C.col(c).transpose();
+    const Eigen::Matrix3d C = D[f] * corner_grad_[f];
+    for (int j = 0; j < 3; ++j)
+      if (const int i = reduced_[F(f, j)]; i >= 0) rhs.row(i) += C.col(j).transpose();
     if (!volume || !component_closed_[component_[F(f, 0)]]) continue;
     const Eigen::Vector3d e1 = X0.row(F(f, 1)) - X0.row(F(f, 0)), e2 = X0.row(F(f, 2)) - X0.row(F(f, 0));
-    const Eigen::Vector3d g = (D * e1).cross(D * e2) / 6.0;
-    for (int c = 0; c < 3; ++c)
-      if (const int i = reduced_[F(f, c)]; i >= 0) normal.row(i) += g.transpose();
+    const Eigen::Vector3d g = (D[f] * e1).cross(D[f] * e2) / 6.0;
+    for (int j = 0; j < 3; ++j)
+      if (const int i = reduced_[F(f, j)]; i >= 0) normal.row(i) += g.transpose();
   }
   RowsX3 solved = solve_rows<3>(rhs);
   if (volume) {
     for (Eigen::Index i = 0; i < normal.rows(); ++i) normal.row(i) /= mass_[i];
-    keep_volumes(k, t, solved, normal);
+    KeyRows goal;
+    curve_rows(w, key_volumes_, volume_tangents_, goal);
+    keep_volumes(Eigen::Map<const Eigen::VectorXd>(goal.data(), goal.size()), solved, normal);
   }
 
   X.resize(nv, 3);
-  Eigen::MatrixX3d mean = Eigen::MatrixX3d::Zero(component_count_, 3);
+  KeyRows mean = KeyRows::Zero(component_count_, 3);
   std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
   for (Eigen::Index v = 0; v < nv; ++v) {
-    if (component_[v] < 0) {
-      X.row(v) = (1.0 - t) * keys[k].row(v) + t * keys[k + 1].row(v);
-      continue;
-    }
+    if (component_[v] < 0) continue;
     X.row(v) = reduced_[v] >= 0 ? Eigen::RowVector3d(solved.row(reduced_[v])) : Eigen::RowVector3d::Zero();
     mean.row(component_[v]) += X.row(v);
     count[component_[v]] += 1.0;
   }
-  for (int c = 0; c < component_count_; ++c) {
-    const Eigen::RowVector3d goal = (1.0 - t) * key_centroids_[k].row(c) + t * key_centroids_[k + 1].row(c);
-    mean.row(c) = goal - mean.row(c) / count[c];
-  }
+  KeyRows goal;
+  curve_rows(w, key_centroids_, centroid_tangents_, goal);
+  for (int c = 0; c < component_count_; ++c) mean.row(c) = goal.row(c) - mean.row(c) / count[c];
   for (Eigen::Index v = 0; v < nv; ++v)
     if (component_[v] >= 0) X.row(v) += mean.row(component_[v]);
+  if (!unused_.empty()) {
+    curve_rows(w, key_unused_, unused_tangents_, goal);
+    for (size_t i = 0; i < unused_.size(); ++i) X.row(unused_[i]) = goal.row(static_cast<Eigen::Index>(i));
+  }
 }
 
 }  // namespace rigless::preroll
