@@ -677,7 +677,7 @@ val measures_value(const pr::FrameMeasures& m) {
 class PrerollHandle {
  public:
   // options: { neutral, triangles, target, targetTriangles?, via: [{ name, positions, triangles?, frame }],
-  //            frames, hold, ease: 'linear'|'smooth', align: 'auto'|'similarity'|'none'|'matrix',
+  //            frames, hold, settle, ease: 'linear'|'smooth', align: 'auto'|'similarity'|'none'|'matrix',
   //            matrix (16 column-major, model space), path: 'consistent'|'shortest', volume: 'keep'|'free',
   //            nearPiDegrees, shotNext?, shotNextTriangles?, shotStep = 1, matchFrames = 8 }
   val setup(const val& o) {
@@ -716,7 +716,9 @@ class PrerollHandle {
       if (d != static_cast<int>(d)) return (error = std::string(key) + " must be a whole number"), false;
       return (out = static_cast<int>(d)), true;
     };
-    if (!integer("frames", 0, job_->timing.frames) || !integer("hold", 0, job_->timing.hold)) return error_value(error);
+    if (!integer("frames", 0, job_->timing.frames) || !integer("hold", 0, job_->timing.hold) ||
+        !integer("settle", 0, job_->timing.settle))
+      return error_value(error);
     const std::string ease = o["ease"].isUndefined() ? "linear" : o["ease"].as<std::string>();
     if (ease != "linear" && ease != "smooth") return error_value("ease must be linear or smooth, got '" + ease + "'");
     job_->timing.ease = ease == "smooth" ? pr::Ease::smooth : pr::Ease::linear;

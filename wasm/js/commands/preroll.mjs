@@ -27,6 +27,11 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
                      interpolation of the keys' volumes) or free (the paper's unconstrained solve)
   --ease E           linear (default) or smooth (ease in and out)
   --hold H           frames held on the neutral at the start (default 0)
+  --settle S         the last S frames slow down into the target, which is reached at rest
+                     (default 0; not with --shot, which meets the shot moving)
+  --end-frame F      number the written frames so that the last one, the target (the shot's
+                     first frame), is F: --frames 24 --end-frame 1001 writes name.0977.obj ..
+                     name.1001.obj (default: frames 0..N)
   --shot NEXT        the shot's frame after the target (same topology): the last frames take on
                      the shot's per-vertex velocity instead of stopping at the target
   --shot-fps F       frames per second of the shot (default --fps)
@@ -54,6 +59,8 @@ const spec = {
   fps: 'string',
   ease: 'string',
   hold: 'string',
+  settle: 'string',
+  'end-frame': 'string',
   mesh: 'string',
   'unit-scale': 'string',
   propose: 'string',
@@ -113,6 +120,11 @@ export async function run(argv, ctx) {
   for (const need of ['from', 'to', 'frames', 'out']) if (flags[need] === undefined) ctx.fail(`preroll needs --${need} (rigless preroll --help)`);
   const frames = wholeNumber(ctx, 'frames', flags.frames);
   const hold = flags.hold === undefined ? 0 : wholeNumber(ctx, 'hold', flags.hold);
+  const settle = flags.settle === undefined ? 0 : wholeNumber(ctx, 'settle', flags.settle);
+  const endFrame = flags['end-frame'] === undefined ? frames : wholeNumber(ctx, 'end-frame', flags['end-frame']);
+  if (endFrame < frames) ctx.fail(`--end-frame ${endFrame}: the first of the ${frames + 1} frames would be numbered ${endFrame - frames}; give at least --frames (${frames})`);
+  if (settle && flags.shot !== undefined) ctx.fail('--settle brings the pre-roll to rest at the target; --shot meets the shot moving: give one of them');
+  const firstNumber = endFrame - frames;
   const method = flags.method ?? 'poisson';
   if (method !== 'poisson' && method !== 'linear' && method !== 'rig') ctx.fail(`--method must be poisson, linear or rig, got '${method}'`);
   const out = flags.out;
@@ -126,7 +138,10 @@ export async function run(argv, ctx) {
 
   const neutral = loadShape(ctx, flags.from, flags.mesh, unitScale);
   const target = loadShape(ctx, flags.to, flags.mesh, unitScale);
-  if (method === 'rig') return runRig(ctx, flags, neutral, target, frames, hold);
+  if (method === 'rig') {
+    if (settle) ctx.fail('--settle is for the Poisson and linear routes; the rig route times its key poses itself');
+    return runRig(ctx, flags, neutral, target, frames, hold);
+  }
   const via = (flags.via ?? []).map((v) => {
     const at = v.lastIndexOf('@');
     if (at <= 0) ctx.fail(`--via ${v}: expected SHAPE@FRAME`);
@@ -147,6 +162,7 @@ export async function run(argv, ctx) {
     via,
     frames,
     hold,
+    settle,
     ease: flags.ease ?? 'linear',
     path: flags.path ?? 'consistent',
     volume: flags.volume ?? 'keep',
@@ -190,10 +206,10 @@ export async function run(argv, ctx) {
     if (objFrame) {
       for (let f = 0; f <= frames; f++) {
         const o = preroll.exportObj(f, method, 'preroll');
-        if (!o.ok) ctx.fail(`${objFrame(f)}: ${o.error}`);
-        ctx.writeOutput(objFrame(f), o.bytes);
+        if (!o.ok) ctx.fail(`${objFrame(firstNumber + f)}: ${o.error}`);
+        ctx.writeOutput(objFrame(firstNumber + f), o.bytes);
       }
-      ctx.log(`wrote ${frames + 1} frames ${objFrame(0)} .. ${objFrame(frames)}`);
+      ctx.log(`wrote ${frames + 1} frames ${objFrame(firstNumber)} .. ${objFrame(endFrame)}`);
     } else {
       const g = preroll.exportGlb(method, 'preroll', fps);
       if (!g.ok) ctx.fail(`${out}: ${g.error}`);
@@ -212,13 +228,16 @@ export async function run(argv, ctx) {
         method,
         frames,
         hold,
+        settle,
+        // The numbers the frames 0..N carry (--end-frame): the target, the shot's first frame, is last.
+        frameNumbers: { first: firstNumber, last: endFrame },
         keyFrames: info.keyFrames,
         alignment: Array.from(info.alignment),
         closed: info.closed,
         timings: { factorSeconds: info.factorSeconds, secondsPerFrame: seq.secondsPerFrame },
         summary: summaryOf(seq),
         linearBaseline: summaryOf(baseline),
-        perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
+        perFrame: seq.measures.map((m, frame) => ({ frame, number: firstNumber + frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
         selfIntersections: seq.selfIntersections.map((c) => ({ ...c, centre: Array.from(c.centre), faces: Array.from(c.faces) })),
         ...(shot && { velocityMatch: { shot: flags.shot, shotFps, frames: info.matchFrames, lastStepMismatch: lastStepMismatch(seq.positions, target.positions, shot.positions, fps / shotFps) } }),
@@ -244,6 +263,7 @@ function prerollReplay(ctx, flags, method) {
     via: flags.via?.map(withPath),
     method,
     hold: flags.hold ?? '0',
+    settle: method === 'rig' ? undefined : flags.settle ?? '0',
     align: flags.align ?? 'auto',
     path: flags.path ?? 'consistent',
     volume: method === 'rig' ? undefined : flags.volume ?? 'keep',
@@ -257,7 +277,8 @@ function prerollReplay(ctx, flags, method) {
     out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
   };
   const parameters = {
-    method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path, volume: values.volume ?? null,
+    method, frames: Number(flags.frames), hold: Number(values.hold), settle: values.settle === undefined ? null : Number(values.settle),
+    endFrame: flags['end-frame'] === undefined ? null : Number(flags['end-frame']), ease: values.ease, path: values.path, volume: values.volume ?? null,
     ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
     keys: values.keys === undefined ? null : Number(values.keys), fps: Number(flags.fps ?? 30),
     shot: flags.shot ?? null, shotFps: values.shot ? Number(values['shot-fps']) : null,

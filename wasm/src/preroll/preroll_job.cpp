@@ -42,6 +42,9 @@ Status PrerollJob::validate() const {
     if (!(shot_step > 0 && std::isfinite(shot_step)))
       return Status::error("the shot step (pre-roll fps / shot fps) must be a positive number");
     if (match_frames < 2) return Status::error("match_frames must be at least 2 (got " + std::to_string(match_frames) + ")");
+    if (timing.settle > 0)
+      return Status::error("settle brings the pre-roll to rest at the target, but with the shot's next frame it meets the shot "
+                           "moving: give one of them");
   }
   return Status::success();
 }
