@@ -61,7 +61,7 @@ describe.each(table)('quality on the tube: $name', (c) => {
   const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N };
 
   it('the paper method (shortest paths, free volume, no alignment) is at least as good as the reference; linear blending is far worse', () => {
-    const p = prepare({ ...base, align: 'none', path: 'shortest', volume: 'free' });
+    const p = prepare({ ...base, align: 'none', path: 'shortest', volume: 'free', intermediates: 'none' });
     const poisson = p.sequence('poisson');
     const linear = p.sequence('linear');
     expect(poisson.areaP95).toBeLessThanOrEqual(upTo(c.poisson));
@@ -103,7 +103,7 @@ describe.each(table)('quality on the tube: $name', (c) => {
 
 describe('why the default keeps the volume (bend 120° + twist 90°)', () => {
   const t = tube(120, 90);
-  const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', volume: 'free' };
+  const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', volume: 'free', intermediates: 'none' };
 
   it('sign-consistent paths carry the sheared faces past pi, as their true path does, and the free solve swells', () => {
     const consistent = prepare({ ...base, path: 'consistent' });
@@ -133,7 +133,7 @@ describe('why the default keeps the volume (bend 120° + twist 90°)', () => {
 describe('self-intersecting in-between frames are flagged', () => {
   it('bend 150° by shortest paths and by linear blending: which frames, how many pairs, where', () => {
     const t = tube(150, 0);
-    const p = prepare({ neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', path: 'shortest' });
+    const p = prepare({ neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', path: 'shortest', intermediates: 'none' });
     for (const s of [p.sequence('poisson'), p.sequence('linear')]) {
       expect(s.selfIntersections.length).toBeGreaterThan(2);
       for (const c of s.selfIntersections) {
@@ -257,7 +257,7 @@ describe('near pi (seed figures 5.14 and 5.15)', () => {
   // A 200° twist: past pi the shortest arcs of neighbouring faces go opposite ways round.
   const t = tube(0, 200);
   const half = tube(0, 100);
-  const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none' };
+  const base = { neutral: t.positions, triangles: t.triangles, target: t.target, frames: N, align: 'none', intermediates: 'none' };
 
   it('shortest paths diverge, and the faces are reported with where they are', () => {
     const p = prepare({ ...base, path: 'shortest' });
@@ -296,7 +296,11 @@ describe('near pi (seed figures 5.14 and 5.15)', () => {
     expect(p.info.nearPi[0].longWayFaces).toBeGreaterThan(0);
     const proposal = p.propose(0);
     expect(proposal.ok).toBe(true);
-    expect(proposal.frame).toBe(N / 2);
+    // The frame of the largest area deviation, fitted rigidly: its deviation is lower than as interpolated.
+    expect(proposal.frame).toBeGreaterThan(0);
+    expect(proposal.frame).toBeLessThan(N);
+    expect(proposal.areaP95After).toBeLessThan(proposal.areaP95Before);
+    expect(proposal.areaP95Before).toBeCloseTo(s.measures[proposal.frame].areaP95, 6);
     p.dispose();
     // Accepting the proposal with the paper's shortest paths gives a sequence as good.
     const q = prepare({ ...base, path: 'shortest', via: [{ name: 'proposed', positions: proposal.positions, frame: proposal.frame }] });

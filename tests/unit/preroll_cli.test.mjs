@@ -72,7 +72,13 @@ describe('rigless preroll', () => {
     expect(r.timings.secondsPerFrame).toBeGreaterThan(0);
     expect(r.perFrame[6].volumeDeviation).toBeLessThan(r.perFrame[6].volumeDeviation + 1); // finite
     expect(Number.isFinite(r.perFrame[6].volumeDeviation)).toBe(true);
-    expect(r.keyFrames).toEqual([0, 12]);
+    // Faces near pi: the proposed intermediate shape is added by default, and the report shows its gain.
+    expect(r.givenKeyFrames).toEqual([0, 12]);
+    expect(r.proposals).toHaveLength(1);
+    expect(r.keyFrames).toEqual([0, r.proposals[0].frame, 12]);
+    expect(r.proposals[0].areaP95After).toBeLessThan(r.proposals[0].areaP95Before);
+    expect(r.summary.areaP95).toBeLessThan(r.withoutProposals.areaP95);
+    expect(ctx.lines.join('\n')).toMatch(/passing through a proposed intermediate shape at frame \d+/);
     // Volume kept by default; self-crossing frames listed (none on the default path).
     expect(r.summary.volumeDeviationMax).toBeLessThan(0.001);
     expect(r.selfIntersections).toEqual([]);
@@ -83,7 +89,7 @@ describe('rigless preroll', () => {
     const neutral = writeTube(ctx, 'n5.obj', 0, 0);
     const target = writeTube(ctx, 't5.obj', 150, 0);
     const report = join(dir, 'cross.json');
-    const args = ['--from', neutral.path, '--to', target.path, '--frames', '20', '--align', 'none', '--path', 'shortest', '--volume', 'free'];
+    const args = ['--from', neutral.path, '--to', target.path, '--frames', '20', '--align', 'none', '--path', 'shortest', '--volume', 'free', '--intermediates', 'none'];
     expect(await command.run([...args, '--out', join(dir, 'c.glb'), '--report', report], ctx)).toBe(0);
     const r = JSON.parse(readFileSync(report, 'utf8'));
     expect(r.summary.volumeDeviationMax).toBeGreaterThan(0.1); // the table's 17%
@@ -116,12 +122,13 @@ describe('rigless preroll', () => {
     const neutral = writeTube(ctx, 'n3.obj', 0, 0);
     const target = writeTube(ctx, 't3.obj', 0, 200);
     const proposal = join(dir, 'proposed.obj');
-    const args = ['--from', neutral.path, '--to', target.path, '--frames', '20', '--align', 'none', '--path', 'shortest'];
+    const args = ['--from', neutral.path, '--to', target.path, '--frames', '20', '--align', 'none', '--path', 'shortest', '--intermediates', 'none'];
     expect(await command.run([...args, '--out', join(dir, 'a.glb'), '--propose', proposal, '--report', join(dir, 'a.json')], ctx)).toBe(0);
     expect(ctx.lines.join('\n')).toMatch(/warning: frames 0..20: \d+ faces rotate near pi/);
     expect(existsSync(proposal)).toBe(true);
+    const frame = /proposed intermediate shape for frame (\d+), area deviation p95 [\d.]+ -> [\d.]+ by rigid fitting \(use --via/.exec(ctx.lines.join('\n'))[1];
     const before = JSON.parse(readFileSync(join(dir, 'a.json'), 'utf8')).summary.areaP95;
-    expect(await command.run([...args, '--via', `${proposal}@10`, '--out', join(dir, 'b.glb'), '--report', join(dir, 'b.json')], ctx)).toBe(0);
+    expect(await command.run([...args, '--via', `${proposal}@${frame}`, '--out', join(dir, 'b.glb'), '--report', join(dir, 'b.json')], ctx)).toBe(0);
     const after = JSON.parse(readFileSync(join(dir, 'b.json'), 'utf8')).summary.areaP95;
     expect(after).toBeLessThan(before / 2.5);
   });

@@ -674,12 +674,23 @@ val measures_value(const pr::FrameMeasures& m) {
   return out;
 }
 
+// { ok, segment, frame, areaP95Before, areaP95After, positions? }
+val proposal_value(const pr::Proposal& p, bool positions) {
+  val out = preroll_ok();
+  out.set("segment", p.segment);
+  out.set("frame", p.frame);
+  out.set("areaP95Before", p.area_p95_before);
+  out.set("areaP95After", p.area_p95_after);
+  if (positions) out.set("positions", preroll_positions(p.V));
+  return out;
+}
+
 class PrerollHandle {
  public:
   // options: { neutral, triangles, target, targetTriangles?, via: [{ name, positions, triangles?, frame }],
   //            frames, hold, settle, ease: 'linear'|'smooth', align: 'auto'|'similarity'|'none'|'matrix',
   //            matrix (16 column-major, model space), path: 'consistent'|'shortest', volume: 'keep'|'free',
-  //            nearPiDegrees, shotNext?, shotNextTriangles?, shotStep = 1, matchFrames = 8 }
+  //            nearPiDegrees, intermediates: 'auto'|'none', shotNext?, shotNextTriangles?, shotStep = 1, matchFrames = 8 }
   val setup(const val& o) {
     job_ = std::make_unique<pr::PrerollJob>();
     ready_ = false;
@@ -742,6 +753,10 @@ class PrerollHandle {
     if (volume != "keep" && volume != "free") return error_value("volume must be keep or free, got '" + volume + "'");
     job_->keep_volume = volume == "keep";
     if (!o["nearPiDegrees"].isUndefined()) job_->near_pi_degrees = o["nearPiDegrees"].as<double>();
+    const std::string intermediates = o["intermediates"].isUndefined() ? "auto" : o["intermediates"].as<std::string>();
+    if (intermediates != "auto" && intermediates != "none")
+      return error_value("intermediates must be auto or none, got '" + intermediates + "'");
+    job_->auto_intermediates = intermediates == "auto";
     if (!o["shotNext"].isUndefined() && !o["shotNext"].isNull()) {  // the shot's frame after the target
       if (!preroll_shape(o["shotNext"], "the shot's next frame", job_->shot_next, error)) return error_value(error);
       if (!o["shotNextTriangles"].isUndefined() && !o["shotNextTriangles"].isNull())
@@ -784,6 +799,12 @@ class PrerollHandle {
       near.call<void>("push", n);
     }
     out.set("nearPi", near);
+    val proposals = val::array();
+    for (const pr::Proposal& p : job_->proposals) proposals.call<void>("push", proposal_value(p, false));
+    out.set("proposals", proposals);
+    val given = val::array();
+    for (int f : job_->given_key_frames()) given.call<void>("push", f);
+    out.set("givenKeyFrames", given);
     return out;
   }
 
@@ -839,13 +860,9 @@ class PrerollHandle {
   // { ok, frame, positions } a proposed intermediate shape for a key segment.
   val propose(int segment) const {
     if (!ready_) return error_value("the pre-roll is not set up");
-    int frame = 0;
-    Vertices X;
-    if (Status s = job_->propose_intermediate(segment, frame, X); !s) return error_value(s.message);
-    val out = preroll_ok();
-    out.set("frame", frame);
-    out.set("positions", preroll_positions(X));
-    return out;
+    pr::Proposal p;
+    if (Status s = job_->propose_intermediate(segment, p); !s) return error_value(s.message);
+    return proposal_value(p, true);
   }
 
   // One frame as an OBJ (through the core's exporter): { ok, bytes }.

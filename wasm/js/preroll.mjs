@@ -16,7 +16,9 @@ export class Preroll {
   }
   /**
    * { alignment: Float32Array 16 (column-major matrix applied to the neutral), factorSeconds,
-   *   keyFrames: [frame of each key: neutral (= hold), intermediates, target (= N)], closed,
+   *   keyFrames: [frame of each key: neutral (= hold), intermediates, target (= N)], givenKeyFrames
+   *   (the same without the proposals options.intermediates 'auto' added), proposals: [{ segment (of
+   *   the given keys), frame, areaP95Before (that frame as interpolated), areaP95After (fitted) }], closed,
    *   matchFrames (frames of the velocity match with options.shotNext, else 0),
    *   vertices, triangles, nearPi: [{ segment, fromFrame, toFrame, nearPiFaces, longWayFaces,
    *   maxAngleDegrees, centre: Float32Array 3, faces: Uint32Array }] }
@@ -43,7 +45,11 @@ export class Preroll {
   sequence(method = 'poisson', { crossings = true } = {}) {
     return guarded(this.#core, () => this.#handle.sequence(method, crossings));
   }
-  /** A proposed intermediate shape for key segment s (sign-consistent path) → { ok, frame, positions }. */
+  /**
+   * A proposed intermediate shape for segment s of the given keys: the sign-consistent frame of the
+   * largest area deviation, fitted rigidly (its faces' rotations made to agree) → { ok, segment,
+   * frame, positions, areaP95Before, areaP95After } (the one in info.proposals when there is one).
+   */
   propose(segment) {
     return guarded(this.#core, () => this.#handle.propose(segment));
   }
@@ -75,8 +81,11 @@ export class Preroll {
 /**
  * Prepares a pre-roll.
  * options: { neutral, triangles, target, targetTriangles?, via?: [{ name, positions, triangles?, frame }],
- *   frames (N), hold = 0, ease = 'linear' | 'smooth', align = 'auto' | 'similarity' | 'none' | 'matrix',
+ *   frames (N), hold = 0, settle = 0 (the last frames slow to rest at the target; not with shotNext),
+ *   ease = 'linear' | 'smooth', align = 'auto' | 'similarity' | 'none' | 'matrix',
  *   matrix?: 16 numbers column-major, path = 'consistent' | 'shortest', nearPiDegrees = 165,
+ *   intermediates = 'auto' (a segment with faces near pi gets its proposal, propose(), as a key of
+ *   the Poisson route) | 'none',
  *   volume = 'keep' (each closed shell's enclosed volume follows the linear interpolation of the
  *   keys' volumes: a constrained Poisson solve) | 'free' (the paper's unconstrained solve),
  *   shotNext?: Float32Array #V*3, the shot's frame after the target (then the last matchFrames = 8

@@ -23,6 +23,9 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
                      or 16 comma-separated numbers: a column-major 4x4 matrix for the neutral
   --path P           consistent (default: rotation paths agree across neighbouring faces)
                      or shortest (each face its own shortest arc, as in the paper)
+  --intermediates I  auto (default: a segment whose faces turn near pi gets a proposed
+                     intermediate shape, the frame of its largest area deviation fitted rigidly,
+                     which the Poisson route then passes through) or none
   --volume V         keep (default: each closed shell's enclosed volume follows the linear
                      interpolation of the keys' volumes) or free (the paper's unconstrained solve)
   --ease E           linear (default) or smooth (ease in and out)
@@ -38,7 +41,7 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --match-frames W   frames before the target over which the velocity is blended in (default 8)
   --mesh NAME        the mesh to use in each file (default: the first)
   --unit-scale M     metres per file unit for OBJ (default: keep)
-  --propose FILE     write a proposed intermediate shape (OBJ) for the first segment with
+  --propose FILE     write the proposed intermediate shape (OBJ) for the first segment with
                      faces rotating near pi
   --report FILE      JSON: per-frame area and volume deviation, the linear baseline, timings, and
                      the inputs' SHA-256, every parameter and the arguments, for --replay
@@ -56,6 +59,7 @@ const spec = {
   align: 'string',
   path: 'string',
   volume: 'string',
+  intermediates: 'string',
   fps: 'string',
   ease: 'string',
   hold: 'string',
@@ -154,7 +158,7 @@ export async function run(argv, ctx) {
   if (!(shotFps > 0 && shotFps <= 1000)) ctx.fail(`--shot-fps must be a number in (0, 1000], got '${flags['shot-fps']}'`);
   const matchFrames = flags['match-frames'] === undefined ? 8 : wholeNumber(ctx, 'match-frames', flags['match-frames']);
 
-  const r = createPreroll(ctx.core, {
+  const options = {
     neutral: neutral.positions,
     triangles: neutral.triangles,
     target: target.positions,
@@ -166,9 +170,11 @@ export async function run(argv, ctx) {
     ease: flags.ease ?? 'linear',
     path: flags.path ?? 'consistent',
     volume: flags.volume ?? 'keep',
+    intermediates: flags.intermediates ?? 'auto',
     ...parseAlign(ctx, flags.align),
     ...(shot && { shotNext: shot.positions, shotNextTriangles: shot.triangles, shotStep: fps / shotFps, matchFrames }),
-  });
+  };
+  const r = createPreroll(ctx.core, options);
   if (!r.ok) ctx.fail(r.error);
   const { preroll } = r;
   try {
@@ -183,6 +189,11 @@ export async function run(argv, ctx) {
           `intermediate shape (--via SHAPE@FRAME${flags.propose ? '' : ', --propose FILE makes one'})`,
       );
     }
+    for (const p of info.proposals)
+      ctx.log(
+        `frames ${info.givenKeyFrames[p.segment]}..${info.givenKeyFrames[p.segment + 1]}: passing through a proposed intermediate shape ` +
+          `at frame ${p.frame} (its area deviation p95 ${p.areaP95Before.toFixed(3)} as interpolated, ${p.areaP95After.toFixed(3)} fitted; --intermediates none leaves it out)`,
+      );
     if (flags.propose) {
       if (info.nearPi.length === 0) ctx.log('no faces rotate near pi: no intermediate shape proposed');
       else {
@@ -192,7 +203,10 @@ export async function run(argv, ctx) {
         const bytes = preroll.shapeObj(p.positions, 'proposed');
         if (!bytes.ok) ctx.fail(bytes.error);
         ctx.writeOutput(flags.propose, bytes.bytes);
-        ctx.log(`wrote ${flags.propose}: a proposed intermediate shape for frame ${p.frame} (use --via ${flags.propose}@${p.frame})`);
+        ctx.log(
+          `wrote ${flags.propose}: a proposed intermediate shape for frame ${p.frame}, area deviation p95 ${p.areaP95Before.toFixed(3)} -> ` +
+            `${p.areaP95After.toFixed(3)} by rigid fitting (use --via ${flags.propose}@${p.frame})`,
+        );
       }
     }
 
@@ -223,6 +237,7 @@ export async function run(argv, ctx) {
 
     if (flags.report) {
       const baseline = method === 'linear' ? seq : preroll.sequence('linear', { crossings: false });
+      const withoutProposals = method === 'poisson' && info.proposals.length ? sequenceWithout(ctx.core, options) : null;
       const summaryOf = (s) => ({ areaP95: s.areaP95, volumeDeviationMax: s.volumeDeviationMax, stepRatio: s.stepRatio });
       const report = {
         method,
@@ -231,12 +246,17 @@ export async function run(argv, ctx) {
         settle,
         // The numbers the frames 0..N carry (--end-frame): the target, the shot's first frame, is last.
         frameNumbers: { first: firstNumber, last: endFrame },
-        keyFrames: info.keyFrames,
+        keyFrames: info.keyFrames, // the given keys' frames and the proposals'
+        givenKeyFrames: info.givenKeyFrames,
+        // The intermediate shapes --intermediates auto added: the deviation of that frame as
+        // interpolated and as fitted, and the sequence's without them (the gain).
+        proposals: info.proposals,
         alignment: Array.from(info.alignment),
         closed: info.closed,
         timings: { factorSeconds: info.factorSeconds, secondsPerFrame: seq.secondsPerFrame },
         summary: summaryOf(seq),
         linearBaseline: summaryOf(baseline),
+        ...(withoutProposals && { withoutProposals: { ...summaryOf(withoutProposals), crossingFrames: withoutProposals.selfIntersections.length } }),
         perFrame: seq.measures.map((m, frame) => ({ frame, number: firstNumber + frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
         selfIntersections: seq.selfIntersections.map((c) => ({ ...c, centre: Array.from(c.centre), faces: Array.from(c.faces) })),
@@ -250,6 +270,18 @@ export async function run(argv, ctx) {
     preroll.dispose();
   }
   return 0;
+}
+
+// The Poisson sequence of the same options without proposed intermediate shapes (the report's gain).
+function sequenceWithout(core, options) {
+  const r = createPreroll(core, { ...options, intermediates: 'none' });
+  if (!r.ok) return null;
+  try {
+    const s = r.preroll.sequence('poisson', { crossings: true });
+    return s.ok ? s : null;
+  } finally {
+    r.preroll.dispose();
+  }
 }
 
 // The report's replay section: every flag that shapes the output with its default written out,
@@ -267,6 +299,7 @@ function prerollReplay(ctx, flags, method) {
     align: flags.align ?? 'auto',
     path: flags.path ?? 'consistent',
     volume: method === 'rig' ? undefined : flags.volume ?? 'keep',
+    intermediates: method === 'rig' ? undefined : flags.intermediates ?? 'auto',
     fps: flags.fps ?? '30',
     ease: flags.ease ?? 'linear',
     keys: method === 'rig' ? flags.keys ?? '2' : undefined,
@@ -279,6 +312,7 @@ function prerollReplay(ctx, flags, method) {
   const parameters = {
     method, frames: Number(flags.frames), hold: Number(values.hold), settle: values.settle === undefined ? null : Number(values.settle),
     endFrame: flags['end-frame'] === undefined ? null : Number(flags['end-frame']), ease: values.ease, path: values.path, volume: values.volume ?? null,
+    intermediates: values.intermediates ?? null,
     ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
     keys: values.keys === undefined ? null : Number(values.keys), fps: Number(flags.fps ?? 30),
     shot: flags.shot ?? null, shotFps: values.shot ? Number(values['shot-fps']) : null,

@@ -97,7 +97,7 @@ Status PoissonInterpolator::validate() const {
 }
 
 Status PoissonInterpolator::prepare() {
-  prepared_ = false;
+  prepared_ = factorised_ = false;
   if (Status s = validate(); !s) return s;
   const auto start = std::chrono::steady_clock::now();
   const Vertices& X0 = keys[0];
@@ -156,6 +156,18 @@ Status PoissonInterpolator::prepare() {
       return Status::error("Poisson interpolation: the Laplacian of the neutral could not be factorised");
   }
   factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  face_neighbours_ = edge_neighbours(F);
+  component_closed_ = closed_components(F, component_, component_count_);
+  factorised_ = true;
+  return prepare_keys();
+}
+
+Status PoissonInterpolator::prepare_keys() {
+  prepared_ = false;
+  if (!factorised_) return Status::error("Poisson interpolation: prepare() first");
+  if (Status s = validate(); !s) return s;
+  const Vertices& X0 = keys[0];
+  const Eigen::Index nv = X0.rows(), nf = F.rows();
 
   // Per key: per-face rotation and stretch relative to the reference; component centroids,
   // volumes and the positions of unused vertices.
@@ -168,7 +180,6 @@ Status PoissonInterpolator::prepare() {
   for (Eigen::Index v = 0; v < nv; ++v)
     if (component_[v] < 0) unused_.push_back(static_cast<int>(v));
   key_unused_.assign(nk, KeyRows(static_cast<Eigen::Index>(unused_.size()), 3));
-  component_closed_ = closed_components(F, component_, component_count_);
   std::vector<double> count(static_cast<size_t>(component_count_), 0.0);
   for (Eigen::Index v = 0; v < nv; ++v)
     if (component_[v] >= 0) count[component_[v]] += 1.0;
@@ -190,7 +201,6 @@ Status PoissonInterpolator::prepare() {
   // Rotation vectors: key 0 is the reference (no rotation); each later key's vector is the
   // branch of its rotation nearest the earlier key's vector plus the segment's path, so a face
   // carried past pi by the path keeps its turn in the curve through the keys.
-  face_neighbours_ = edge_neighbours(F);
   segment_angles.assign(nk - 1, Eigen::VectorXd(nf));
   shortest_angles.assign(nk - 1, Eigen::VectorXd(nf));
   face_coordinates_[0].leftCols<3>().setZero();

@@ -54,6 +54,9 @@ struct PoissonInterpolator {
   Status validate() const;
   // Decomposes the deformations, chooses the rotation paths and factorises L (validates first).
   Status prepare();
+  // After keys and key_times changed (keys[0], F and the options kept): decomposes them again
+  // without factorising L again. Requires a successful prepare().
+  Status prepare_keys();
   // u  parameter, clamped to [key_times.front(), key_times.back()]; X  #V by 3 (output).
   // Requires a successful prepare().
   void evaluate(double u, Vertices& X) const;
@@ -94,6 +97,7 @@ struct PoissonInterpolator {
                          KeyRows& out);
 
   bool prepared_ = false;
+  bool factorised_ = false;
   std::vector<KeyRows> face_coordinates_;                // #K of #F by 9: rotation vector and stretch
   std::vector<KeyRows> face_tangents_;                   // #K of #F by 9: their slopes d/du at the keys
   std::vector<Eigen::Matrix3d> corner_grad_;             // #F: columns A_f * grad phi of corners 0,1,2

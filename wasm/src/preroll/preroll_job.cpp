@@ -37,6 +37,7 @@ Status PrerollJob::validate() const {
   }
   if (!(near_pi_degrees > 0 && near_pi_degrees <= 180))
     return Status::error("near_pi_degrees must be in (0, 180]");
+  if (fit_iterations < 0 || fit_iterations > 1000) return Status::error("fit_iterations must be in 0..1000");
   if (shot_next.size()) {
     if (Status s = check_same_topology(neutral, F, shot_next, Faces(), "the shot's next frame"); !s) return s;
     if (!(shot_step > 0 && std::isfinite(shot_step)))
@@ -132,6 +133,12 @@ Status PrerollJob::prepare() {
     r.centre /= static_cast<double>(r.faces.size());
     near_pi.push_back(std::move(r));
   }
+  given_keys_ = keys;
+  given_times_ = key_times;
+  given_frames_ = key_frames;
+  proposals.clear();
+  if (auto_intermediates && !near_pi.empty())
+    if (Status s = add_proposals(); !s) return s;
 
   // 6. Velocity match: the window ends at the target and starts no earlier than the last key before it.
   match_window = 0;
@@ -167,7 +174,7 @@ void PrerollJob::match_velocity(int f, PrerollMethod method, Vertices& X) const 
 void PrerollJob::raw_frame(int f, PrerollMethod method, Vertices& X) const {
   const double u = timing.parameter(f);
   if (method == PrerollMethod::linear) {
-    linear_blend(keys, key_times, u, X);
+    linear_blend(given_keys_, given_times_, u, X);
     return;
   }
   poisson.evaluate(u, X);
@@ -176,7 +183,7 @@ void PrerollJob::raw_frame(int f, PrerollMethod method, Vertices& X) const {
 
 FrameMeasures PrerollJob::measure(int f, const Vertices& X, Eigen::VectorXd* dev) const {
   FrameMeasures m;
-  m.segment = key_segment(key_times, timing.parameter(f), m.t);
+  m.segment = key_segment(given_times_, timing.parameter(f), m.t);
   Eigen::VectorXd A, d;
   face_areas(X, F, A);
   area_deviation(key_areas_[m.segment], key_areas_[m.segment + 1], m.t, A, d);
@@ -192,7 +199,7 @@ FrameMeasures PrerollJob::measure(int f, const Vertices& X, Eigen::VectorXd* dev
 
 bool PrerollJob::self_intersections(int f, const Vertices& X, SelfIntersectionReport& out) const {
   double t = 0.0;
-  const int k = key_segment(key_times, timing.parameter(f), t);
+  const int k = key_segment(given_times_, timing.parameter(f), t);
   std::vector<uint64_t> pairs, known, fresh;
   intersecting_pairs(X, F, weld_, pairs);
   std::set_union(key_pairs_[k].begin(), key_pairs_[k].end(), key_pairs_[k + 1].begin(), key_pairs_[k + 1].end(),
@@ -212,30 +219,87 @@ bool PrerollJob::self_intersections(int f, const Vertices& X, SelfIntersectionRe
   return !fresh.empty();
 }
 
-Status PrerollJob::propose_intermediate(int segment, int& out_frame, Vertices& X) const {
-  if (!poisson.prepared()) return Status::error("propose_intermediate: the job is not prepared");
-  if (segment < 0 || segment + 1 >= static_cast<int>(keys.size()))
-    return Status::error("no key segment " + std::to_string(segment));
-  const int a = key_frames[segment], b = key_frames[segment + 1];
+Status PrerollJob::make_proposal(const PoissonInterpolator& I, int segment, Proposal& out) const {
+  const int a = given_frames_[segment], b = given_frames_[segment + 1];
   if (b - a < 2)
     return Status::error("frames " + std::to_string(a) + " and " + std::to_string(b) +
                          " have no frame between them for an intermediate shape: use more frames");
-  out_frame = (a + b) / 2;
-  const double u = timing.parameter(out_frame);
-  if (path == RotationPath::consistent) {
-    frame(out_frame, PrerollMethod::poisson, X);
-    return Status::success();
+  // The in-between frame whose faces' areas deviate most (p95), as the sign-consistent path gives it.
+  Vertices X;
+  Eigen::VectorXd A, dev;
+  out = Proposal();
+  out.segment = segment;
+  out.area_p95_before = -1.0;
+  for (int f = a + 1; f < b; ++f) {
+    const double u = timing.parameter(f), t = (u - given_times_[segment]) / (given_times_[segment + 1] - given_times_[segment]);
+    I.evaluate(u, X);
+    face_areas(X, welded_F_, A);
+    area_deviation(key_areas_[segment], key_areas_[segment + 1], t, A, dev);
+    const double p95 = quantile(dev, 0.95);
+    if (p95 > out.area_p95_before) {
+      out.area_p95_before = p95;
+      out.frame = f;
+      out.V = X;
+    }
   }
-  PoissonInterpolator consistent;  // same keys, sign-consistent paths (factorised again)
+  // Its faces' rotations made to agree (rigid fitting with the interpolated stretches).
+  const double u = timing.parameter(out.frame);
+  I.fit_rigid(u, fit_iterations, out.V);
+  for (size_t v = 0; v < weld_.size(); ++v) out.V.row(v) = out.V.row(weld_[v]);
+  const double t = (u - given_times_[segment]) / (given_times_[segment + 1] - given_times_[segment]);
+  face_areas(out.V, F, A);
+  area_deviation(key_areas_[segment], key_areas_[segment + 1], t, A, dev);
+  out.area_p95_after = quantile(dev, 0.95);
+  return Status::success();
+}
+
+Status PrerollJob::add_proposals() {
+  // poisson holds the given keys here; the proposals take their sign-consistent paths.
+  if (path != RotationPath::consistent) {
+    poisson.path = RotationPath::consistent;
+    if (Status s = poisson.prepare_keys(); !s) return s;
+  }
+  for (const NearPiReport& r : near_pi) {
+    Proposal p;
+    if (r.to_frame - r.from_frame < 2) continue;  // no frame for it: the warning stays
+    if (Status s = make_proposal(poisson, r.segment, p); !s) return s;
+    proposals.push_back(std::move(p));
+  }
+  poisson.path = path;
+  if (proposals.empty()) return path == RotationPath::consistent ? Status::success() : poisson.prepare_keys();
+  // Keys in frame order: the given ones with the proposals between them.
+  std::vector<std::pair<int, const Vertices*>> order;
+  for (size_t k = 0; k < given_keys_.size(); ++k) order.push_back({given_frames_[k], &given_keys_[k]});
+  for (const Proposal& p : proposals) order.push_back({p.frame, &p.V});
+  std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  keys.clear();
+  key_frames.clear();
+  key_times.clear();
+  for (const auto& [frame, V] : order) {
+    keys.push_back(*V);
+    key_frames.push_back(frame);
+    key_times.push_back(timing.parameter(frame));
+  }
+  poisson.keys = keys;
+  poisson.key_times = key_times;
+  return poisson.prepare_keys();
+}
+
+Status PrerollJob::propose_intermediate(int segment, Proposal& out) const {
+  if (!poisson.prepared()) return Status::error("propose_intermediate: the job is not prepared");
+  if (segment < 0 || segment + 1 >= static_cast<int>(given_keys_.size()))
+    return Status::error("no key segment " + std::to_string(segment));
+  for (const Proposal& p : proposals)
+    if (p.segment == segment) return (out = p), Status::success();
+  if (path == RotationPath::consistent && proposals.empty()) return make_proposal(poisson, segment, out);
+  PoissonInterpolator consistent;  // the given keys on sign-consistent paths (factorised again)
   consistent.F = welded_F_;
-  consistent.keys = keys;
-  consistent.key_times = key_times;
+  consistent.keys = given_keys_;
+  consistent.key_times = given_times_;
   consistent.path = RotationPath::consistent;
   consistent.keep_volume = keep_volume;
   if (Status s = consistent.prepare(); !s) return s;
-  consistent.evaluate(u, X);
-  for (size_t v = 0; v < weld_.size(); ++v) X.row(v) = X.row(weld_[v]);
-  return Status::success();
+  return make_proposal(consistent, segment, out);
 }
 
 }  // namespace rigless::preroll

@@ -5,8 +5,11 @@
 //   3. keys: aligned neutral at u = 0, the intermediate shapes at the parameters of their frames
 //      (section 5.3.4.2), the target at u = 1; timing maps frames to u (hold, ease);
 //   4. Poisson interpolation through the keys (factorised once), or the linear baseline;
-//   5. diagnostics: faces whose rotation nears pi per segment, with a proposed intermediate shape;
+//   5. diagnostics: faces whose rotation nears pi per segment, with a proposed intermediate shape,
+//      which (auto_intermediates) the Poisson route then passes through;
 //   6. with the shot's next frame: the last frames take on the shot's velocity (match_velocity).
+// Measures, crossings and the linear baseline always refer to the given keys (neutral, via,
+// target), never to a proposed shape.
 #pragma once
 #include <Eigen/Geometry>
 #include <string>
@@ -48,6 +51,16 @@ struct SelfIntersectionReport {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // mean centroid of those faces in the frame
 };
 
+// A proposed intermediate shape: the sign-consistent Poisson frame of a segment's largest area
+// deviation, fitted rigidly (PoissonInterpolator::fit_rigid), with that deviation before and after.
+struct Proposal {
+  int segment = 0;                 // of the given keys
+  int frame = 0;
+  double area_p95_before = 0.0;    // the frame's p95 relative area deviation, as interpolated
+  double area_p95_after = 0.0;     // the proposal's (both against the given keys' areas)
+  Vertices V;                      // #V by 3
+};
+
 struct FrameMeasures {
   int segment = 0;
   double t = 0.0;             // position within the segment
@@ -70,6 +83,9 @@ struct PrerollJob {
   RotationPath path = RotationPath::consistent;
   bool keep_volume = true;          // closed components keep the interpolated volume (PoissonInterpolator)
   double near_pi_degrees = 165.0;   // rotation above which a face is reported
+  // A segment with faces near pi (or carried past it) gets its proposal as an intermediate key.
+  bool auto_intermediates = true;
+  int fit_iterations = 12;          // rounds of rigid fitting of a proposal (each one Poisson solve)
   // The shot's frame after the target (#V by 3; empty: none). The pre-roll then meets the target
   // with the shot's per-vertex velocity (shot_next - target) * shot_step instead of a stop.
   Vertices shot_next;
@@ -85,7 +101,9 @@ struct PrerollJob {
   std::vector<int> key_frames;      // #K frame numbers (the neutral's is 0)
   std::vector<double> key_times;    // #K parameters
   PoissonInterpolator poisson;
-  std::vector<NearPiReport> near_pi;  // one per segment with flagged faces
+  std::vector<NearPiReport> near_pi;  // one per segment of the given keys with flagged faces
+  std::vector<Proposal> proposals;    // the intermediate keys auto_intermediates added
+  const std::vector<int>& given_key_frames() const { return given_frames_; }  // key_frames without them
   bool closed = false;              // the neutral, its seams welded, is closed (volume is meaningful)
   int match_window = 0;             // frames of the velocity match (0: no shot_next)
 
@@ -96,19 +114,27 @@ struct PrerollJob {
   // Crossing triangles of X as frame f that the keys around it do not have (false when none).
   // Triangles that share a vertex, or a vertex position in the neutral, never count.
   bool self_intersections(int f, const Vertices& X, SelfIntersectionReport& out) const;
-  // A shape for the middle of `segment`, from the sign-consistent Poisson path: a starting point
-  // the user can accept, move or edit. out_frame  its frame (between the segment's keys).
-  Status propose_intermediate(int segment, int& out_frame, Vertices& X) const;
+  // A shape for segment `segment` of the given keys (Proposal): a starting point the user can
+  // accept, move or edit; the one auto_intermediates added when there is one.
+  Status propose_intermediate(int segment, Proposal& out) const;
 
  private:
-  std::vector<Eigen::VectorXd> key_areas_;
+  // The given keys (neutral, via, target): what measures and the linear baseline refer to.
+  std::vector<Vertices> given_keys_;
+  std::vector<double> given_times_;
+  std::vector<int> given_frames_;
+  std::vector<Eigen::VectorXd> key_areas_;       // of the given keys
   std::vector<double> key_volumes_;
   std::vector<int> weld_;                        // #V: vertex ids merged by position in every key
   Faces welded_F_;                               // #F by 3: F over weld_, what the solve sees
-  std::vector<std::vector<uint64_t>> key_pairs_; // #K: crossing pairs already in each key
+  std::vector<std::vector<uint64_t>> key_pairs_; // per given key: crossing pairs already in it
   Vertices match_poisson_, match_linear_;        // #V by 3: shot velocity minus the last step, per method
 
   void raw_frame(int f, PrerollMethod method, Vertices& X) const;
+  // The proposal for given segment `segment` from the sign-consistent interpolator I of the given keys.
+  Status make_proposal(const PoissonInterpolator& I, int segment, Proposal& out) const;
+  // Inserts the proposals for the flagged segments as keys of the Poisson route.
+  Status add_proposals();
   // Adds to frame f the velocity correction dv * h(s) * W / (1 - 1/W)^2 with h(s) = s^2 (s - 1), the
   // Hermite basis of zero value and slope at the window's start and zero value, unit slope at the
   // target (s = 1): it vanishes at both ends (keys stay exact) and makes the last step, X(N) - X(N-1),

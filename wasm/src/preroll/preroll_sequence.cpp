@@ -21,7 +21,8 @@ void evaluate_sequence(const PrerollJob& job, PrerollMethod method, PrerollSeque
     job.frame(f, method, out.frames[f]);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.measures[f] = job.measure(f, out.frames[f], &dev);
-    const bool key = std::find(job.key_frames.begin(), job.key_frames.end(), f) != job.key_frames.end();
+    const std::vector<int>& given = job.given_key_frames();  // a proposed key is measured as any frame
+    const bool key = std::find(given.begin(), given.end(), f) != given.end();
     if (key || f < job.timing.hold) continue;
     pooled.insert(pooled.end(), dev.data(), dev.data() + dev.size());
     out.volume_deviation_max = std::max(out.volume_deviation_max, out.measures[f].volume_deviation);

@@ -9,7 +9,7 @@ namespace rigless::preroll {
 struct PrerollSequence {
   std::vector<Vertices> frames;          // N + 1 shapes #V by 3, frame 0 = aligned neutral, N = target
   std::vector<FrameMeasures> measures;   // N + 1
-  // Over the in-between frames (neither a key nor held): all faces of all those frames pooled.
+  // Over the in-between frames (neither a given key nor held): all faces of all those frames pooled.
   double area_p95 = 0.0;
   double volume_deviation_max = 0.0;
   // Continuity: per frame the largest vertex step to the next frame; largest over median of
