@@ -53,6 +53,18 @@ describe('pre-roll view', () => {
     await page.close();
   });
 
+  it("shot frame numbers: with endFrame 1001 the timeline counts 977 … 1001, the target last; a settle is accepted", async () => {
+    const { page, state } = await open(prerollLink({ frame: 12 }, { 'preroll.endFrame': 1001, 'preroll.settle': 6 }));
+    expect(state).toBe('ready');
+    expect(await errors(page)).toEqual([]);
+    expect(await counter(page)).toBe('989 / 1001');
+    await page.locator('#scrub').fill('24');
+    expect(await counter(page)).toBe('1001 / 1001');
+    await setNumber(page, 'preroll.endFrame', 0);
+    expect(await counter(page)).toBe('24 / 24');
+    await page.close();
+  });
+
   it('linear blending deviates far more than Poisson, in the readout and on screen', async () => {
     const { page, state } = await open(prerollLink({ frame: 12 }));
     expect(state).toBe('ready');

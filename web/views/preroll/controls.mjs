@@ -113,6 +113,7 @@ export function createPrerollControls(gui, store, view, notice) {
     const r = view.proposal(store.get());
     if (!r.ok) return notice.error(`No intermediate shape proposed: ${r.error}`);
     addVia({ source: 'proposed', frame: r.frame });
+    notice.info(`Proposed intermediate shape at frame ${label(r.frame)}, the frame of the largest area deviation fitted rigidly: p95 ${r.areaP95Before.toFixed(3)} as interpolated, ${r.areaP95After.toFixed(3)} fitted.`);
   }
   function fromRig() {
     const s = store.get();

@@ -31,7 +31,7 @@ const VIEW_DIRECTION = new THREE.Vector3(1, 0.35, 0.9).normalize();
 const usesRig = (s) => s.params['preroll.method'] === 'rig' || s.params['preroll.compare'] === 'rig' || s.preroll.via.some((v) => v.source === 'rig');
 const alignOf = (s) => (s.params['preroll.align'] === 'manual' ? s.preroll.align : s.params['preroll.align']);
 /** The inputs of the Poisson route without its intermediate shapes. */
-const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
+const plainKey = (s) => JSON.stringify([shapeKey(s.params), ...['frames', 'ease', 'hold', 'settle', 'intermediates'].map((k) => s.params[`preroll.${k}`]), alignOf(s)]);
 /** … and with them (a rig-route shape depends on the rig and its fixes). */
 const poissonKey = (s) => JSON.stringify([plainKey(s), s.preroll.via, s.preroll.via.some((v) => v.source === 'rig') ? [rigKey(s.params), s.preroll.fixes] : null,
   s.preroll.via.some((v) => v.source === 'file' || v.source === 'url') ? fileIntermediates.version : null]);
@@ -42,6 +42,8 @@ function prerollOptions(s, shapes, via = [], velocity = null) {
   return {
     neutral: shapes.neutral, triangles: shapes.triangles, target: shapes.target, targetTriangles: shapes.targetTriangles, via,
     frames: p['preroll.frames'], hold: p['preroll.hold'], ease: p['preroll.ease'],
+    settle: velocity?.on ? 0 : p['preroll.settle'], // a matched shot is met moving, not at rest
+    intermediates: p['preroll.intermediates'],
     align: manual ? 'matrix' : p['preroll.align'], ...(manual ? { matrix: alignMatrix(s.preroll.align) } : {}),
     // The pre-roll plays at the shot's rate, so one pre-roll step is one shot step.
     ...(velocity?.on ? { shotNext: velocity.next, shotNextTriangles: shapes.triangles, shotStep: 1, matchFrames: velocity.frames } : {}),
@@ -166,11 +168,13 @@ export function createPrerollView(core, scene, overlay) {
     const sel = controls?.selection ?? {};
     const out = [];
     const via = s.preroll.via;
-    poisson.preroll.info.keyFrames.forEach((frame, i, all) => {
+    poisson.preroll.info.givenKeyFrames.forEach((frame, i, all) => {
       if (i > 0 && i < all.length - 1) return;
       const what = i === 0 ? 'the aligned neutral' : poisson.shot ? `the shot's first frame (${poisson.shot.name})` : 'the target';
       out.push({ kind: 'key', frame, index: i, label: `frame ${labelOf(frame)}: ${what}`, selected: false });
     });
+    poisson.preroll.info.proposals.forEach((p, i) => out.push({ kind: 'key', frame: p.frame, index: -1 - i,
+      label: `frame ${labelOf(p.frame)}: the proposed intermediate shape (intermediates: auto), area deviation p95 ${p.areaP95Before.toFixed(3)} as interpolated, ${p.areaP95After.toFixed(3)} fitted`, selected: false }));
     via.forEach((v, i) => out.push({ kind: 'via', frame: v.frame, index: i, label: `intermediate shape ${i + 1} at frame ${labelOf(v.frame)} (${viaLabel(v)})`, selected: sel.via === i }));
     if (rig?.route && s.params['preroll.method'] === 'rig')
       rig.route.keys.forEach((k, i) => out.push({ kind: 'pose', frame: k.frame, index: i, label: `key pose ${i} at frame ${+k.frame.toFixed(2)} (Pose Fix)`, selected: sel.key === i }));
@@ -201,8 +205,10 @@ export function createPrerollView(core, scene, overlay) {
   function nearPiWarning() {
     const n = poisson.preroll.info.nearPi;
     if (!n.length) return '';
+    const added = poisson.preroll.info.proposals;
     return n.map((r) => `⚠ frames ${r.fromFrame}..${r.toFrame}: ${r.nearPiFaces} faces rotate near π (up to ${r.maxAngleDegrees.toFixed(0)}°)${r.longWayFaces ? `, ${r.longWayFaces} carried past π` : ''}`).join('; ') +
-      ' — pre-align or add an intermediate shape (Propose).';
+      (added.length ? ` — passing through the proposed intermediate shape at frame ${added.map((p) => labelOf(p.frame)).join(', ')} (intermediates: auto).`
+        : ' — pre-align or add an intermediate shape (Propose).');
   }
 
   /** Frame f of a route → { ok, positions, deviation, frameP95 } (rig: the rig route must be built). */
@@ -367,12 +373,13 @@ export function createPrerollView(core, scene, overlay) {
     },
     /**
      * The shown pre-roll as a clip for the timeline: frames 0..N, then the shot's frames after its
-     * first (labelled −N … 0 … from firstLabel), at the shot's rate (an OBJ sequence has none: 24 fps).
+     * first (labelled from firstLabel: −N … 0 …, or endFrame − N … endFrame … with preroll.endFrame), at the shot's rate (an OBJ sequence has none: 24 fps).
      */
     clip() {
       if (!poisson) return null;
       const sh = poisson.shot;
-      return { name: 'pre-roll', fps: sh?.fps ?? PREROLL_FPS, frames: lastIndex() + 1, firstLabel: sh ? -poisson.frames : 0 };
+      const end = store?.get().params['preroll.endFrame'] ?? 0; // the target's (the shot's first frame's) number
+      return { name: 'pre-roll', fps: sh?.fps ?? PREROLL_FPS, frames: lastIndex() + 1, firstLabel: end ? end - poisson.frames : sh ? -poisson.frames : 0 };
     },
     /** A camera { position, target } that frames the neutral and the target, or null. */
     cameraFraming() {
@@ -444,13 +451,16 @@ export function createPrerollView(core, scene, overlay) {
     get rigKeyCount() {
       return rig?.route ? rig.route.keys.length : 0;
     },
-    /** The core's proposed intermediate shape for the state's pre-roll without intermediates → { ok, frame }. */
+    /**
+     * The core's proposed intermediate shape for the state's pre-roll without intermediates → { ok, frame,
+     * areaP95Before, areaP95After } (that frame's area deviation as interpolated and as fitted).
+     */
     proposal(s) {
       if (!shapes) return { ok: false, error: 'no pre-roll is shown' };
       const p = ensurePlain(s, shapes);
       if (!p.preroll) return { ok: false, error: p.error };
       const r = p.preroll.propose(0);
-      return r.ok ? { ok: true, frame: r.frame } : r;
+      return r.ok ? { ok: true, frame: r.frame, areaP95Before: r.areaP95Before, areaP95After: r.areaP95After } : r;
     },
     /** The manual alignment's gizmo ({ update, setMode, controls }), once attached. */
     get gizmo() {
