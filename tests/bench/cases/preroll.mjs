@@ -11,7 +11,7 @@
 import { createPreroll, makeTube } from '../../../wasm/js/preroll.mjs';
 
 const FRAMES = 20;
-const PAPER = { path: 'shortest', volume: 'free', align: 'none' };
+const PAPER = { path: 'shortest', volume: 'free', align: 'none', intermediates: 'none' };
 
 /** Prepares the tube's pre-roll in WASM with `options`; → { preroll, setupMs }. */
 function prepare(core, t, options) {
