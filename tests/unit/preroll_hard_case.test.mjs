@@ -70,6 +70,18 @@ describe('the hard case: tube bent 150° and twisted 90°', () => {
     expect(defaults.p95).toBeLessThanOrEqual(paper.p95 / 2);
     expect(defaults.p95).toBeLessThan(consistentOnly.p95);
     expect(defaults.seq.selfIntersections).toEqual([]);
+    // No jolt where the sequence passes the proposal: the largest velocity change (any coordinate) there is
+    // within twice the largest on the other frames.
+    const count = t.positions.length;
+    const change = (f) => {
+      let m = 0;
+      const p = defaults.seq.positions;
+      for (let i = 0; i < count; i++) m = Math.max(m, Math.abs(p[(f + 1) * count + i] - 2 * p[f * count + i] + p[(f - 1) * count + i]));
+      return m;
+    };
+    const key = defaults.info.proposals[0].frame;
+    const elsewhere = Math.max(...Array.from({ length: N - 1 }, (_, i) => i + 1).filter((f) => f !== key).map(change));
+    expect(change(key)).toBeLessThanOrEqual(2 * elsewhere);
     // The core's own figure is against the same reference (the given keys), not the proposal.
     expect(defaults.seq.areaP95).toBeCloseTo(defaults.p95, 3);
   });
