@@ -154,26 +154,38 @@ describe('pre-roll rig route and edits', () => {
     expect(s.preroll.via).toEqual([{ source: 'rig', at: 8, frame: 8 }]);
     expect(s.params['preroll.method']).toBe('poisson');
     const n = await numbers(page);
-    expect(n.keyFrames).toEqual([0, 8, 24]);
+    // The given keys; faces near pi after it may add a proposed shape (intermediates: auto).
+    expect(n.givenKeyFrames).toEqual([0, 8, 24]);
+    expect(n.keyFrames).toEqual(expect.arrayContaining([0, 8, 24]));
     expect(await markers(page, 'via')).toEqual([8]);
     // The Poisson route passes through that shape at its frame.
     expect(distance(n.centroid, rigFrame)).toBeLessThan(1e-4);
     // Move it to frame 14, then remove it (the slider reads as the timeline: 14 - N before the walk).
     await setEdit(page, 'via.frame', 14 - 24);
-    await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, 14, 24]);
+    await expect.poll(async () => (await numbers(page)).givenKeyFrames).toEqual([0, 14, 24]);
     await click(page, 'via.remove');
-    await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, 24]);
+    await expect.poll(async () => (await numbers(page)).givenKeyFrames).toEqual([0, 24]);
     expect(await errors(page)).toEqual([]);
     await page.close();
   });
 
   it('the near-pi warning and a proposed intermediate shape; the proposal lowers the deviation', async () => {
-    const { page } = await open(link({ frame: 12 }, { 'preroll.bend': 170, 'preroll.twist': 170 }));
+    // By default the proposal is passed through at once (intermediates: auto), a key marker on the timeline.
+    const auto = await open(link({ frame: 12 }, { 'preroll.bend': 170, 'preroll.twist': 170 }));
+    await expect.poll(() => auto.page.locator('#preroll-warning').innerText()).toMatch(/rotate near π.*passing through the proposed intermediate shape at frame \d+/);
+    const added = await numbers(auto.page);
+    expect(added.givenKeyFrames).toEqual([0, 24]);
+    expect(added.keyFrames).toHaveLength(3);
+    await auto.page.close();
+    // Left to the user (intermediates: none), Propose adds it at the frame of the largest deviation.
+    const { page } = await open(link({ frame: 12 }, { 'preroll.bend': 170, 'preroll.twist': 170, 'preroll.intermediates': 'none' }));
     const before = await numbers(page);
-    await expect.poll(() => page.locator('#preroll-warning').innerText()).toMatch(/rotate near π/);
+    await expect.poll(() => page.locator('#preroll-warning').innerText()).toMatch(/rotate near π.*\(Propose\)/);
     await click(page, 'via.propose');
-    await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, 12, 24]);
-    expect((await settled(page)).preroll.via).toEqual([{ source: 'proposed', frame: 12 }]);
+    const frame = added.keyFrames[1];
+    await expect.poll(async () => (await numbers(page)).keyFrames).toEqual([0, frame, 24]);
+    expect((await settled(page)).preroll.via).toEqual([{ source: 'proposed', frame }]);
+    expect(await page.locator('#notice').innerText()).toMatch(/Proposed intermediate shape at frame -?\d+, .*p95 [\d.]+ as interpolated, [\d.]+ fitted/);
     const after = await numbers(page);
     expect(after.via).toBe(1);
     expect(after.routes.poisson.p95).toBeLessThanOrEqual(before.routes.poisson.p95);

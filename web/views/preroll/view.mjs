@@ -358,7 +358,7 @@ export function createPrerollView(core, scene, overlay) {
         const centroid = [0, 1, 2].map((k) => positions.reduce((sum, x, i) => (i % 3 === k ? sum + x : sum), 0) / (positions.length / 3));
         numbers = {
           method: route, frame: f, frameP95, p95: mine.p95, volumeDeviationMax: mine.volumeDeviationMax, routes, centroid,
-          keyFrames: Array.from(poisson.preroll.info.keyFrames), via: s.preroll.via.length, compared: other?.ok ? compared : null,
+          keyFrames: Array.from(poisson.preroll.info.keyFrames), givenKeyFrames: Array.from(poisson.preroll.info.givenKeyFrames), via: s.preroll.via.length, compared: other?.ok ? compared : null,
           crossingFrames: route === 'rig' ? null : (sequenceOf(route).selfIntersections ?? []).map((x) => x.frame),
           rig: rig ? (rig.route ? { joints: rig.route.names.length, keyFrames: rig.route.keys.map((k) => k.frame), targetError: rig.route.targetError } : { error: rig.error }) : null,
           label: labelOf(f), inShot,
