@@ -9,7 +9,6 @@
 #include <utility>
 
 #include "deformation_gradients.h"
-#include "linear_blend.h"
 #include "polar_decompose.h"
 
 namespace rigless::preroll {
