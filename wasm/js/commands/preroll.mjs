@@ -250,7 +250,7 @@ export async function run(argv, ctx) {
         givenKeyFrames: info.givenKeyFrames,
         // The intermediate shapes --intermediates auto added: the deviation of that frame as
         // interpolated and as fitted, and the sequence's without them (the gain).
-        proposals: info.proposals,
+        proposals: info.proposals.map(({ segment, frame, areaP95Before, areaP95After }) => ({ segment, frame, areaP95Before, areaP95After })),
         alignment: Array.from(info.alignment),
         closed: info.closed,
         timings: { factorSeconds: info.factorSeconds, secondsPerFrame: seq.secondsPerFrame },
