@@ -23,17 +23,25 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
                      or 16 comma-separated numbers: a column-major 4x4 matrix for the neutral
   --path P           consistent (default: rotation paths agree across neighbouring faces)
                      or shortest (each face its own shortest arc, as in the paper)
+  --intermediates I  auto (default: a segment whose faces turn near pi gets a proposed
+                     intermediate shape, the frame of its largest area deviation fitted rigidly,
+                     which the Poisson route then passes through) or none
   --volume V         keep (default: each closed shell's enclosed volume follows the linear
                      interpolation of the keys' volumes) or free (the paper's unconstrained solve)
   --ease E           linear (default) or smooth (ease in and out)
   --hold H           frames held on the neutral at the start (default 0)
+  --settle S         the last S frames slow down into the target, which is reached at rest
+                     (default 0; not with --shot, which meets the shot moving)
+  --end-frame F      number the written frames so that the last one, the target (the shot's
+                     first frame), is F: --frames 24 --end-frame 1001 writes name.0977.obj ..
+                     name.1001.obj (default: frames 0..N)
   --shot NEXT        the shot's frame after the target (same topology): the last frames take on
                      the shot's per-vertex velocity instead of stopping at the target
   --shot-fps F       frames per second of the shot (default --fps)
   --match-frames W   frames before the target over which the velocity is blended in (default 8)
   --mesh NAME        the mesh to use in each file (default: the first)
   --unit-scale M     metres per file unit for OBJ (default: keep)
-  --propose FILE     write a proposed intermediate shape (OBJ) for the first segment with
+  --propose FILE     write the proposed intermediate shape (OBJ) for the first segment with
                      faces rotating near pi
   --report FILE      JSON: per-frame area and volume deviation, the linear baseline, timings, and
                      the inputs' SHA-256, every parameter and the arguments, for --replay
@@ -51,9 +59,12 @@ const spec = {
   align: 'string',
   path: 'string',
   volume: 'string',
+  intermediates: 'string',
   fps: 'string',
   ease: 'string',
   hold: 'string',
+  settle: 'string',
+  'end-frame': 'string',
   mesh: 'string',
   'unit-scale': 'string',
   propose: 'string',
@@ -113,6 +124,11 @@ export async function run(argv, ctx) {
   for (const need of ['from', 'to', 'frames', 'out']) if (flags[need] === undefined) ctx.fail(`preroll needs --${need} (rigless preroll --help)`);
   const frames = wholeNumber(ctx, 'frames', flags.frames);
   const hold = flags.hold === undefined ? 0 : wholeNumber(ctx, 'hold', flags.hold);
+  const settle = flags.settle === undefined ? 0 : wholeNumber(ctx, 'settle', flags.settle);
+  const endFrame = flags['end-frame'] === undefined ? frames : wholeNumber(ctx, 'end-frame', flags['end-frame']);
+  if (endFrame < frames) ctx.fail(`--end-frame ${endFrame}: the first of the ${frames + 1} frames would be numbered ${endFrame - frames}; give at least --frames (${frames})`);
+  if (settle && flags.shot !== undefined) ctx.fail('--settle brings the pre-roll to rest at the target; --shot meets the shot moving: give one of them');
+  const firstNumber = endFrame - frames;
   const method = flags.method ?? 'poisson';
   if (method !== 'poisson' && method !== 'linear' && method !== 'rig') ctx.fail(`--method must be poisson, linear or rig, got '${method}'`);
   const out = flags.out;
@@ -126,7 +142,10 @@ export async function run(argv, ctx) {
 
   const neutral = loadShape(ctx, flags.from, flags.mesh, unitScale);
   const target = loadShape(ctx, flags.to, flags.mesh, unitScale);
-  if (method === 'rig') return runRig(ctx, flags, neutral, target, frames, hold);
+  if (method === 'rig') {
+    if (settle) ctx.fail('--settle is for the Poisson and linear routes; the rig route times its key poses itself');
+    return runRig(ctx, flags, neutral, target, frames, hold);
+  }
   const via = (flags.via ?? []).map((v) => {
     const at = v.lastIndexOf('@');
     if (at <= 0) ctx.fail(`--via ${v}: expected SHAPE@FRAME`);
@@ -139,7 +158,7 @@ export async function run(argv, ctx) {
   if (!(shotFps > 0 && shotFps <= 1000)) ctx.fail(`--shot-fps must be a number in (0, 1000], got '${flags['shot-fps']}'`);
   const matchFrames = flags['match-frames'] === undefined ? 8 : wholeNumber(ctx, 'match-frames', flags['match-frames']);
 
-  const r = createPreroll(ctx.core, {
+  const options = {
     neutral: neutral.positions,
     triangles: neutral.triangles,
     target: target.positions,
@@ -147,12 +166,15 @@ export async function run(argv, ctx) {
     via,
     frames,
     hold,
+    settle,
     ease: flags.ease ?? 'linear',
     path: flags.path ?? 'consistent',
     volume: flags.volume ?? 'keep',
+    intermediates: flags.intermediates ?? 'auto',
     ...parseAlign(ctx, flags.align),
     ...(shot && { shotNext: shot.positions, shotNextTriangles: shot.triangles, shotStep: fps / shotFps, matchFrames }),
-  });
+  };
+  const r = createPreroll(ctx.core, options);
   if (!r.ok) ctx.fail(r.error);
   const { preroll } = r;
   try {
@@ -167,6 +189,11 @@ export async function run(argv, ctx) {
           `intermediate shape (--via SHAPE@FRAME${flags.propose ? '' : ', --propose FILE makes one'})`,
       );
     }
+    for (const p of info.proposals)
+      ctx.log(
+        `frames ${info.givenKeyFrames[p.segment]}..${info.givenKeyFrames[p.segment + 1]}: passing through a proposed intermediate shape ` +
+          `at frame ${p.frame} (its area deviation p95 ${p.areaP95Before.toFixed(3)} as interpolated, ${p.areaP95After.toFixed(3)} fitted; --intermediates none leaves it out)`,
+      );
     if (flags.propose) {
       if (info.nearPi.length === 0) ctx.log('no faces rotate near pi: no intermediate shape proposed');
       else {
@@ -176,7 +203,10 @@ export async function run(argv, ctx) {
         const bytes = preroll.shapeObj(p.positions, 'proposed');
         if (!bytes.ok) ctx.fail(bytes.error);
         ctx.writeOutput(flags.propose, bytes.bytes);
-        ctx.log(`wrote ${flags.propose}: a proposed intermediate shape for frame ${p.frame} (use --via ${flags.propose}@${p.frame})`);
+        ctx.log(
+          `wrote ${flags.propose}: a proposed intermediate shape for frame ${p.frame}, area deviation p95 ${p.areaP95Before.toFixed(3)} -> ` +
+            `${p.areaP95After.toFixed(3)} by rigid fitting (use --via ${flags.propose}@${p.frame})`,
+        );
       }
     }
 
@@ -190,10 +220,10 @@ export async function run(argv, ctx) {
     if (objFrame) {
       for (let f = 0; f <= frames; f++) {
         const o = preroll.exportObj(f, method, 'preroll');
-        if (!o.ok) ctx.fail(`${objFrame(f)}: ${o.error}`);
-        ctx.writeOutput(objFrame(f), o.bytes);
+        if (!o.ok) ctx.fail(`${objFrame(firstNumber + f)}: ${o.error}`);
+        ctx.writeOutput(objFrame(firstNumber + f), o.bytes);
       }
-      ctx.log(`wrote ${frames + 1} frames ${objFrame(0)} .. ${objFrame(frames)}`);
+      ctx.log(`wrote ${frames + 1} frames ${objFrame(firstNumber)} .. ${objFrame(endFrame)}`);
     } else {
       const g = preroll.exportGlb(method, 'preroll', fps);
       if (!g.ok) ctx.fail(`${out}: ${g.error}`);
@@ -207,18 +237,27 @@ export async function run(argv, ctx) {
 
     if (flags.report) {
       const baseline = method === 'linear' ? seq : preroll.sequence('linear', { crossings: false });
+      const withoutProposals = method === 'poisson' && info.proposals.length ? sequenceWithout(ctx.core, options) : null;
       const summaryOf = (s) => ({ areaP95: s.areaP95, volumeDeviationMax: s.volumeDeviationMax, stepRatio: s.stepRatio });
       const report = {
         method,
         frames,
         hold,
-        keyFrames: info.keyFrames,
+        settle,
+        // The numbers the frames 0..N carry (--end-frame): the target, the shot's first frame, is last.
+        frameNumbers: { first: firstNumber, last: endFrame },
+        keyFrames: info.keyFrames, // the given keys' frames and the proposals'
+        givenKeyFrames: info.givenKeyFrames,
+        // The intermediate shapes --intermediates auto added: the deviation of that frame as
+        // interpolated and as fitted, and the sequence's without them (the gain).
+        proposals: info.proposals.map(({ segment, frame, areaP95Before, areaP95After }) => ({ segment, frame, areaP95Before, areaP95After })),
         alignment: Array.from(info.alignment),
         closed: info.closed,
         timings: { factorSeconds: info.factorSeconds, secondsPerFrame: seq.secondsPerFrame },
         summary: summaryOf(seq),
         linearBaseline: summaryOf(baseline),
-        perFrame: seq.measures.map((m, frame) => ({ frame, ...m })),
+        ...(withoutProposals && { withoutProposals: { ...summaryOf(withoutProposals), crossingFrames: withoutProposals.selfIntersections.length } }),
+        perFrame: seq.measures.map((m, frame) => ({ frame, number: firstNumber + frame, ...m })),
         nearPi: info.nearPi.map((n) => ({ ...n, centre: Array.from(n.centre), faces: Array.from(n.faces) })),
         selfIntersections: seq.selfIntersections.map((c) => ({ ...c, centre: Array.from(c.centre), faces: Array.from(c.faces) })),
         ...(shot && { velocityMatch: { shot: flags.shot, shotFps, frames: info.matchFrames, lastStepMismatch: lastStepMismatch(seq.positions, target.positions, shot.positions, fps / shotFps) } }),
@@ -233,6 +272,18 @@ export async function run(argv, ctx) {
   return 0;
 }
 
+// The Poisson sequence of the same options without proposed intermediate shapes (the report's gain).
+function sequenceWithout(core, options) {
+  const r = createPreroll(core, { ...options, intermediates: 'none' });
+  if (!r.ok) return null;
+  try {
+    const s = r.preroll.sequence('poisson', { crossings: true });
+    return s.ok ? s : null;
+  } finally {
+    r.preroll.dispose();
+  }
+}
+
 // The report's replay section: every flag that shapes the output with its default written out,
 // input paths absolute; outputs (--out, --report, --propose) left to the replay.
 function prerollReplay(ctx, flags, method) {
@@ -244,9 +295,11 @@ function prerollReplay(ctx, flags, method) {
     via: flags.via?.map(withPath),
     method,
     hold: flags.hold ?? '0',
+    settle: method === 'rig' ? undefined : flags.settle ?? '0',
     align: flags.align ?? 'auto',
     path: flags.path ?? 'consistent',
     volume: method === 'rig' ? undefined : flags.volume ?? 'keep',
+    intermediates: method === 'rig' ? undefined : flags.intermediates ?? 'auto',
     fps: flags.fps ?? '30',
     ease: flags.ease ?? 'linear',
     keys: method === 'rig' ? flags.keys ?? '2' : undefined,
@@ -257,7 +310,9 @@ function prerollReplay(ctx, flags, method) {
     out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
   };
   const parameters = {
-    method, frames: Number(flags.frames), hold: Number(values.hold), ease: values.ease, path: values.path, volume: values.volume ?? null,
+    method, frames: Number(flags.frames), hold: Number(values.hold), settle: values.settle === undefined ? null : Number(values.settle),
+    endFrame: flags['end-frame'] === undefined ? null : Number(flags['end-frame']), ease: values.ease, path: values.path, volume: values.volume ?? null,
+    intermediates: values.intermediates ?? null,
     ...parseAlign(ctx, values.align), via: flags.via ?? [], mesh: flags.mesh ?? null, unitScale: Number(values['unit-scale']),
     keys: values.keys === undefined ? null : Number(values.keys), fps: Number(flags.fps ?? 30),
     shot: flags.shot ?? null, shotFps: values.shot ? Number(values['shot-fps']) : null,
