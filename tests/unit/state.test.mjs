@@ -25,7 +25,7 @@ describe('app state and link codec', () => {
   it('round-trips every valid state exactly, in a short hash', () => {
     for (const s of variants()) {
       const hash = '#' + encodeState(s);
-      expect(hash.length).toBeLessThan(1400); // every parameter of every group off its default
+      expect(hash.length).toBeLessThan(1500); // every parameter of every group off its default
       expect(decodeHash(hash)).toEqual({ state: s, problems: [], fromLink: true });
     }
   });

@@ -3,7 +3,8 @@
 // → draw one frame → body[data-state] = 'ready' (or 'error' when nothing can be shown).
 import { loadCore } from '../../wasm/js/core.mjs';
 import { Character } from '../views/walk/character.mjs';
-import { createContactTracks } from '../views/walk/contacts.mjs';
+import { contactChanges, createContactTracks, nextChange } from '../views/walk/contacts.mjs';
+import { createWalkDisplay } from '../views/walk/display.mjs';
 import { createMetrics } from '../views/walk/metrics.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
 import { createPrerollView } from '../views/preroll/view.mjs';
@@ -16,10 +17,12 @@ import { createAdaptStatus } from '../views/walk/adapt-status.mjs';
 import { GroundView, attachBrush } from '../views/walk/terrain.mjs';
 import { MAX_STROKES, MAX_TAGS } from '../views/walk/terrain-state.mjs';
 import { describeContent, loadContent } from './content.mjs';
+import { attachKeymap } from './keymap.mjs';
 import { createNotice } from './notice.mjs';
 import { createPanel } from './panel.mjs';
 import { decodeHash, defaultContent, encodeState } from './state.mjs';
 import { createStore } from './store.mjs';
+import { createUndo } from './undo-buttons.mjs';
 import { advance, createTimeline, lastFrame } from './timeline.mjs';
 
 const HASH_WRITE_MS = 250; // browsers throttle replaceState; playback changes the frame every tick
@@ -113,6 +116,7 @@ async function start() {
     clearTags: () => setTerrain({ tags: [] }),
   });
   prerollView.attach(panel.gui, store, notice, $('scrub'));
+  const undo = createUndo(store, notice, $('undo'), $('redo'));
 
   // The crowd mode (issue 7): copies of the shown clip adapted onto the walk view's ground in workers.
   const crowdMode = createCrowdMode({ core, view, store, notice, gui: panel.gui, overlay: document.body,
@@ -121,6 +125,7 @@ async function start() {
   // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
   // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
   const groundView = new GroundView(view.scene);
+  const display = createWalkDisplay(view);
   const metrics = createMetrics();
   const tracks = createContactTracks((tag) => {
     const tags = [...store.get().terrain.tags, tag];
@@ -158,6 +163,7 @@ async function start() {
     }
     adapted = null;
     adaptedIn = null;
+    display.set(view.character, null, null, store.get().clip);
     groundView.clear();
     tracks.update(null, 1, []);
     metrics.update(null);
@@ -180,6 +186,7 @@ async function start() {
     adapts++;
     tracks.update(report, character.info.clips[0]?.frames ?? 1, store.get().terrain.tags);
     metrics.update(report);
+    display.set(view.character, character, report, s.clip);
     applyParams(store.get().params);
     poseDirty = true;
     return { ok: true };
@@ -233,7 +240,7 @@ async function start() {
       pendingGround = null;
       if (r.ok) {
         meshFile = job.file;
-        setTerrain({ kind: 'mesh', meshName: job.file.name, strokes: [] }, 'loaded');
+        setTerrain({ kind: 'mesh', meshName: job.file.name, strokes: [] }, 'edit');
       } else notice.error(`The ground file was not loaded (${r.error}). The previous ground stays.`);
       readapt(); // edits made while it loaded
     } else if (r.ok) return;
@@ -344,6 +351,30 @@ async function start() {
   }
   view.controls.addEventListener('change', storeCamera);
 
+  const toggleParam = (key) => store.set({ params: { [key]: !store.get().params[key] } });
+  const keys = attachKeymap({
+    togglePlay: timeline.togglePlay,
+    step: timeline.step,
+    jump(by) {
+      const frames = adapted?.character.info.clips[0]?.frames ?? 0;
+      const f = inPreroll() ? null : nextChange(contactChanges(adapted?.report, frames), store.get().frame, by);
+      if (f === null) notice.info(inPreroll() || !adapted ? 'No contacts here: they are the walk view\'s.' : `No contact change ${by > 0 ? 'after' : 'before'} this frame.`);
+      else timeline.seek(f);
+    },
+    first: () => timeline.seek(0),
+    last: () => timeline.seek(Infinity),
+    original: () => setTerrain({ show: 'original' }),
+    adapted: () => setTerrain({ show: 'adapted' }),
+    ghost: () => toggleParam('view.ghost'),
+    markers: () => toggleParam('view.markers'),
+    trails: () => toggleParam('view.trails'),
+    compare: () => toggleParam('view.compare'),
+    frame: frameCharacter,
+    undo: undo.undo,
+    redo: undo.redo,
+  });
+  $('keys').addEventListener('click', keys.toggle);
+
   /** Loads content and shows it; on failure the notice says why and the previous content stays. */
   async function show(content, file) {
     const ticket = ++loads;
@@ -377,20 +408,32 @@ async function start() {
     return true;
   }
 
-  /** A new content replaces the view: first clip, first frame, camera framed on it. */
-  async function switchTo(content, file) {
+  /**
+   * A new content replaces the view: first clip, first frame, camera framed on it. origin: the
+   * store's for that ('edit': a file the user opened); an undo or redo ('history') keeps its clip,
+   * the frame and the camera.
+   */
+  async function switchTo(content, file, origin = 'loaded') {
+    const s = store.get();
     if (await show(content, file)) {
-      store.set({ content, clip: 0, frame: 0, camera: null, playing: true }, 'loaded');
+      if (origin === 'history') {
+        const clips = view.character.info.clips;
+        const clip = s.clip < clips.length ? s.clip : 0;
+        store.set({ content, clip, frame: Math.min(store.get().frame, lastFrame(clips[clip])) }, 'loaded');
+      } else store.set({ content, clip: 0, frame: 0, camera: null, playing: true }, origin);
       applyPose();
-      frameCharacter();
+      if (origin !== 'history') frameCharacter();
       if (document.body.dataset.state === 'error') setPageState('ready');
     } else if (shownContent) {
       store.set({ content: shownContent }, 'loaded');
     }
   }
 
+  const localFiles = new Map(); // name → File of the local files opened: an undo may show one again
   function openLocal(file) {
-    if (file) switchTo({ kind: 'local', name: file.name }, file);
+    if (!file) return;
+    localFiles.set(file.name, file);
+    switchTo({ kind: 'local', name: file.name }, file, 'edit');
   }
   $('open-file').addEventListener('click', () => fileInput.click());
   fileInput.addEventListener('change', () => {
@@ -417,10 +460,7 @@ async function start() {
   }
 
   function applyParams(params) {
-    const showAdapted = !!adapted && store.get().terrain.show === 'adapted';
-    view.character?.setVisible({ mesh: params['view.showMesh'] && !showAdapted, skeleton: params['view.showSkeleton'] && !showAdapted });
-    adapted?.character.setVisible({ mesh: params['view.showMesh'] && showAdapted, skeleton: params['view.showSkeleton'] && showAdapted });
-    if (inPreroll() || inCrowd()) for (const c of [view.character, adapted?.character]) c?.setVisible({ mesh: false, skeleton: false });
+    display.apply(params, { active: !inPreroll() && !inCrowd(), showAdapted: store.get().terrain.show === 'adapted' });
     if (groundView.mesh) groundView.mesh.visible = !inPreroll() && !inCrowd();
     prerollView.setVisible(inPreroll());
     document.body.dataset.mode = store.get().mode; // the walk view's overlays give way (preroll.css)
@@ -463,6 +503,7 @@ async function start() {
     character.setPose(s.clip, s.frame);
     adapted?.character.setPose(0, s.frame);
     tracks.setFrame(s.frame);
+    display.setFrame(s.frame);
     poseDirty = false;
     view.needsRender = true;
     const root = character.rootPosition();
@@ -478,6 +519,7 @@ async function start() {
 
   store.subscribe((s, changed, origin) => {
     if (changed.has('content') && origin === 'user') switchTo(s.content);
+    if (changed.has('content') && origin === 'history') switchTo(s.content, localFiles.get(s.content.name), 'history');
     if (changed.has('content')) showContentLabel(s.content);
     if (changed.has('clip') || changed.has('frame')) poseDirty = true;
     if (changed.has('params') || changed.has('terrain')) applyParams(s.params);
@@ -566,6 +608,10 @@ async function start() {
     get metrics() { return adapted?.report.metrics ?? null; },
     get ranges() { return adapted ? Object.fromEntries(adapted.report.points.map((p) => [p.name, p.ranges])) : null; },
     get groundVertices() { return groundView.vertexCount; },
+    /** The walk view's overlays: contact discs drawn, compare and ghost on screen (web/views/walk/display.mjs). */
+    get display() { return display.numbers; },
+    /** The undo history's depth: { undo, redo } steps. */
+    get history() { return undo.history.size; },
     /** The shown pre-roll frame's deviation numbers (see web/views/preroll/view.mjs), or null. */
     get preroll() { return prerollView.numbers; },
     /** The crowd run (web/views/crowd/mode.mjs: progress, agents, instances), or null. */

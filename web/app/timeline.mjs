@@ -1,5 +1,5 @@
-// Timeline bar (play/pause, scrub, frame counter, fps, loop), the keyboard shortcuts, and the
-// playback clock. Controls only write the state; update() shows it.
+// Timeline bar (play/pause, scrub, frame counter, fps, loop) and the playback clock (the keys that
+// drive it are keymap.mjs's). Controls only write the state; update() shows it.
 
 /** Last frame index of a clip: frames run 0 … frames-1. */
 export const lastFrame = (clip) => Math.max(0, (clip?.frames ?? 1) - 1);
@@ -24,8 +24,6 @@ export function advance(frame, dt, clip, speed, loop) {
   return { frame: next, playing: true };
 }
 
-const isTextInput = (el) => el?.tagName === 'TEXTAREA' || (el?.tagName === 'INPUT' && !['checkbox', 'range', 'button'].includes(el.type));
-
 /** root: the #timeline element; store: the app store; clipOf(): the shown clip info or null. */
 export function createTimeline(root, store, clipOf) {
   root.innerHTML = `
@@ -40,31 +38,22 @@ export function createTimeline(root, store, clipOf) {
   const fps = root.querySelector('#fps');
   const loop = root.querySelector('#loop');
 
-  const step = (by) => {
+  /** Shows frame `frame` (clamped to the clip), paused. */
+  const seek = (frame) => {
     const clip = clipOf();
-    if (!clip) return;
-    const frame = Math.min(lastFrame(clip), Math.max(0, Math.round(store.get().frame) + by));
-    store.set({ frame, playing: false });
+    if (clip) store.set({ frame: Math.min(lastFrame(clip), Math.max(0, frame)), playing: false });
   };
+  const togglePlay = () => clipOf() && store.set({ playing: !store.get().playing });
 
-  play.addEventListener('click', () => store.set({ playing: !store.get().playing }));
+  play.addEventListener('click', togglePlay);
   scrub.addEventListener('input', () => store.set({ frame: Number(scrub.value), playing: false }));
   loop.addEventListener('change', () => store.set({ loop: loop.checked }));
 
-  // Capture phase: lil-gui stops key events inside its controls; shortcuts yield only to typing.
-  window.addEventListener('keydown', (e) => {
-    if (isTextInput(e.target) || e.ctrlKey || e.metaKey || e.altKey) return;
-    if (e.code === 'Space') {
-      e.preventDefault(); // no page scroll, no click on a focused button
-      if (!e.repeat && clipOf()) store.set({ playing: !store.get().playing });
-    } else if (e.code === 'ArrowLeft' || e.code === 'ArrowRight') {
-      e.preventDefault();
-      step(e.code === 'ArrowLeft' ? -1 : 1);
-    }
-  }, true);
-  window.addEventListener('keyup', (e) => e.code === 'Space' && !isTextInput(e.target) && e.preventDefault(), true);
-
   return {
+    seek,
+    /** `by` frames on from the shown one (rounded), paused. */
+    step: (by) => seek(Math.round(store.get().frame) + by),
+    togglePlay,
     /** Shows state (frame, playing, loop) for the shown clip. */
     update(state) {
       const clip = clipOf();

@@ -10,7 +10,8 @@ import { GroundView } from '../walk/terrain.mjs';
 import { presetOf } from '../walk/terrain-state.mjs';
 import { agentsJson, clipPathOf } from './agents-file.mjs';
 import { validateCrowd } from './crowd-state.mjs';
-import { CrowdDrawing } from './draw.mjs';
+import { CrowdDrawing, NEAR_AGENTS } from './draw.mjs';
+import { CrowdGhost } from './ghost.mjs';
 import { DISPLAY_SAMPLES, crowdGround } from './ground.mjs';
 import { boundsOf, crowdBounds, layoutCrowd } from './layout.mjs';
 import { createCrowdPanel } from './panel.mjs';
@@ -36,6 +37,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
   const panel = createCrowdPanel(gui, store, { run: () => start(store.get(), true), downloadAgents });
   let plan = null; // { key, agents, bounds, setup, skeleton, clipPath, clip } of the crowd shown
   let drawing = null;
+  let ghost = null; // CrowdGhost of the plan: the input clip over the near agents
   let run = null; // { total, done, failed, status, seconds, workers, pool, firstError }
   let failedKey = '';
   let timer = null;
@@ -90,7 +92,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       bounds, mesh: s.terrain.kind === 'mesh' ? meshGround.mesh() : null,
     };
     const skeleton = { parents: character.info.parents, frames: clip.frames, figureHeight: character.info.figureHeight };
-    return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip }, ground };
+    return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p }, ground };
   }
 
   function redraw() {
@@ -98,6 +100,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     const s = store.get();
     const t0 = performance.now();
     counts = drawing.update(view.camera, s.frame, s.loop);
+    ghost.update(drawing.near, plan.agents, s.frame, s.loop, s.params['view.ghost'] ? s.params['view.ghostOpacity'] : 0);
     poseMs = performance.now() - t0;
     view.needsRender = true;
   }
@@ -189,10 +192,12 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       }
       failedKey = '';
       drawing?.dispose();
+      ghost?.dispose();
       groundView.set(r.ground.ground); // a copy of its triangles: the core's ground is not needed after
       if (!r.ground.shared) r.ground.ground.dispose(); // a shared one is the walk view's loaded ground
       plan = r.plan;
       drawing = new CrowdDrawing(view.scene, plan.skeleton, plan.agents.length);
+      ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
       sinks = new Array(plan.agents.length).fill(null);
       setVisible(visible);
     }
@@ -202,6 +207,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
   function setVisible(v) {
     visible = v;
     if (drawing) drawing.visible = v;
+    if (ghost && !v) ghost.lines.visible = false;
     if (groundView.mesh) groundView.mesh.visible = v;
     progress.setVisible(v);
     progress.update(run);
@@ -224,6 +230,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         setVisible(true);
         start(s);
       } else if (INPUTS.some((k) => changed.has(k))) {
+        if (changed.has('params')) queueRedraw(); // the ghost's
         clearTimeout(timer);
         timer = setTimeout(() => start(store.get()), RUN_DELAY_MS);
       }
@@ -245,7 +252,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     get numbers() {
       if (!plan) return null;
       const { total, done, failed, status, seconds, workers } = run ?? {};
-      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawn: drawing.agentCount, groundVertices: groundView.vertexCount };
+      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
     joint(i, f, j) {

@@ -152,6 +152,7 @@ export class Character {
     this.group.traverse((o) => {
       o.geometry?.dispose();
       o.material?.dispose();
+      for (const m of [o.userData.solid, o.userData.ghost]) if (m !== o.material) m?.dispose(); // ghost.mjs's
       if (o.isSkinnedMesh) o.skeleton.dispose();
     });
     this.asset.dispose();

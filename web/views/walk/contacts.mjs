@@ -4,6 +4,22 @@
 const ROW_PX = 14;
 const LABEL_PX = 110;
 
+/**
+ * The frames where a foot point of an adapt report lands (a range's first frame) or lifts (the
+ * frame after its last), within 0 … frames-1, sorted, once each.
+ */
+export function contactChanges(report, frames) {
+  const at = new Set();
+  for (const p of report?.points ?? []) for (const [a, b] of p.ranges) for (const f of [a, b + 1]) if (f >= 0 && f < frames) at.add(f);
+  return [...at].sort((x, y) => x - y);
+}
+
+/** The first of `changes` (sorted) after frame (by > 0) or before it (by < 0), or null. */
+export function nextChange(changes, frame, by) {
+  const f = Math.round(frame);
+  return (by > 0 ? changes.find((c) => c > f) : changes.findLast((c) => c < f)) ?? null;
+}
+
 /** Frames [first, last] inside ranges [[a, b], …]? */
 const inside = (ranges, f) => ranges.some(([a, b]) => f >= a && f <= b);
 

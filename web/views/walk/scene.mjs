@@ -55,6 +55,7 @@ export class WalkScene {
     this.controls.update();
 
     this.character = null;
+    this.split = null; // see render()
     this.#resize(container);
     new ResizeObserver(() => this.#resize(container)).observe(container);
   }
@@ -117,8 +118,29 @@ export class WalkScene {
     this.needsRender = true;
   }
 
+  /**
+   * Draws the scene; with `split` set ([left(), right()]: each sets what its half shows) it draws
+   * the two halves side by side through the one camera.
+   */
   render() {
-    this.renderer.render(this.scene, this.camera);
+    if (!this.split) this.renderer.render(this.scene, this.camera);
+    else {
+      const { x: w, y: h } = this.renderer.getSize(new THREE.Vector2());
+      const half = Math.floor(w / 2);
+      this.camera.aspect = half / h;
+      this.camera.updateProjectionMatrix();
+      this.renderer.setScissorTest(true);
+      this.split.forEach((showHalf, i) => {
+        showHalf();
+        this.renderer.setViewport(i * half, 0, half, h);
+        this.renderer.setScissor(i * half, 0, half, h);
+        this.renderer.render(this.scene, this.camera);
+      });
+      this.renderer.setScissorTest(false);
+      this.renderer.setViewport(0, 0, w, h);
+      this.camera.aspect = w / h;
+      this.camera.updateProjectionMatrix();
+    }
     this.needsRender = false;
   }
 }
