@@ -3,7 +3,9 @@
 // the contact discs, the ankle trails and the side-by-side compare each change the picture.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { defaultState, encodeState } from '../../web/app/state.mjs';
+import { paramDefaults } from '../../wasm/js/params.mjs';
 import { defaultCrowd } from '../../web/views/crowd/crowd-state.mjs';
+import { defaultPreroll } from '../../web/views/preroll/preroll-state.mjs';
 import { canvasStats, launch, openPage, settled } from './browser.mjs';
 
 let browser;
@@ -270,6 +272,66 @@ describe('the page as an editor', () => {
     expect((await picture(page)).checksum).toBe(plain.checksum);
     expect(await errors(page)).toEqual([]);
     expect(consoleErrors(logs), logs.join("\n")).toEqual([]);
+    await page.close();
+  });
+
+  it('pre-roll: undo takes back a proposed intermediate shape, then the manual alignment; redo does them again', async () => {
+    const link = '#' + encodeState({ ...defaultState(), mode: 'preroll', playing: false, frame: 12,
+      params: { ...paramDefaults(), 'preroll.bend': 170, 'preroll.twist': 170, 'preroll.align': 'manual' }, preroll: defaultPreroll() });
+    const { page, state, logs } = await open(link);
+    expect(state, logs.join('\n')).toBe('ready');
+    const numbers = () => page.evaluate(() => window.__rigless.preroll);
+    const edit = (name) => page.locator(`[data-edit="${name}"]`);
+    const link0 = await settled(page), numbers0 = await numbers();
+    await edit('align.rz').locator('input').first().fill('30');
+    await edit('align.rz').locator('input').first().press('Enter');
+    await expect.poll(async () => (await numbers()).centroid).not.toEqual(numbers0.centroid);
+    const link1 = await settled(page), numbers1 = await numbers();
+    expect(link1.preroll.align.rotate).toEqual([0, 0, 30]);
+    await edit('via.propose').locator('button').click();
+    await expect.poll(async () => (await numbers()).keyFrames).toEqual([0, 12, 24]);
+    const link2 = await settled(page), numbers2 = await numbers();
+    expect(await page.getAttribute('#undo', 'title')).toContain('intermediate shapes');
+
+    await page.click('#undo');
+    await expect.poll(numbers).toEqual(numbers1);
+    expect(await settled(page)).toEqual(link1);
+    await page.keyboard.press('Control+z');
+    await expect.poll(numbers).toEqual(numbers0);
+    expect(await settled(page)).toEqual(link0);
+    await page.keyboard.press('Control+Shift+z');
+    await expect.poll(numbers).toEqual(numbers1);
+    await page.click('#redo');
+    await expect.poll(numbers).toEqual(numbers2);
+    expect(await settled(page)).toEqual(link2);
+    expect(await errors(page)).toEqual([]);
+    expect(consoleErrors(logs), logs.join('\n')).toEqual([]);
+    await page.close();
+  });
+
+  it('a content choice and a crowd layout are steps: undo shows the walk again, then the earlier crowd', async () => {
+    const { page, logs } = await open();
+    await page.keyboard.press('Space');
+    const link0 = await settled(page), result0 = await result(page);
+    await page.selectOption('[data-control="sample"] select', 'mannequin');
+    await expect.poll(() => page.locator('#content-label').innerText()).toBe('sample: mannequin');
+    expect(await page.getAttribute('#undo', 'title')).toContain('content');
+    const n = await adapts(page);
+    await page.click('#undo');
+    await expect.poll(() => page.locator('#content-label').innerText()).toBe('sample: walk');
+    expect(await adaptedAfter(page, n)).toEqual(result0);
+    expect({ ...(await settled(page)), frame: 0, camera: null, playing: false }).toEqual({ ...link0, frame: 0, camera: null, playing: false });
+
+    await page.selectOption('[data-control="mode"] select', 'crowd');
+    const count = page.locator('[data-crowd="count"] input').last();
+    await count.fill('4');
+    await count.press('Enter');
+    await expect.poll(async () => (await page.evaluate(() => __rigless.crowd))?.agents.length, { timeout: 60_000 }).toBe(4);
+    await page.click('#undo');
+    await expect.poll(async () => (await settled(page)).crowd.count).toBe(defaultCrowd().count);
+    await expect.poll(async () => (await page.evaluate(() => __rigless.crowd))?.agents.length, { timeout: 60_000 }).toBe(defaultCrowd().count);
+    expect(await errors(page)).toEqual([]);
+    expect(consoleErrors(logs), logs.join('\n')).toEqual([]);
     await page.close();
   });
 });
