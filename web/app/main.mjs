@@ -3,25 +3,19 @@
 // → draw one frame → body[data-state] = 'ready' (or 'error' when nothing can be shown).
 import { loadCore } from '../../wasm/js/core.mjs';
 import { Character } from '../views/walk/character.mjs';
-import { contactChanges, createContactTracks, nextChange } from '../views/walk/contacts.mjs';
-import { createWalkDisplay } from '../views/walk/display.mjs';
-import { createMetrics } from '../views/walk/metrics.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
+import { createWalkView } from '../views/walk/view.mjs';
 import { createPrerollView } from '../views/preroll/view.mjs';
 import { createCrowdMode } from '../views/crowd/mode.mjs';
 import { defaultPreroll } from '../views/preroll/preroll-state.mjs';
 import { paramList } from '../../wasm/js/params.mjs';
-import { adaptWalk, adaptedAsset, groundFromFile } from '../views/walk/adapt-job.mjs';
-import { startAdaptWorker } from '../views/walk/adapt-client.mjs';
-import { createAdaptStatus } from '../views/walk/adapt-status.mjs';
-import { GroundView, attachBrush } from '../views/walk/terrain.mjs';
-import { MAX_STROKES, MAX_TAGS } from '../views/walk/terrain-state.mjs';
 import { describeContent, loadContent } from './content.mjs';
 import { attachKeymap } from './keymap.mjs';
 import { createNotice } from './notice.mjs';
 import { createPanel } from './panel.mjs';
 import { decodeHash, defaultContent, encodeState } from './state.mjs';
 import { createStore } from './store.mjs';
+import { exposeTestHooks } from './test-hooks.mjs';
 import { createUndo } from './undo-buttons.mjs';
 import { advance, createTimeline, lastFrame } from './timeline.mjs';
 
@@ -105,13 +99,11 @@ async function start() {
   const clipOf = () => (inPreroll() ? prerollView.clip() : view.character?.info.clips[store.get().clip] ?? null);
   const timeline = createTimeline($('timeline'), store, clipOf);
   const fileInput = $('file-input');
-  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.glb,.gltf', hidden: true });
-  document.body.append(groundInput);
   const setTerrain = (patch, origin) => store.set({ terrain: { ...store.get().terrain, ...patch } }, origin);
   const panel = createPanel(store, core.sampleNames(), {
     openFile: () => fileInput.click(),
     frameCharacter,
-    loadGround: () => groundInput.click(),
+    loadGround: () => walk.loadGround(),
     clearStrokes: () => setTerrain({ strokes: [] }),
     clearTags: () => setTerrain({ tags: [] }),
   });
@@ -120,221 +112,13 @@ async function start() {
 
   // The crowd mode (issue 7): copies of the shown clip adapted onto the walk view's ground in workers.
   const crowdMode = createCrowdMode({ core, view, store, notice, gui: panel.gui, overlay: document.body,
-    source: () => ({ character: view.character, content: shownContent, get meshGround() { return pageMeshGround(); } }) });
+    source: () => ({ character: view.character, content: shownContent, get meshGround() { return walk.meshGround(); } }) });
 
-  // ---- the walk adapted onto the terrain (issue 4) ---------------------------------------------
-  // adapted: { character, report, ground } of the last adapt that succeeded for the shown content.
-  const groundView = new GroundView(view.scene);
-  const display = createWalkDisplay(view);
-  const metrics = createMetrics();
-  const tracks = createContactTracks((tag) => {
-    const tags = [...store.get().terrain.tags, tag];
-    if (tags.length > MAX_TAGS) return notice.error(`At most ${MAX_TAGS} contact tags: clear some first.`);
-    setTerrain({ tags });
-  });
-  let adapted = null;
-  // The loaded ground file (terrain kind 'mesh'): meshFile { key, bytes, name } is what the worker
-  // is sent; meshGround the page's own ground of it, made only when the page needs one (the crowd
-  // mode, adapting without a worker).
-  let meshFile = null, meshGround = null, meshGroundKey = null;
-  let adaptKey = ''; // the inputs of the shown adapted result
-  let adaptTimer = null;
-  let adapts = 0;
-  let adaptedIn = null; // 'worker' | 'page': where the shown result was computed
-  const inputsKey = (s) => JSON.stringify([s.clip, { ...s.terrain, brush: 0, show: 0 }, Object.entries(s.params).filter(([k]) => k.startsWith('terrain.'))]);
-  const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filter(([k]) => k.startsWith('terrain.')));
-  const adaptable = (s) => (view.character?.info.clips[s.clip]?.frames ?? 0) >= 2;
-
-  /** The page's ground of meshFile, made once per file (null without one). */
-  function pageMeshGround() {
-    if (meshFile && meshGroundKey !== meshFile.key) {
-      meshGround?.dispose();
-      const g = groundFromFile(core, meshFile); // it was read once already: in the worker
-      meshGround = g.ok ? g.ground : null;
-      meshGroundKey = meshFile.key;
-    }
-    return meshGround;
-  }
-
-  function clearAdapted() {
-    if (adapted) {
-      view.scene.remove(adapted.character.group);
-      adapted.character.dispose();
-    }
-    adapted = null;
-    adaptedIn = null;
-    display.set(view.character, null, null, store.get().clip);
-    groundView.clear();
-    tracks.update(null, 1, []);
-    metrics.update(null);
-  }
-
-  /**
-   * An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }.
-   * Its clip goes on the shown content's asset: the page reads no file for it.
-   */
-  function showAdapted(s, { local, report, groundMesh }, where) {
-    const built = adaptedAsset(core, view.character.asset, s.clip, local);
-    if (!built.ok) return { ok: false, error: `The adapted clip could not be shown: ${built.error}` };
-    clearAdapted();
-    const character = new Character(built.asset);
-    view.scene.add(character.group);
-    adapted = { character, report };
-    adaptedIn = where;
-    groundView.setMesh(groundMesh);
-    adaptKey = inputsKey(s);
-    adapts++;
-    tracks.update(report, character.info.clips[0]?.frames ?? 1, store.get().terrain.tags);
-    metrics.update(report);
-    display.set(view.character, character, report, s.clip);
+  // The walk view: the clip adapted onto the terrain, in a worker (web/views/walk/view.mjs).
+  const walk = createWalkView({ core, view, store, notice, shown: () => {
     applyParams(store.get().params);
     poseDirty = true;
-    return { ok: true };
-  }
-
-  /**
-   * Adapts the shown clip onto state s's terrain (`ground`: the loaded ground file's) on this
-   * thread: the fallback without a worker. On success the result replaces the shown one; on
-   * failure nothing changes. → { ok, error }.
-   */
-  function adaptNow(s, ground = pageMeshGround()) {
-    adaptWorker?.drop(); // a result still coming from the worker is older than this one
-    adaptStatus.hide();
-    if (!adaptable(s)) {
-      clearAdapted();
-      return { ok: true };
-    }
-    const r = adaptWalk(core, view.character.asset, { clip: s.clip, terrain: s.terrain, params: terrainParamsOf(s) }, ground);
-    return r.ok ? showAdapted(s, r, 'page') : r;
-  }
-
-  /** A ground file read and adapted onto on this thread (the fallback) → { ok, error }. */
-  function groundNow(file, s) {
-    const g = groundFromFile(core, file);
-    if (!g.ok) return g;
-    const r = adaptNow(s, g.ground);
-    if (!r.ok) {
-      g.ground.dispose();
-      return r;
-    }
-    meshGround?.dispose();
-    meshGround = g.ground;
-    meshGroundKey = file.key;
-    return r;
-  }
-
-  // Every adapt runs in a Web Worker (adapt-worker.mjs) while the page keeps drawing: an edit, a
-  // new content, a loaded ground file. The worker is sent the sample's name or the content file's
-  // bytes, and the ground file's bytes, once each (adapt-client.mjs). Only a browser that cannot
-  // run a module worker adapts on this thread (adaptNow), and the page says so.
-  // A job: { kind: 'edit' | 'content' | 'ground', s (the state adapted), character, file (ground) }.
-  let adaptWorker = null, wantedKey = '', clipSource = null, pendingGround = null, fileKeys = 0;
-  const adaptStatus = createAdaptStatus(document.body);
-  const onPageThread = (why) => {
-    console.warn(`Rigless: adapting on the page instead of a worker (${why})`);
-    notice.info('This browser cannot adapt in a Web Worker: the page pauses while it adapts.');
-  };
-  /** A job's end (its result shown or its error) → the notice, the state. */
-  function finish(job, r) {
-    if (job.kind === 'ground') {
-      pendingGround = null;
-      if (r.ok) {
-        meshFile = job.file;
-        setTerrain({ kind: 'mesh', meshName: job.file.name, strokes: [] }, 'edit');
-      } else notice.error(`The ground file was not loaded (${r.error}). The previous ground stays.`);
-      readapt(); // edits made while it loaded
-    } else if (r.ok) return;
-    else if (job.kind === 'content') {
-      notice.info(`${r.error} The input is shown as it is.`);
-      adaptKey = inputsKey(job.s);
-    } else {
-      notice.error(`${r.error} The previous result stays.`);
-      adaptKey = inputsKey(job.s); // not retried until the inputs change again
-    }
-  }
-  function runAdapt(job) {
-    wantedKey = inputsKey(job.s);
-    if (!adaptWorker || !adaptable(job.s)) return finish(job, job.kind === 'ground' ? groundNow(job.file, job.s) : adaptNow(job.s));
-    const { s } = job;
-    const mesh = job.kind === 'ground' ? job.file : s.terrain.kind === 'mesh' ? meshFile : null;
-    adaptStatus.show('waiting');
-    adaptWorker.run({ source: clipSource, clip: s.clip, mesh, terrain: s.terrain, params: terrainParamsOf(s) }, job);
-  }
-  adaptWorker = startAdaptWorker({
-    stage: (stage) => adaptStatus.show(stage),
-    done: (m, job) => {
-      adaptStatus.hide();
-      // A result for a content no longer shown is dropped (a new content replaces the jobs; this is a guard).
-      finish(job, job.character === view.character ? showAdapted(job.s, m, 'worker') : { ok: false, error: 'The content changed while adapting.' });
-    },
-    failed: (error, job) => {
-      adaptStatus.hide();
-      finish(job, { ok: false, error });
-    },
-    dropped: (job) => {
-      if (job.kind !== 'ground') return;
-      pendingGround = null;
-      notice.info(`The ground file ${job.file.name} was not loaded: a new content came first. Load it again.`);
-    },
-    dead: (error, job) => {
-      adaptWorker = null;
-      adaptStatus.hide();
-      onPageThread(error);
-      wantedKey = '';
-      if (job && job.kind !== 'edit') runAdapt(job); // a content's or a ground file's: edits are readapt's
-      readapt();
-    },
-  });
-  if (!adaptWorker) onPageThread('this browser cannot start a module worker');
-
-  function readapt() {
-    clearTimeout(adaptTimer);
-    adaptTimer = null;
-    if (pendingGround) return; // edits wait for the ground file being loaded: its end comes back here
-    const s = store.get();
-    const key = inputsKey(s);
-    if (key === adaptKey) {
-      adaptWorker?.drop();
-      adaptStatus.hide();
-      wantedKey = '';
-      return;
-    }
-    if (key === wantedKey && adaptWorker?.busy) return;
-    runAdapt({ kind: 'edit', s, character: view.character });
-  }
-  const adaptPending = () => adaptTimer !== null || !!adaptWorker?.busy || !!pendingGround;
-  const scheduleReadapt = () => {
-    clearTimeout(adaptTimer);
-    adaptTimer = setTimeout(readapt, 150);
-  };
-  /** Adapt after a new content (file: its bytes, none for a sample): a failure shows the input unchanged. */
-  function adaptContent(content, file) {
-    clearAdapted();
-    adaptKey = '';
-    clipSource = content.kind === 'sample' ? { key: `sample:${content.name}`, sample: content.name } : { key: `clip:${++fileKeys}`, ...file };
-    const s = store.get();
-    if (adaptable(s) && s.terrain.kind === 'mesh' && !meshFile) {
-      notice.error(`Terrain: the ground file '${s.terrain.meshName}' is not in this browser: load it again; showing the stairs instead.`);
-      setTerrain({ kind: 'stairsUp', meshName: '' }, 'loaded');
-    }
-    runAdapt({ kind: 'content', s: store.get(), character: view.character });
-  }
-
-  groundInput.addEventListener('change', async () => {
-    const picked = groundInput.files[0];
-    groundInput.value = '';
-    if (!picked) return;
-    const file = { key: `ground:${++fileKeys}`, bytes: new Uint8Array(await picked.arrayBuffer()), name: picked.name };
-    const s = store.get();
-    pendingGround = file;
-    runAdapt({ kind: 'ground', file, s: { ...s, terrain: { ...s.terrain, kind: 'mesh', meshName: file.name, strokes: [] } }, character: view.character });
-  });
-
-  attachBrush(view, groundView, () => store.get().terrain.brush, (dabs) => {
-    const strokes = [...store.get().terrain.strokes, ...dabs];
-    if (strokes.length > MAX_STROKES) notice.error(`At most ${MAX_STROKES} brush dabs: the oldest are dropped.`);
-    setTerrain({ strokes: strokes.slice(-MAX_STROKES) });
-  });
+  } });
 
   function frameCharacter() {
     const framing = (inPreroll() && prerollView.cameraFraming()) || (inCrowd() && crowdMode.cameraFraming());
@@ -356,9 +140,8 @@ async function start() {
     togglePlay: timeline.togglePlay,
     step: timeline.step,
     jump(by) {
-      const frames = adapted?.character.info.clips[0]?.frames ?? 0;
-      const f = inPreroll() ? null : nextChange(contactChanges(adapted?.report, frames), store.get().frame, by);
-      if (f === null) notice.info(inPreroll() || !adapted ? 'No contacts here: they are the walk view\'s.' : `No contact change ${by > 0 ? 'after' : 'before'} this frame.`);
+      const f = inPreroll() ? null : walk.contactChange(store.get().frame, by);
+      if (f === null) notice.info(inPreroll() ? 'No contacts here: they are the walk view\'s.' : `No contact change ${by > 0 ? 'after' : 'before'} this frame.`);
       else timeline.seek(f);
     },
     first: () => timeline.seek(0),
@@ -404,7 +187,7 @@ async function start() {
     poseDirty = true;
     shown = true;
     shownContent = content;
-    adaptContent(content, r.file);
+    walk.contentShown(content, r.file);
     return true;
   }
 
@@ -460,8 +243,7 @@ async function start() {
   }
 
   function applyParams(params) {
-    display.apply(params, { active: !inPreroll() && !inCrowd(), showAdapted: store.get().terrain.show === 'adapted' });
-    if (groundView.mesh) groundView.mesh.visible = !inPreroll() && !inCrowd();
+    walk.apply(params, !inPreroll() && !inCrowd());
     prerollView.setVisible(inPreroll());
     document.body.dataset.mode = store.get().mode; // the walk view's overlays give way (preroll.css)
     $('content-label').textContent = inPreroll() ? `pre-roll: ${params['preroll.shape']} sample` : describeContent(store.get().content);
@@ -501,9 +283,7 @@ async function start() {
     if (!character) return;
     const s = store.get();
     character.setPose(s.clip, s.frame);
-    adapted?.character.setPose(0, s.frame);
-    tracks.setFrame(s.frame);
-    display.setFrame(s.frame);
+    walk.pose(s.frame);
     poseDirty = false;
     view.needsRender = true;
     const root = character.rootPosition();
@@ -523,8 +303,7 @@ async function start() {
     if (changed.has('content')) showContentLabel(s.content);
     if (changed.has('clip') || changed.has('frame')) poseDirty = true;
     if (changed.has('params') || changed.has('terrain')) applyParams(s.params);
-    if ((changed.has('terrain') || changed.has('params') || changed.has('clip')) && inputsKey(s) !== adaptKey) scheduleReadapt();
-    if (changed.has('terrain') && adapted) tracks.update(adapted.report, adapted.character.info.clips[0]?.frames ?? 1, s.terrain.tags);
+    walk.sync(s, changed);
     if (changed.has('camera') && origin !== 'camera' && s.camera) view.setCamera(s.camera);
     crowdMode.sync(s, changed);
     if (changed.has('mode') || changed.has('params') || changed.has('preroll')) syncPreroll(s, changed.has('mode'));
@@ -585,7 +364,7 @@ async function start() {
     if (poseDirty) applyPose();
     if (view.controls.enableDamping) view.controls.update();
     if (view.needsRender || !drawn) view.render();
-    if (!drawn && !adaptPending()) { // 'ready' once the link's result is shown (the worker's comes after the first frames)
+    if (!drawn && !walk.pending) { // 'ready' once the link's result is shown (the worker's comes after the first frames)
       drawn = true;
       setPageState((inPreroll() ? prerollView.shown : shown) ? 'ready' : 'error');
     }
@@ -593,32 +372,5 @@ async function start() {
   }
   requestAnimationFrame(tick);
 
-  // Exposed for the console and the browser tests; the page itself never reads it.
-  window.rigless = { store, view };
-  // The adapted result in numbers, for the browser tests: kept to what they read.
-  window.__rigless = {
-    get adapts() { return adapts; },
-    get pending() { return adaptPending(); },
-    /** Where the shown adapted result was computed: 'worker', 'page', or null (none shown). */
-    get adaptedIn() { return adaptedIn; },
-    /** Files the page's own core has read (a clip file once, for its view; adapted results none). */
-    get filesRead() { return core.filesRead; },
-    /** The adapt worker is running (false: edits are adapted on the page). */
-    get worker() { return adaptWorker !== null; },
-    get metrics() { return adapted?.report.metrics ?? null; },
-    get ranges() { return adapted ? Object.fromEntries(adapted.report.points.map((p) => [p.name, p.ranges])) : null; },
-    get groundVertices() { return groundView.vertexCount; },
-    /** The walk view's overlays: contact discs drawn, compare and ghost on screen (web/views/walk/display.mjs). */
-    get display() { return display.numbers; },
-    /** The undo history's depth: { undo, redo } steps. */
-    get history() { return undo.history.size; },
-    /** The shown pre-roll frame's deviation numbers (see web/views/preroll/view.mjs), or null. */
-    get preroll() { return prerollView.numbers; },
-    /** The crowd run (web/views/crowd/mode.mjs: progress, agents, instances), or null. */
-    get crowd() { return crowdMode.numbers; },
-    /** World joint j of crowd agent i at clip frame f, or null. */
-    crowdJoint: (i, f, j) => crowdMode.joint(i, f, j),
-    /** Adapted root (joint 0) height at a frame, or null. */
-    rootY: (frame) => adapted?.character.asset.modelMatrices(0, frame)?.[13] ?? null,
-  };
+  exposeTestHooks({ store, view, core, walk, preroll: prerollView, crowd: crowdMode, undo });
 }
