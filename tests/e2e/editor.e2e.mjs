@@ -304,6 +304,12 @@ describe('the page as an editor', () => {
     await page.click('#redo');
     await expect.poll(numbers).toEqual(numbers2);
     expect(await settled(page)).toEqual(link2);
+    // Shift+arrows step through the key shapes here.
+    await page.keyboard.press('Home');
+    await page.keyboard.press('Shift+ArrowRight');
+    expect((await settled(page)).frame).toBe(12);
+    await page.keyboard.press('Shift+ArrowRight');
+    expect((await settled(page)).frame).toBe(24);
     expect(await errors(page)).toEqual([]);
     expect(consoleErrors(logs), logs.join('\n')).toEqual([]);
     await page.close();

@@ -17,7 +17,7 @@ export function keyTable(a) {
   return [
     { keys: 'Space', what: 'play / pause', match: (e) => plain(e) && e.code === 'Space', run: (e) => !e.repeat && a.togglePlay() },
     { keys: '← / →', what: 'step one frame back / on', match: (e) => plain(e) && !e.shiftKey && ['ArrowLeft', 'ArrowRight'].includes(e.key), run: (e) => a.step(e.key === 'ArrowLeft' ? -1 : 1) },
-    { keys: 'Shift+← / Shift+→', what: 'previous / next contact change (a foot lands or lifts)', match: (e) => plain(e) && e.shiftKey && ['ArrowLeft', 'ArrowRight'].includes(e.key), run: (e) => a.jump(e.key === 'ArrowLeft' ? -1 : 1) },
+    { keys: 'Shift+← / Shift+→', what: 'previous / next contact change (a foot lands or lifts; in the pre-roll, key shape)', match: (e) => plain(e) && e.shiftKey && ['ArrowLeft', 'ArrowRight'].includes(e.key), run: (e) => a.jump(e.key === 'ArrowLeft' ? -1 : 1) },
     { keys: 'Home / End', what: 'first / last frame', match: (e) => plain(e) && ['Home', 'End'].includes(e.key), run: (e) => (e.key === 'Home' ? a.first() : a.last()) },
     { keys: 'O', what: 'show the original clip', match: letter('o'), run: () => a.original() },
     { keys: 'A', what: 'show the adapted clip', match: letter('a'), run: () => a.adapted() },

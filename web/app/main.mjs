@@ -4,6 +4,7 @@
 import { loadCore } from '../../wasm/js/core.mjs';
 import { Character } from '../views/walk/character.mjs';
 import { WalkScene } from '../views/walk/scene.mjs';
+import { nextChange } from '../views/walk/contacts.mjs';
 import { createWalkView } from '../views/walk/view.mjs';
 import { createPrerollView } from '../views/preroll/view.mjs';
 import { createCrowdMode } from '../views/crowd/mode.mjs';
@@ -139,9 +140,10 @@ async function start() {
   const keys = attachKeymap({
     togglePlay: timeline.togglePlay,
     step: timeline.step,
-    jump(by) {
-      const f = inPreroll() ? null : walk.contactChange(store.get().frame, by);
-      if (f === null) notice.info(inPreroll() ? 'No contacts here: they are the walk view\'s.' : `No contact change ${by > 0 ? 'after' : 'before'} this frame.`);
+    jump(by) { // the walk's contact changes; the pre-roll's key shapes
+      const frame = store.get().frame;
+      const f = inPreroll() ? nextChange(prerollView.numbers?.keyFrames ?? [], frame, by) : walk.contactChange(frame, by);
+      if (f === null) notice.info(`No ${inPreroll() ? 'key shape' : 'contact change'} ${by > 0 ? 'after' : 'before'} this frame.`);
       else timeline.seek(f);
     },
     first: () => timeline.seek(0),
