@@ -284,14 +284,56 @@ describe('OBJ export', () => {
   });
 });
 
+describe('OBJ read leniently: references to attributes the file lacks', () => {
+  // A skinned cylinder like a published data set's: rings of 8 vertices, faces written "a/a b/b c/c"
+  // although the file has no vt (nor vn) lines. Blender, three.js and tinyobjloader load the geometry.
+  const rings = 5, around = 8;
+  let text = '# cylinder without vt lines\n';
+  for (let r = 0; r < rings; r++)
+    for (let k = 0; k < around; k++) text += `v ${Math.cos((2 * Math.PI * k) / around)} ${r * 0.5} ${Math.sin((2 * Math.PI * k) / around)}\n`;
+  const faces = [];
+  for (let r = 0; r + 1 < rings; r++)
+    for (let k = 0; k < around; k++) {
+      const a = r * around + k + 1, b = r * around + ((k + 1) % around) + 1;
+      faces.push([a, b, b + around], [a, b + around, a + around]);
+    }
+  const cylinder = text + faces.map((f) => `f ${f.map((i) => `${i}/${i}`).join(' ')}`).join('\n') + '\n';
+
+  it('loads the geometry of faces citing texture coordinates the file lacks, with a note', () => {
+    const a = loadOk(cylinder, 'cylinder.obj');
+    const m = a.mesh(0);
+    expect(m.positions.length / 3).toBe(rings * around);
+    expect(triangles(m.indices)).toEqual(faces.map((f) => f.map((i) => i - 1)));
+    expect(m.uvs).toBeUndefined();
+    expect(a.info.notes.join('\n')).toMatch(new RegExp(`^${faces.length * 3} face corners refer to texture coordinates the file does not have \\(first: line 42 uses 1, the file has 0\\)`, 'm'));
+  });
+
+  it('drops missing normals and UVs by reference, keeping the ones that exist', () => {
+    const tri = 'v 0 0 0\nv 1 0 0\nv 0 1 0\n';
+    const a = loadOk(tri + 'f 1//1 2//1 3//1\n');
+    expect(a.mesh(0).normals).toBeUndefined();
+    expect(a.info.notes.join('\n')).toMatch(/3 face corners refer to normals the file does not have \(first: line 4 uses 1, the file has 0\)/);
+    const b = loadOk(tri + 'vt 0 0\nf 1/1 2/2 3/1\n');
+    expect(b.info.notes.join('\n')).toMatch(/1 face corners refer to texture coordinates .*line 5 uses 2, the file has 1/);
+    expect(b.info.notes.join('\n')).toMatch(/UVs dropped on 1 of 1 meshes .*some face corners have none/);
+    const c = loadOk(tri + 'f -1/-1/-1 -2/-2/-2 -3/-3/-3\n');
+    expect(triangles(c.mesh(0).indices)).toEqual([[2, 1, 0]]);
+    expect(c.info.notes.join('\n')).toMatch(/3 face corners refer to normals .*one before the first, the file has 0/);
+  });
+
+  it('still refuses a vertex index past the vertices (wrong geometry)', () => {
+    const broken = cylinder.replace('f 1/1 2/2 10/10', 'f 1/1 2/2 41/41');
+    expect(broken).not.toBe(cylinder);
+    expect(loadError(broken, 'bad.obj')).toBe('bad.obj: line 42: face uses vertex 41 but the file has 40');
+  });
+});
+
 describe('OBJ bad input: clear errors with line numbers, no abort', () => {
   const tri = 'v 0 0 0\nv 1 0 0\nv 0 1 0\n';
   it('out-of-range, zero and backward indices', () => {
     expect(loadError(tri + 'f 1 2 4\n')).toBe('bad.obj: line 4: face uses vertex 4 but the file has 3');
     expect(loadError(tri + 'f 1 2 3\nf 1 2 0\n')).toMatch(/line 5: face: '0' is not a valid vertex index/);
     expect(loadError(tri + 'f -1 -2 -4\n')).toMatch(/line 4: face: vertex index -4 reaches before the first vertex/);
-    expect(loadError(tri + 'vt 0 0\nf 1/1 2/2 3/1\n')).toMatch(/line 5: face uses texture coordinate 2 but the file has 1/);
-    expect(loadError(tri + 'f 1//1 2//1 3//1\n')).toMatch(/line 4: face uses normal 1 but the file has 0/);
     expect(loadError(tri + 'f 1 2 99999999999\n')).toMatch(/line 4: .*out of range/);
   });
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -15,6 +16,9 @@
 
 namespace rigless {
 namespace {
+
+// A texture coordinate or normal index that counts back past the first one (dropped, like too large ones).
+constexpr int kBeforeFirst = std::numeric_limits<int>::max();
 
 struct Corner {
   int v = -1, vt = -1, vn = -1;  // 0-based, -1 when absent
@@ -116,8 +120,10 @@ class ObjParser {
     if (!parse_finite(part, v) || v != std::floor(v) || v == 0)
       return error("face: " + quoted(part) + " is not a valid " + what + " index (OBJ counts from 1)");
     if (v < 0) {
-      if (-v > static_cast<double>(count_so_far))
+      if (-v > static_cast<double>(count_so_far)) {
+        if (std::string_view(what) != "vertex") return out = kBeforeFirst, Status::success();  // dropped later
         return error("face: " + std::string(what) + " index " + std::string(part) + " reaches before the first " + what);
+      }
       out = static_cast<int>(static_cast<double>(count_so_far) + v);
     } else {
       if (v > 2e9) return error("face: " + std::string(what) + " index " + std::string(part) + " is out of range");
@@ -155,18 +161,36 @@ class ObjParser {
   uint64_t triangles_ = 0;  // after triangulation, over all groups
 };
 
-Status check_ranges(const ObjFile& f) {
+// A vertex index past the file's vertices would give wrong geometry: refused. A texture coordinate or
+// normal index past the file's loses none (Blender, three.js and tinyobjloader load such files): the
+// reference is dropped, so that attribute is dropped on the meshes whose corners lack it, with a note.
+Status check_ranges(ObjFile& f, std::vector<std::string>& notes) {
+  struct Missing {
+    const char* what;
+    size_t count = 0;
+    std::string first;
+  } missing[2] = {{"texture coordinates", 0, ""}, {"normals", 0, ""}};
   for (const Face& face : f.faces)
     for (size_t k = face.first; k < face.first + face.count; ++k) {
-      const Corner& c = f.corners[k];
-      auto bad = [&](const char* what, int i, size_t n) {
-        return Status::error("line " + std::to_string(face.line) + ": face uses " + what + " " + std::to_string(i + 1) +
-                             " but the file has " + std::to_string(n));
+      Corner& c = f.corners[k];
+      if (c.v >= static_cast<int>(f.positions.size()))
+        return Status::error("line " + std::to_string(face.line) + ": face uses vertex " + std::to_string(c.v + 1) +
+                             " but the file has " + std::to_string(f.positions.size()));
+      auto drop = [&](int& index, size_t n, Missing& m) {
+        if (index < static_cast<int>(n)) return;
+        if (m.count++ == 0)
+          m.first = "line " + std::to_string(face.line) + " uses " +
+                    (index == kBeforeFirst ? std::string("one before the first") : std::to_string(index + 1)) +
+                    ", the file has " + std::to_string(n);
+        index = -1;
       };
-      if (c.v >= static_cast<int>(f.positions.size())) return bad("vertex", c.v, f.positions.size());
-      if (c.vt >= static_cast<int>(f.uvs.size())) return bad("texture coordinate", c.vt, f.uvs.size());
-      if (c.vn >= static_cast<int>(f.normals.size())) return bad("normal", c.vn, f.normals.size());
+      drop(c.vt, f.uvs.size(), missing[0]);
+      drop(c.vn, f.normals.size(), missing[1]);
     }
+  for (const Missing& m : missing)
+    if (m.count)
+      notes.push_back(std::to_string(m.count) + " face corners refer to " + m.what + " the file does not have (first: " +
+                      m.first + "): those references are dropped, the geometry is kept");
   return Status::success();
 }
 
@@ -275,7 +299,7 @@ Status import_obj(const std::string& text, const ObjImportOptions& options, Asse
   ObjFile f;
   Status st = ObjParser(text).run(f);
   if (!st) return st;
-  st = check_ranges(f);
+  st = check_ranges(f, out.notes);
   if (!st) return st;
 
   const float scale = options.unit_scale > 0.0f ? options.unit_scale : 1.0f;

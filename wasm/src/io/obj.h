@@ -17,7 +17,9 @@ struct ObjImportOptions {
 // always split from their first vertex (obj_triangulate.h), so two files of the same topology give
 // meshes of the same topology. UVs and normals are kept when every vertex
 // has exactly one of each, else dropped with a note (vertices are never split). Comments, mtllib,
-// usemtl and s are ignored. Errors name the line ("line 12: ...").
+// usemtl and s are ignored. Face references to texture coordinates or
+// normals the file lacks are dropped with a note (the geometry is whole); a vertex index past the
+// file's vertices is refused. Errors name the line ("line 12: ...").
 Status import_obj(const std::string& text, const ObjImportOptions& options, Asset& out);
 
 // Every mesh of the asset as an object ("o <name>") with v, vt and vn (when present) and f, with
