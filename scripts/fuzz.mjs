@@ -2,7 +2,7 @@
 // npm run fuzz: builds the libFuzzer harnesses (make -C wasm fuzz) and runs each for a bounded
 // time, seeded from small files the core generates (samples exported as BVH / OBJ / GLB, plus a
 // few hand-written edge cases) and, read-only, /work/shared/data when present.
-//   node scripts/fuzz.mjs [--seconds N] [--no-build] [bvh obj glb]   (default 60 s each; FUZZ_SECONDS too)
+//   node scripts/fuzz.mjs [--seconds N] [--no-build] [bvh obj glb fbx]   (default 60 s each; FUZZ_SECONDS too)
 // A crash or hang stops with exit 1 and leaves the input in wasm/build/fuzz/artifacts/: copy it
 // into tests/fuzz/regressions/ (with the format's extension) so tests/unit/fuzz_regressions.test.mjs
 // keeps it fixed.
@@ -16,7 +16,7 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const args = process.argv.slice(2);
 const at = args.indexOf('--seconds');
 const seconds = Number(at >= 0 ? args.splice(at, 2)[1] : process.env.FUZZ_SECONDS ?? 60);
-const targets = args.filter((a) => !a.startsWith('--')).length ? args.filter((a) => !a.startsWith('--')) : ['bvh', 'obj', 'glb'];
+const targets = args.filter((a) => !a.startsWith('--')).length ? args.filter((a) => !a.startsWith('--')) : ['bvh', 'obj', 'glb', 'fbx'];
 const build = join(root, 'wasm', 'build', 'fuzz');
 const shared = '/work/shared/data';
 
@@ -28,7 +28,7 @@ if (!args.includes('--no-build')) {
 /** Seed files per harness, written fresh into build/fuzz/seeds/<target>. */
 async function writeSeeds() {
   const core = await loadCore();
-  const seeds = { bvh: {}, obj: {}, glb: {} };
+  const seeds = { bvh: {}, obj: {}, glb: {}, fbx: {} };
   for (const name of core.sampleNames()) {
     const r = core.sample(name);
     if (!r.ok) continue;
@@ -48,6 +48,9 @@ async function writeSeeds() {
   Object.assign(seeds.glb, {
     'minimal.gltf': '{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"name":"n","children":[1]},{"translation":[0,1,0]}]}',
   });
+  Object.assign(seeds.fbx, {
+    'bone.fbx': '; FBX 7.4.0 project file\nFBXHeaderExtension: {\n FBXVersion: 7400\n}\nObjects: {\n Model: 1, "Model::a", "LimbNode" {\n  Properties70: {\n   P: "Lcl Translation", "Lcl Translation", "", "A",0,1,0\n  }\n }\n}\nConnections: {\n C: "OO",1,0\n}\n',
+  });
   const dirs = {};
   for (const [target, files] of Object.entries(seeds)) {
     dirs[target] = join(build, 'seeds', target);
@@ -60,7 +63,7 @@ async function writeSeeds() {
 /** Shared real files of the target's formats, when present (read in place, never copied). */
 function sharedDirs(target) {
   if (!existsSync(shared)) return [];
-  const want = { bvh: ['.bvh'], obj: ['.obj'], glb: ['.glb', '.gltf'] }[target];
+  const want = { bvh: ['.bvh'], obj: ['.obj'], glb: ['.glb', '.gltf'], fbx: ['.fbx'] }[target];
   const found = new Set();
   const walk = (dir) => {
     for (const e of readdirSync(dir)) {

@@ -1,13 +1,15 @@
 #!/usr/bin/env node
 // Installs what `npm start` / `npm test` need and is missing, and nothing else:
 // Debian packages (Emscripten, Eigen, tinygltf, nlohmann-json; Chromium for browser tests)
-// and the npm packages of the lock file. Idempotent and quiet when all is present.
+// the npm packages of the lock file, and ufbx's sources (scripts/fetch_ufbx.mjs). Idempotent and
+// quiet when all is present.
 //   node scripts/setup.mjs [--no-browser] [--fuzz]
 import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ensureUfbx } from './fetch_ufbx.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const wantBrowser = !process.argv.includes('--no-browser');
@@ -60,3 +62,7 @@ function ensureNpmPackages() {
 
 ensureDebianPackages();
 ensureNpmPackages();
+await ensureUfbx().catch((e) => {
+  say(`could not get ufbx (the FBX reader): ${e.message}`);
+  process.exit(1);
+});

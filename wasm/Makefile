@@ -8,11 +8,16 @@
 SRCS := $(sort $(wildcard src/*/*.cpp))
 BUILD := build
 INCLUDE := $(BUILD)/include
+# ufbx (FBX reader, C): fetched by scripts/fetch_ufbx.mjs into the build tree, compiled as C.
+UFBX_DIR := $(BUILD)/third_party/ufbx
 DEFS := -DTINYGLTF_NO_STB_IMAGE -DTINYGLTF_NO_STB_IMAGE_WRITE -DTINYGLTF_NO_EXTERNAL_IMAGE \
         -DTINYGLTF_NOEXCEPTION -DJSON_NOEXCEPTION -DEIGEN_MPL2_ONLY
-CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -isystem /usr/include/eigen3 -isystem $(INCLUDE) $(DEFS)
+CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -isystem /usr/include/eigen3 -isystem $(INCLUDE) -isystem $(UFBX_DIR) $(DEFS)
+# ufbx without the parts the importer does not call (subdivision, NURBS tessellation, geometry caches).
+UFBX_CFLAGS := -std=c99 -DUFBX_NO_SUBDIVISION -DUFBX_NO_TESSELLATION -DUFBX_NO_GEOMETRY_CACHE
 
 EMXX ?= em++
+EMCC ?= emcc
 export NODE_PATH := /usr/share/nodejs
 # No -msimd128: clang 14 miscompiled an in-place row update with it at -O3 (found in preroll),
 # and Eigen 3.4 gets no WASM SIMD from it anyway (TOOLCHAIN.md, pitfall 7).
@@ -35,7 +40,11 @@ wasm: $(WASM_OUT)
 native: $(NATIVE_TOOLS)
 asan: $(ASAN_TOOLS)
 
-$(INCLUDE)/.stamp:
+$(UFBX_DIR)/ufbx.h:
+	node ../scripts/fetch_ufbx.mjs
+$(UFBX_DIR)/ufbx.c: $(UFBX_DIR)/ufbx.h
+
+$(INCLUDE)/.stamp: $(UFBX_DIR)/ufbx.h
 	mkdir -p $(INCLUDE)
 	ln -sf /usr/include/tiny_gltf.h $(INCLUDE)/tiny_gltf.h
 	ln -sfn /usr/include/nlohmann $(INCLUDE)/nlohmann
@@ -45,7 +54,11 @@ $(BUILD)/wasm/%.o: %.cpp $(INCLUDE)/.stamp
 	@mkdir -p $(dir $@)
 	$(EMXX) $(WASM_FLAGS) -MMD -MP -c $< -o $@
 
-$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) bindings/bindings.cpp)
+$(BUILD)/wasm/ufbx.o: $(UFBX_DIR)/ufbx.c
+	@mkdir -p $(dir $@)
+	$(EMCC) $(UFBX_CFLAGS) -O3 -c $< -o $@
+
+$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) bindings/bindings.cpp) $(BUILD)/wasm/ufbx.o
 	@mkdir -p $(dir $@)
 	$(EMXX) $^ $(WASM_LINK) -o $@
 
@@ -55,7 +68,12 @@ $(BUILD)/native/%.o: %.cpp $(INCLUDE)/.stamp
 
 # Archives are made afresh: `ar rcs` on an old one keeps members of deleted sources (a stale
 # scaffold gltf.o once shadowed the real export_glb in native tools).
-$(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS))
+NATIVE_CC ?= gcc
+$(BUILD)/native/ufbx.o: $(UFBX_DIR)/ufbx.c
+	@mkdir -p $(dir $@)
+	$(NATIVE_CC) $(UFBX_CFLAGS) -O2 -c $< -o $@
+
+$(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS)) $(BUILD)/native/ufbx.o
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/native/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/native/librigless.a
@@ -66,14 +84,18 @@ $(BUILD)/asan/%.o: %.cpp $(INCLUDE)/.stamp
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 
-$(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS))
+$(BUILD)/asan/ufbx.o: $(UFBX_DIR)/ufbx.c
+	@mkdir -p $(dir $@)
+	$(NATIVE_CC) $(UFBX_CFLAGS) -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -c $< -o $@
+
+$(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS)) $(BUILD)/asan/ufbx.o
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/asan/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/asan/librigless.a
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(ASAN_FLAGS) -Isrc $^ -o $@
 
-# make fuzz -> build/fuzz/bin/fuzz_{bvh,obj,glb}: libFuzzer harnesses of tests/fuzz over the
+# make fuzz -> build/fuzz/bin/fuzz_{bvh,obj,glb,fbx}: libFuzzer harnesses of tests/fuzz over the
 # importers (src/core + src/io only), under ASan + UBSan; run by scripts/fuzz.mjs (npm run fuzz).
 FUZZ_CXX ?= clang++-14
 FUZZ_FLAGS := $(CXXFLAGS_COMMON) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
@@ -87,7 +109,12 @@ $(BUILD)/fuzz/%.o: %.cpp $(INCLUDE)/.stamp
 	@mkdir -p $(dir $@)
 	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 
-$(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS))
+FUZZ_CC ?= clang-14
+$(BUILD)/fuzz/ufbx.o: $(UFBX_DIR)/ufbx.c
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(UFBX_CFLAGS) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -c $< -o $@
+
+$(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS)) $(BUILD)/fuzz/ufbx.o
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/fuzz/bin/%: $(FUZZ_DIR)/%.cpp $(FUZZ_DIR)/fuzz_load.h $(BUILD)/fuzz/librigless_io.a

@@ -102,7 +102,7 @@ async function start() {
   const clipOf = () => (inPreroll() ? prerollView.clip() : view.character?.info.clips[store.get().clip] ?? null);
   const timeline = createTimeline($('timeline'), store, clipOf);
   const fileInput = $('file-input');
-  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.glb,.gltf', hidden: true });
+  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.fbx,.glb,.gltf', hidden: true });
   document.body.append(groundInput);
   const setTerrain = (patch, origin) => store.set({ terrain: { ...store.get().terrain, ...patch } }, origin);
   const panel = createPanel(store, core.sampleNames(), {

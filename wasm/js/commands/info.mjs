@@ -4,7 +4,7 @@ import { parseArgs } from '../cli-context.mjs';
 export const summary = 'print joints, clips, fps, duration, figure height, units and meshes of a file';
 export const usage = `usage: rigless info FILE [--json] [--unit-scale M]
 
-  FILE            BVH, GLB, glTF or OBJ
+  FILE            BVH, FBX, GLB, glTF or OBJ
   --json          print the information as JSON
   --unit-scale M  metres per file unit (BVH/OBJ); default: detect`;
 

@@ -11,7 +11,7 @@
 namespace rigless {
 
 struct Asset {
-  std::string source_format;  // "bvh", "gltf", "glb", "obj", "sample"
+  std::string source_format;  // "bvh", "fbx", "gltf", "glb", "obj", "sample"
   Skeleton skeleton;
   std::vector<Clip> clips;
   std::vector<Mesh> meshes;

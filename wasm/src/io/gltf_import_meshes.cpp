@@ -8,6 +8,7 @@
 #include "../core/limits.h"
 #include "gltf_accessor.h"
 #include "gltf_import_parts.h"
+#include "skin_weights.h"
 
 namespace rigless {
 
@@ -41,23 +42,6 @@ void triangulate(int mode, const std::vector<uint32_t>& idx, uint32_t base, std:
 int attribute(const tinygltf::Primitive& p, const std::string& name) {
   auto it = p.attributes.find(name);
   return it == p.attributes.end() ? -1 : it->second;
-}
-
-// The four largest influences of one vertex, normalised; false when all weights are zero.
-bool strongest_four(std::vector<std::pair<float, int>>& influences, std::array<uint16_t, 4>& joints,
-                    std::array<float, 4>& weights, bool& had_more) {
-  std::stable_sort(influences.begin(), influences.end(), [](auto& a, auto& b) { return a.first > b.first; });
-  had_more = influences.size() > 4;
-  joints = {0, 0, 0, 0};
-  weights = {0, 0, 0, 0};
-  double sum = 0;
-  for (size_t k = 0; k < influences.size() && k < 4; ++k) sum += influences[k].first;
-  if (!(sum > 0)) return false;
-  for (size_t k = 0; k < influences.size() && k < 4; ++k) {
-    joints[k] = static_cast<uint16_t>(influences[k].second);
-    weights[k] = static_cast<float>(influences[k].first / sum);
-  }
-  return true;
 }
 
 struct Primitive {

@@ -5,6 +5,7 @@
 
 #include "../core/limits.h"
 #include "bvh.h"
+#include "fbx.h"
 #include "gltf.h"
 #include "obj.h"
 
@@ -20,14 +21,18 @@ static std::string lower_extension(const std::string& name) {
 
 std::string detect_format(const std::vector<uint8_t>& bytes, const std::string& file_name) {
   if (bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F') return "glb";
+  static const char kFbxBinary[] = "Kaydara FBX Binary";
+  if (bytes.size() >= 18 && std::equal(kFbxBinary, kFbxBinary + 18, bytes.begin())) return "fbx";
   size_t i = 0;
   if (bytes.size() >= 3 && bytes[0] == 0xEF && bytes[1] == 0xBB && bytes[2] == 0xBF) i = 3;  // UTF-8 BOM
   while (i < bytes.size() && std::isspace(bytes[i])) ++i;
   if (i < bytes.size() && bytes[i] == '{') return "gltf";
   static const char kHierarchy[] = "HIERARCHY";
   if (bytes.size() - i >= 9 && std::equal(kHierarchy, kHierarchy + 9, bytes.begin() + i)) return "bvh";
+  static const char kFbxAscii[] = "; FBX ";  // ASCII FBX opens with "; FBX 7.4.0 project file"
+  if (bytes.size() - i >= 6 && std::equal(kFbxAscii, kFbxAscii + 6, bytes.begin() + i)) return "fbx";
   const std::string ext = lower_extension(file_name);
-  if (ext == "bvh" || ext == "glb" || ext == "gltf" || ext == "obj") return ext;
+  if (ext == "bvh" || ext == "glb" || ext == "gltf" || ext == "obj" || ext == "fbx") return ext;
   return "";
 }
 
@@ -45,12 +50,16 @@ Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_nam
     s = import_bvh(std::string(bytes.begin(), bytes.end()), o, out);
   } else if (format == "glb" || format == "gltf") {
     s = import_gltf(bytes, out);
+  } else if (format == "fbx") {
+    FbxImportOptions o;
+    o.unit_scale = options.unit_scale;
+    s = import_fbx(bytes, o, out);
   } else if (format == "obj") {
     ObjImportOptions o;
     o.unit_scale = options.unit_scale;
     s = import_obj(std::string(bytes.begin(), bytes.end()), o, out);
   } else {
-    return Status::error(file_name + ": unknown format (expected BVH, GLB, glTF or OBJ)");
+    return Status::error(file_name + ": unknown format (expected BVH, FBX, GLB, glTF or OBJ)");
   }
   if (!s) return Status::error(file_name + ": " + s.message);
   if (out.source_format.empty()) out.source_format = format;

@@ -1,0 +1,7 @@
+// libFuzzer harness: FBX import through ufbx (and export + re-import of what loads). Built by `make -C wasm fuzz`.
+#include "fuzz_load.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  fuzz_load(data, size, "fuzz.fbx");
+  return 0;
+}
