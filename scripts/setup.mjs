@@ -3,13 +3,15 @@
 // Debian packages (Emscripten, Eigen, tinygltf, nlohmann-json; Chromium for browser tests)
 // the npm packages of the lock file, and ufbx's sources (scripts/fetch_ufbx.mjs). Idempotent and
 // quiet when all is present.
-//   node scripts/setup.mjs [--no-browser] [--fuzz]
+//   node scripts/setup.mjs [--no-browser] [--fuzz] [--test-oracles]
+// --test-oracles (npm test): also the tests' independent readers (usd-core, scripts/usd_oracle.mjs).
 import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ensureUfbx } from './fetch_ufbx.mjs';
+import { ensureUsdOracle } from './usd_oracle.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const wantBrowser = !process.argv.includes('--no-browser');
@@ -66,3 +68,11 @@ await ensureUfbx().catch((e) => {
   say(`could not get ufbx (the FBX reader): ${e.message}`);
   process.exit(1);
 });
+if (process.argv.includes('--test-oracles')) {
+  try {
+    ensureUsdOracle();
+  } catch (e) {
+    say(`could not install the tests' USD reader: ${e.message}`);
+    process.exit(1);
+  }
+}

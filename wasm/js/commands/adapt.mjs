@@ -4,17 +4,19 @@ import { describeParams, paramList, parseSetting } from '../params.mjs';
 import { adapt, analyse, groundFromAsset, groundFromPreset, placePreset, terrainParams } from '../terrain.mjs';
 import { inputPath, recording, replay, reproducibility } from '../replay.mjs';
 import { runAgents, usage as agentsUsage } from '../crowd/command.mjs';
+import { usdaOfAsset } from '../usd.mjs';
 
 export const summary = 'adapt a walk to a ground (stairs, slopes, meshes) and clean up its footsteps';
 export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [--bvh OUT.bvh] [--report REPORT.json]
                     [--set name=value ...] [--tags TAGS.json] [--clip N] [--unit-scale M]
 
-  CLIP            BVH, GLB or glTF with a walking clip, used where it stands (metres as rigless info says)
+  CLIP            BVH, FBX, GLB or glTF with a walking clip, used where it stands (metres as rigless info says)
   --terrain G     an OBJ, GLB or glTF ground mesh, or a preset laid along the walk 1 m ahead of its start:
                   flat, stairs, stairs-down, slope, slope-down, bumps; options after a colon, e.g.
                   stairs:riser=0.17,tread=0.3,count=10  slope:slopeDegrees=12  bumps:amplitude=0.05,wavelength=1
                   (also ahead=M, extent=M)
-  --out OUT.glb   the adapted clip on the input's skeleton (and skinned mesh when it had one)
+  --out OUT.glb   the adapted clip on the input's skeleton (and skinned mesh when it had one);
+                  OUT.usda writes it as a UsdSkel stage instead
   --bvh OUT.bvh   also write the adapted clip as BVH
   --report R.json contact ranges per foot joint, every parameter, timings and the quality figures,
                   the inputs' SHA-256 and the arguments, for --replay
@@ -114,7 +116,8 @@ export async function run(argv, ctx) {
   if (positional.length !== 1) ctx.fail('adapt needs one CLIP (rigless adapt --help)');
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
   if (!flags.out) ctx.fail('adapt needs --out OUT.glb');
-  if (!flags.out.toLowerCase().endsWith('.glb')) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb`);
+  const usd = flags.out.toLowerCase().endsWith('.usda');
+  if (!flags.out.toLowerCase().endsWith('.glb') && !usd) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb or .usda`);
   if (flags.bvh && !flags.bvh.toLowerCase().endsWith('.bvh')) ctx.fail(`--bvh ${flags.bvh}: expected a .bvh path`);
   const { clip, unitScale, params } = commonOptions(flags, ctx);
 
@@ -150,8 +153,9 @@ export async function run(argv, ctx) {
     const tags = flags.tags ? loadTags(ctx, flags.tags, an.points) : [];
     result = adapt(core, input, ground, { clip, params, tags });
     if (!result.ok) ctx.fail(`${clipPath}: ${result.error}`);
-    const glb = result.asset.export('glb', 0);
+    const glb = usd ? usdaOfAsset(result.asset, 0) : result.asset.export('glb', 0);
     if (!glb.ok) ctx.fail(`${flags.out}: ${glb.error}`);
+    for (const note of glb.notes ?? []) ctx.log(`note: ${note}`);
     ctx.writeOutput(flags.out, glb.bytes);
     ctx.log(`wrote ${flags.out} (${glb.bytes.length} bytes)`);
     if (flags.bvh) {

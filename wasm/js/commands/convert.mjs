@@ -1,16 +1,18 @@
-// rigless convert IN OUT: between BVH, GLB/glTF and OBJ, keeping joint names exactly.
+// rigless convert IN OUT: from BVH, FBX, GLB/glTF and OBJ, keeping joint names exactly.
 import { extname } from 'node:path';
 import { parseArgs } from '../cli-context.mjs';
+import { usdaOfAsset } from '../usd.mjs';
 
 export const summary = 'convert a clip to GLB or BVH, or a mesh to OBJ or GLB';
 export const usage = `usage: rigless convert IN OUT [--clip N] [--unit-scale M]
 
-  IN              BVH, GLB, glTF or OBJ
-  OUT             .glb (skeleton + clips + meshes), .bvh (one clip), .obj (first mesh)
-  --clip N        clip to write (BVH: default 0; GLB: default all)
-  --unit-scale M  metres per input file unit (BVH/OBJ); default: detect`;
+  IN              BVH, FBX, GLB, glTF or OBJ
+  OUT             .glb (skeleton + clips + meshes), .bvh (one clip), .obj (first mesh),
+                  .usda (UsdSkel: skeleton, every clip as a SkelAnimation, skinned meshes)
+  --clip N        clip to write (BVH: default 0; GLB: default all; USD: the one bound, default 0)
+  --unit-scale M  metres per input file unit (BVH/OBJ; FBX: replaces its UnitScaleFactor); default: detect`;
 
-const formats = { '.glb': 'glb', '.bvh': 'bvh', '.obj': 'obj' };
+const formats = { '.glb': 'glb', '.bvh': 'bvh', '.obj': 'obj', '.usda': 'usda' };
 
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, { clip: 'string', 'unit-scale': 'string' });
@@ -18,7 +20,7 @@ export async function run(argv, ctx) {
   const [input, output] = positional;
   const ext = extname(output).toLowerCase();
   const format = formats[ext];
-  if (!format) ctx.fail(`${output}: cannot write '${ext || 'no extension'}' (use .glb, .bvh or .obj)`);
+  if (!format) ctx.fail(`${output}: cannot write '${ext || 'no extension'}' (use .glb, .bvh, .obj or .usda)`);
   const clip = flags.clip === undefined ? -1 : Number(flags.clip);
   if (!Number.isInteger(clip) || clip < -1) ctx.fail(`--clip must be a clip index, got '${flags.clip}'`);
   const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
@@ -29,8 +31,9 @@ export async function run(argv, ctx) {
     const { clips } = asset.info;
     if (clip >= clips.length) ctx.fail(`${input} has ${clips.length} clip(s); --clip ${clip} does not exist`);
     if (format === 'bvh' && clips.length === 0) ctx.fail(`${input} has no animation to write as BVH`);
-    const r = asset.export(format, clip);
+    const r = format === 'usda' ? usdaOfAsset(asset, clip) : asset.export(format, clip);
     if (!r.ok) ctx.fail(`${output}: ${r.error}`);
+    for (const note of r.notes ?? []) ctx.log(`note: ${note}`);
     ctx.writeOutput(output, r.bytes);
     ctx.log(`wrote ${output} (${r.bytes.length} bytes)`);
   } finally {

@@ -4,6 +4,7 @@ import { parseArgs } from '../cli-context.mjs';
 import { createPreroll, lastStepMismatch, shapeOfAsset } from '../preroll.mjs';
 import { rigPreroll } from '../autorig.mjs';
 import { argvOf, inputPath, recording, replay, reproducibility } from '../replay.mjs';
+import { usdaOfPointCache } from '../usd.mjs';
 
 export const summary = 'pre-roll from a neutral shape into a target by Poisson shape interpolation';
 export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames N --out OUT [options]
@@ -14,7 +15,8 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
   --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
   --out OUT          OUT.glb (frame 0 + one morph target per frame, played by a morph-weight
-                     animation at --fps) or DIR/name.%04d.obj
+                     animation at --fps), OUT.usda (a Mesh with time-sampled points and normals,
+                     one time code per frame at --fps) or DIR/name.%04d.obj
   --fps F            frames per second of the GLB animation (default 30)
   --method M         poisson (default), linear (blendshape baseline) or rig (auto-rig: skeleton
                      from the neutral, posed by the target, interpolated, skinned; GLB only)
@@ -117,7 +119,7 @@ export async function run(argv, ctx) {
   if (method !== 'poisson' && method !== 'linear' && method !== 'rig') ctx.fail(`--method must be poisson, linear or rig, got '${method}'`);
   const out = flags.out;
   const lower = out.toLowerCase();
-  if (!lower.endsWith('.glb') && !lower.endsWith('.obj')) ctx.fail(`--out ${out}: write .glb or DIR/name.%04d.obj`);
+  if (!lower.endsWith('.glb') && !lower.endsWith('.obj') && !lower.endsWith('.usda')) ctx.fail(`--out ${out}: write .glb, .usda or DIR/name.%04d.obj`);
   const objFrame = lower.endsWith('.obj') ? framePattern(ctx, out) : null;
   const unitScale = flags['unit-scale'] === undefined ? 0 : Number(flags['unit-scale']);
   const fps = flags.fps === undefined ? 30 : Number(flags.fps);
@@ -194,6 +196,11 @@ export async function run(argv, ctx) {
         ctx.writeOutput(objFrame(f), o.bytes);
       }
       ctx.log(`wrote ${frames + 1} frames ${objFrame(0)} .. ${objFrame(frames)}`);
+    } else if (lower.endsWith('.usda')) {
+      const u = usdaOfPointCache({ name: 'preroll', positions: seq.positions, triangles: neutral.triangles, frames: frames + 1, fps });
+      if (!u.ok) ctx.fail(`${out}: ${u.error}`);
+      ctx.writeOutput(out, u.bytes);
+      ctx.log(`wrote ${out} (${u.bytes.length} bytes, ${frames + 1} time-sampled frames at ${fps} fps)`);
     } else {
       const g = preroll.exportGlb(method, 'preroll', fps);
       if (!g.ok) ctx.fail(`${out}: ${g.error}`);
