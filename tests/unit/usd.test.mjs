@@ -159,6 +159,30 @@ describe('USD export read back by usd-core', () => {
     adapted.dispose();
   });
 
+  it('rigless adapt --agents --usd: the crowd as one stage, a SkelRoot per agent equal to its GLB', () => {
+    const agents = join(tmp, 'agents.json'), dir = join(tmp, 'crowd'), usda = join(tmp, 'crowd.usda');
+    writeFileSync(agents, JSON.stringify([
+      { clip: 'sample:walk', position: [0, 0], heading: 0 },
+      { clip: 'sample:walk', position: [3, 1], heading: 90, offset: 6, frames: 60 },
+    ]));
+    const r = rigless('adapt', '--agents', agents, '--terrain', 'stairs', '--out', dir, '--usd', usda, '--workers', '1');
+    expect(r.status, r.stderr).toBe(0);
+    const facts = usdFacts(usda);
+    expect(facts.errors).toEqual([]);
+    expect(facts.skeletons.map((s) => s.path)).toEqual(['/Crowd/agent_0000/Skeleton', '/Crowd/agent_0001/Skeleton']);
+    const glbs = ['agent-0000.glb', 'agent-0001.glb'].map((f) => core.loadAsset(new Uint8Array(readFileSync(join(dir, f))), f, { unitScale: 1 }).asset);
+    expect(facts.endTimeCode).toBe(Math.max(...glbs.map((a) => a.info.clips[0].frames)) - 1);
+    glbs.forEach((a, k) => {
+      const skel = facts.skeletons[k];
+      expect(skel.animation.times).toHaveLength(a.info.clips[0].frames);
+      const local = a.clipLocal(0), J = a.info.jointNames.length;
+      let worst = 0;
+      skel.animation.local.forEach((frame, f) => (worst = Math.max(worst, maxDiff(frame, frame.map((_, j) => trsMatrix(local, (f * J + j) * 10))))));
+      expect(worst, `agent ${k}`).toBeLessThan(1e-5);
+      a.dispose();
+    });
+  });
+
   it('rigless preroll --out OUT.usda: a Mesh whose time-sampled points are the OBJ sequence', () => {
     const write = (name, bend, twist) => {
       const t = makeTube(core, { bend, twist });

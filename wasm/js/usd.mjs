@@ -112,15 +112,48 @@ function meshTopology(lines, pad, m, normals) {
  */
 export function usdaOfAsset(asset, clip = 0) {
   const { info } = asset;
-  const J = info.jointNames.length;
-  if (J === 0 && info.meshes.length === 0) return { ok: false, error: 'the asset has neither a skeleton nor a mesh' };
+  if (info.jointNames.length === 0 && info.meshes.length === 0) return { ok: false, error: 'the asset has neither a skeleton nor a mesh' };
   const clipIndex = clip < 0 ? 0 : clip;
   if (info.clips.length && clipIndex >= info.clips.length) return { ok: false, error: `clip ${clip} does not exist` };
   const bound = info.clips[clipIndex];
-  const fps = bound?.fps ?? 30;
   const notes = [];
   const lines = [];
-  header(lines, { defaultPrim: 'Root', fps, frames: bound?.frames ?? 1, comment: `Rigless: ${info.format ?? 'asset'}` });
+  header(lines, { defaultPrim: 'Root', fps: bound?.fps ?? 30, frames: bound?.frames ?? 1, comment: `Rigless: ${info.format ?? 'asset'}` });
+  lines.push(...skelRootLines(asset, clipIndex, '/Root', notes), '');
+  return { ok: true, bytes: new TextEncoder().encode(lines.join('\n')), notes };
+}
+
+/**
+ * A crowd as one stage: Xform "Crowd" with one SkelRoot per agent (as usdaOfAsset's, its clip 0
+ * bound), named by `names`; the stage's time range is the longest agent's. → { ok, bytes, notes }.
+ */
+export function usdaOfCrowd(assets, names) {
+  if (assets.length === 0) return { ok: false, error: 'the crowd has no agent' };
+  const clips = assets.map((a) => a.info.clips[0]);
+  const fps = clips[0]?.fps ?? 30;
+  const notes = [];
+  const lines = [];
+  header(lines, { defaultPrim: 'Crowd', fps, frames: Math.max(1, ...clips.map((c) => c?.frames ?? 1)), comment: `Rigless crowd: ${assets.length} agents` });
+  lines.push('def Xform "Crowd"', '{');
+  const taken = new Set();
+  assets.forEach((a, i) => {
+    if (clips[i] && clips[i].fps !== fps) notes.push(`agent ${names[i]} is at ${clips[i].fps} fps, the stage at ${fps}: its time codes are its frames`);
+    const agentNotes = [];
+    const body = skelRootLines(a, 0, `/Crowd/${usdName(names[i], taken)}`, agentNotes);
+    lines.push(...(i ? [''] : []), ...body.map((l) => (l ? `    ${l}` : l)));
+    notes.push(...agentNotes.map((n) => `agent ${names[i]}: ${n}`));
+  });
+  lines.push('}', '');
+  return { ok: true, bytes: new TextEncoder().encode(lines.join('\n')), notes };
+}
+
+// The SkelRoot prim at path `root` (/Root or /Crowd/<agent>) of one asset, its clip `clipIndex` bound.
+function skelRootLines(asset, clipIndex, root, notes) {
+  const { info } = asset;
+  const J = info.jointNames.length;
+  const bound = info.clips[clipIndex];
+  const fps = bound?.fps ?? 30;
+  const lines = [];
 
   // Joint paths from sanitised names under their parents.
   const taken = new Map();
@@ -149,7 +182,7 @@ export function usdaOfAsset(asset, clip = 0) {
   const allShapes = shapeTokens.flat();
   const hasSkeleton = J > 0 || allShapes.length > 0; // UsdSkel animates blend shapes through a Skeleton binding
 
-  lines.push('def SkelRoot "Root" (', '    prepend apiSchemas = ["SkelBindingAPI"]', ')', '{');
+  lines.push(`def SkelRoot ${quote(root.split('/').pop())} (`, '    prepend apiSchemas = ["SkelBindingAPI"]', ')', '{');
   if (hasSkeleton) {
     lines.push('    def Skeleton "Skeleton" (', '        prepend apiSchemas = ["SkelBindingAPI"]', '    )', '    {');
     lines.push(`        uniform token[] joints = ${list(paths.map(quote))}`);
@@ -158,7 +191,7 @@ export function usdaOfAsset(asset, clip = 0) {
     lines.push(`        uniform matrix4d[] bindTransforms = ${list(bind.map((m) => matrix(m)))}`);
     const animTaken = new Set();
     const animNames = info.clips.map((c) => usdName(`Anim_${c.name}`, animTaken));
-    if (bound) lines.push(`        rel skel:animationSource = </Root/Skeleton/${animNames[clipIndex]}>`);
+    if (bound) lines.push(`        rel skel:animationSource = <${root}/Skeleton/${animNames[clipIndex]}>`);
     info.clips.forEach((c, k) => {
       const local = asset.clipLocal(k);
       const samples = (offset, width, write) => {
@@ -193,8 +226,9 @@ export function usdaOfAsset(asset, clip = 0) {
   meshes.forEach((m, i) => {
     const skinned = J > 0 && m.skinJoints && m.skinWeights;
     const shapes = shapeTokens[i];
-    const meshPath = `/Root/${usdName(m.name || `mesh_${i}`, meshTaken)}`;
-    lines.push('', `    def Mesh ${quote(meshPath.slice(6))} (`);
+    const meshName = usdName(m.name || `mesh_${i}`, meshTaken);
+    const meshPath = `${root}/${meshName}`;
+    lines.push('', `    def Mesh ${quote(meshName)} (`);
     if (skinned || shapes.length) lines.push('        prepend apiSchemas = ["SkelBindingAPI"]');
     lines.push('    )', '    {');
     lines.push(`        point3f[] points = ${vec3s(m.positions)}`);
@@ -210,7 +244,7 @@ export function usdaOfAsset(asset, clip = 0) {
       lines.push(`        int[] primvars:skel:jointIndices = ${list(Array.from(m.skinJoints))} (`, '            elementSize = 4', '            interpolation = "vertex"', '        )');
       lines.push(`        float[] primvars:skel:jointWeights = ${list(Array.from(m.skinWeights, num))} (`, '            elementSize = 4', '            interpolation = "vertex"', '        )');
     }
-    if (skinned || shapes.length) lines.push('        rel skel:skeleton = </Root/Skeleton>');
+    if (skinned || shapes.length) lines.push(`        rel skel:skeleton = <${root}/Skeleton>`);
     if (shapes.length) {
       lines.push(`        uniform token[] skel:blendShapes = ${list(shapes.map(quote))}`);
       lines.push(`        rel skel:blendShapeTargets = ${list(shapes.map((t) => `<${meshPath}/${t}>`))}`);
@@ -220,8 +254,8 @@ export function usdaOfAsset(asset, clip = 0) {
     }
     lines.push('    }');
   });
-  lines.push('}', '');
-  return { ok: true, bytes: new TextEncoder().encode(lines.join('\n')), notes };
+  lines.push('}');
+  return lines;
 }
 
 /**

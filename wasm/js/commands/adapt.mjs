@@ -107,7 +107,7 @@ function commonOptions(flags, ctx) {
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, {
     terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
-    agents: 'string', workers: 'string',
+    agents: 'string', workers: 'string', usd: 'string',
     replay: 'string', force: 'boolean',
   });
   if (flags.agents) return runAgents(positional, flags, ctx, { parsePreset, commonOptions });

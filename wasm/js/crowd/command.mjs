@@ -4,14 +4,16 @@
 // AGENTS.json, each clip file, a ground mesh), every parameter written out, and each GLB's SHA-256.
 // The bytes do not depend on --workers (each agent is adapted alone), so the replay leaves it out.
 // Called by commands/adapt.mjs, which owns the flags.
+import { readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { inputPath, recording, reproducibility } from '../replay.mjs';
 import { terrainParams } from '../terrain.mjs';
 import { parseAgents } from './agents.mjs';
 import { defaultWorkers, runCrowd } from './pool.mjs';
+import { usdaOfCrowd } from '../usd.mjs';
 
 export const usage = `   or: rigless adapt --agents AGENTS.json --terrain GROUND --out DIR [--workers N] [--report R.json]
-                    [--set name=value ...] [--clip N] [--unit-scale M]
+                    [--usd CROWD.usda] [--set name=value ...] [--clip N] [--unit-scale M]
   --agents A.json a crowd: [{ "clip": PATH, "position": [x, z], "heading": DEG, "offset": F, "frames": N }];
                   each clip's start (its hip over the ground at the first frame) goes to position, its walk
                   turns to heading (0 = +Z, 90 = +X), and it holds its first pose for offset frames before it
@@ -19,7 +21,8 @@ export const usage = `   or: rigless adapt --agents AGENTS.json --terrain GROUND
                   Clip paths are relative to A.json. DIR gets agent-0000.glb ... and crowd-report.json
                   (or --report; rigless adapt --replay takes it); a preset GROUND lies at the origin along +Z.
                   Exit 1 if any agent failed.
-  --workers N     worker threads, one WASM core each (default: the cores available, ${defaultWorkers()} here)`;
+  --workers N     worker threads, one WASM core each (default: the cores available, ${defaultWorkers()} here)
+  --usd C.usda    also the whole crowd as one USD stage: a UsdSkel SkelRoot per adapted agent`;
 
 /** flags: as commands/adapt.mjs parsed them; parsePreset, commonOptions: its parsers of --terrain and of --clip/--unit-scale/--set. */
 export async function runAgents(positional, flags, ctx, { parsePreset, commonOptions }) {
@@ -28,6 +31,7 @@ export async function runAgents(positional, flags, ctx, { parsePreset, commonOpt
   if (!flags.terrain) ctx.fail('adapt needs --terrain GROUND (a mesh file or a preset: flat, stairs, slope, bumps)');
   if (!flags.out) ctx.fail('adapt --agents needs --out DIR');
   for (const f of ['bvh', 'tags']) if (flags[f] !== undefined) ctx.fail(`--${f} is not available with --agents`);
+  if (flags.usd !== undefined && !flags.usd.toLowerCase().endsWith('.usda')) ctx.fail(`--usd ${flags.usd}: expected a .usda path`);
   const workers = flags.workers === undefined ? defaultWorkers() : Number(flags.workers);
   if (!Number.isInteger(workers) || workers < 1 || workers > 256) ctx.fail(`--workers must be a whole number in 1..256, got '${flags.workers}'`);
   const { clip, unitScale, params } = commonOptions(flags, ctx);
@@ -92,6 +96,7 @@ export async function runAgents(positional, flags, ctx, { parsePreset, commonOpt
     agents: agents.map((a, i) => ({ index: i, clip: a.clip, position: [a.x, a.z], heading: a.heading, offset: a.offset, ...run.results[i] })),
     ...reproducibility(ctx, { command: 'adapt', argv, out: flags.out, parameters }),
   };
+  if (flags.usd) writeCrowdStage(ctx, flags.usd, outDir, run.results);
   const reportPath = flags.report ?? join(outDir, 'crowd-report.json');
   ctx.writeOutput(reportPath, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'), { side: true });
   ctx.log(
@@ -105,4 +110,25 @@ export async function runAgents(positional, flags, ctx, { parsePreset, commonOpt
     return 1;
   }
   return 0;
+}
+
+// The agents' GLBs just written, read back and written as one stage (a side output: --replay checks the GLBs).
+function writeCrowdStage(ctx, path, outDir, results) {
+  const assets = [], names = [];
+  try {
+    for (const r of results) {
+      if (!r.ok) continue;
+      const a = ctx.core.loadAsset(new Uint8Array(readFileSync(join(outDir, r.file))), r.file, { unitScale: 1 });
+      if (!a.ok) ctx.fail(`${r.file}: ${a.error}`);
+      assets.push(a.asset);
+      names.push(r.file.replace(/\.glb$/, ''));
+    }
+    const u = usdaOfCrowd(assets, names);
+    if (!u.ok) ctx.fail(`--usd ${path}: ${u.error}`);
+    for (const note of u.notes) ctx.log(`note: ${note}`);
+    ctx.writeOutput(path, u.bytes, { side: true });
+    ctx.log(`wrote ${path} (${assets.length} agents)`);
+  } finally {
+    for (const a of assets) a.dispose();
+  }
 }
