@@ -248,6 +248,24 @@ describe('page', () => {
     await again.page.close();
   });
 
+  it.skipIf(!hasData)('an FBX character opens from the file picker and from a URL; a truncated one is a notice', async () => {
+    const { page } = await open();
+    const fbx = readData('fbx/quaternius_Male_Casual.fbx');
+    await page.setInputFiles('#file-input', { name: 'male.fbx', mimeType: 'application/octet-stream', buffer: Buffer.from(fbx) });
+    await expect.poll(() => page.locator('#content-label').innerText(), { timeout: 30_000 }).toBe('male.fbx (local file)');
+    expect(await counter(page)).toMatch(/ \/ 40$/); // its first stack, Man_Clapping: 41 frames
+    expect((await characterPixels(page)).character).toBeGreaterThan(0.01);
+    await page.setInputFiles('#file-input', { name: 'cut.fbx', mimeType: 'application/octet-stream', buffer: Buffer.from(fbx.subarray(0, fbx.length >> 1)) });
+    await expect.poll(async () => (await errors(page)).join('\n')).toMatch(/cut\.fbx: FBX: /);
+    expect(await page.locator('#content-label').innerText()).toBe('male.fbx (local file)');
+    await page.close();
+    const byUrl = await open(linkTo({ content: urlContent('fbx/ufbx_maya_game_sausage_7500_binary_wiggle.fbx') }));
+    expect(byUrl.state).toBe('ready');
+    await expect.poll(() => byUrl.page.locator('#content-label').innerText()).toBe('ufbx_maya_game_sausage_7500_binary_wiggle.fbx (from URL)');
+    expect(await counter(byUrl.page)).toMatch(/ \/ 19$/);
+    await byUrl.page.close();
+  });
+
   it.skipIf(!hasData)('an OBJ opens as a static mesh without a clip', async () => {
     const { page } = await open();
     await page.setInputFiles('#file-input', { name: 'base.obj', mimeType: 'text/plain', buffer: Buffer.from(readData('meshes/makehuman_base.obj')) });
