@@ -1,6 +1,6 @@
 // Whole-core self-test for the sanitizer build (make asan; tests/unit/native_sanitizers.test.mjs):
 //   core_selftest [DATA_DIR]      (default /work/shared/data when it exists)
-// Imports every BVH / glTF / GLB / OBJ under DATA_DIR and every built-in sample, exports each as
+// Imports every BVH / glTF / GLB / OBJ / FBX under DATA_DIR and every built-in sample, exports each as
 // BVH, OBJ and GLB and re-imports it (checking joint, frame and vertex counts survive), solves IK
 // on the walk's legs and adapts the walk to stairs and bumps. Failures of real files to load are
 // reported, not fatal (the data has deliberate quirks); a broken round trip, IK or adaptation is.
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
       if (!e.is_regular_file()) continue;
       const std::string ext = e.path().extension().string();
-      if (ext != ".bvh" && ext != ".glb" && ext != ".gltf" && ext != ".obj") continue;
+      if (ext != ".bvh" && ext != ".glb" && ext != ".gltf" && ext != ".obj" && ext != ".fbx") continue;
       ++files;
       std::ifstream in(e.path(), std::ios::binary);
       const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
