@@ -195,10 +195,7 @@ Mat4 fbx_matrix(const ufbx_matrix& m) {
   return out;
 }
 
-Status import_fbx(const std::vector<uint8_t>& bytes, const FbxImportOptions& options, Asset& out) {
-  out = Asset{};
-  if (options.unit_scale != 0.0f && (!(options.unit_scale > 0.0f) || !std::isfinite(options.unit_scale)))
-    return Status::error("unit scale must be a positive number");
+ufbx_load_opts fbx_load_options() {
   ufbx_load_opts opts = {};
   opts.file_format = UFBX_FILE_FORMAT_FBX;
   opts.target_axes = ufbx_axes_right_handed_y_up;
@@ -210,6 +207,14 @@ Status import_fbx(const std::vector<uint8_t>& bytes, const FbxImportOptions& opt
   opts.load_external_files = false;
   opts.ignore_embedded = true;  // textures are not needed
   opts.temp_allocator.memory_limit = opts.result_allocator.memory_limit = 1024ull * 1024 * 1024;
+  return opts;
+}
+
+Status import_fbx(const std::vector<uint8_t>& bytes, const FbxImportOptions& options, Asset& out) {
+  out = Asset{};
+  if (options.unit_scale != 0.0f && (!(options.unit_scale > 0.0f) || !std::isfinite(options.unit_scale)))
+    return Status::error("unit scale must be a positive number");
+  ufbx_load_opts opts = fbx_load_options();
   ufbx_error error;
   if (options.unit_scale > 0.0f) {
     // ufbx scales by (file's metres per unit) / target_unit_meters: read the file's unit first.

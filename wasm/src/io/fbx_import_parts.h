@@ -15,6 +15,9 @@ struct FbxJoints {
 
 Mat4 fbx_matrix(const ufbx_matrix& m);
 
+// The options import_fbx loads with (metres, +Y up, geometry converted, bad indices refused).
+ufbx_load_opts fbx_load_options();
+
 // Every mesh node as a Mesh in model space (see fbx.h); `blend_channels` gets, per asset mesh,
 // the channel of each of its morph targets, for the clips' weights.
 Status import_fbx_meshes(const ufbx_scene& scene, const FbxJoints& joints, Asset& asset,
