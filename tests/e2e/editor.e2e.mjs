@@ -256,6 +256,54 @@ describe('the page as an editor', () => {
     await page.close();
   });
 
+  it('in compare the brush paints where the pointer is in either half', async () => {
+    const { page, logs } = await flatWithBrush();
+    await settled(page);
+    await page.keyboard.press('c');
+    await drawn(page);
+    expect(await page.evaluate(() => __rigless.display.compare)).toBe(true);
+    // Screen position of ground point (x, 0, z) in one half: each half is drawn at half the aspect.
+    const halfAt = (x, z, side) => page.evaluate(([x, z, side]) => {
+      const { camera, renderer } = window.rigless.view;
+      const r = renderer.domElement.getBoundingClientRect();
+      const c = camera.clone();
+      c.aspect = r.width / 2 / r.height;
+      c.updateProjectionMatrix();
+      const v = c.position.clone().set(x, 0, z).project(c);
+      return [r.left + (side + (v.x + 1) / 2) * (r.width / 2), r.top + ((1 - v.y) / 2) * r.height];
+    }, [x, z, side]);
+    // The flat ground point (y = 0) under screen point (sx, sy) of one half, by the page's own camera.
+    const groundUnder = (sx, sy, side) => page.evaluate(([sx, sy, side]) => {
+      const { camera, renderer } = window.rigless.view;
+      const r = renderer.domElement.getBoundingClientRect();
+      const c = camera.clone();
+      c.aspect = r.width / 2 / r.height;
+      c.updateProjectionMatrix();
+      const ndc = [((sx - r.left) / (r.width / 2) - side) * 2 - 1, -((sy - r.top) / r.height) * 2 + 1];
+      const p = c.position.clone().set(ndc[0], ndc[1], 0.5).unproject(c).sub(c.position);
+      const t = -c.position.y / p.y;
+      return [c.position.x + t * p.x, c.position.z + t * p.z];
+    }, [sx, sy, side]);
+    const [lx, ly] = await halfAt(-0.3, 1.2, 0);
+    // Left: a ground point's own screen position; right: the same place in that half moved a
+    // quarter of the half to the right (off the left half's dab, which raised the ground there).
+    const half = (await page.evaluate(() => window.rigless.view.renderer.domElement.getBoundingClientRect().width)) / 2;
+    for (const [side, sx, sy] of [[0, lx, ly], [1, lx + 1.25 * half, ly]]) {
+      expect(await page.evaluate(([a, b]) => document.elementFromPoint(a, b) === window.rigless.view.renderer.domElement, [sx, sy])).toBe(true);
+      const [x, z] = await groundUnder(sx, sy, side);
+      const n = await adapts(page);
+      await page.mouse.move(sx, sy);
+      await page.mouse.down();
+      await page.mouse.move(sx + 1, sy, { steps: 2 });
+      await page.mouse.up();
+      await adaptedAfter(page, n);
+      const dab = (await settled(page)).terrain.strokes.at(-1);
+      expect(Math.hypot(dab.x - x, dab.z - z)).toBeLessThan(0.02);
+    }
+    expect(consoleErrors(logs), logs.join("\n")).toEqual([]);
+    await page.close();
+  });
+
   it('the ghost of the original draws over the crowd\'s nearest agents', async () => {
     const link = '#' + encodeState({ ...defaultState(), mode: 'crowd', frame: 60, playing: false, crowd: { ...defaultCrowd(), count: 9, spacing: 1.2 } });
     const { page, state, logs } = await open(link);

@@ -87,7 +87,19 @@ export function attachBrush(view, groundView, brush, onStroke) {
   const hitAt = (e) => {
     if (!groundView.mesh) return null;
     const r = el.getBoundingClientRect();
-    ray.setFromCamera(new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), view.camera);
+    let x = (e.clientX - r.left) / r.width;
+    const camera = view.camera, aspect = camera.aspect;
+    // Side by side (compare) each half is drawn through the one camera at half the aspect.
+    if (view.split) {
+      x = (2 * x) % 1;
+      camera.aspect = r.width / 2 / r.height;
+      camera.updateProjectionMatrix();
+    }
+    ray.setFromCamera(new THREE.Vector2(x * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1), camera);
+    if (camera.aspect !== aspect) {
+      camera.aspect = aspect;
+      camera.updateProjectionMatrix();
+    }
     return ray.intersectObject(groundView.mesh)[0]?.point ?? null;
   };
   const dab = (p) => {
