@@ -43,10 +43,24 @@ describe('rigless adapt', () => {
     input.dispose();
   });
 
+  it('a ground that lies under none of the walk is said so, naming the frames', () => {
+    if (!hasData) return;
+    const wall = join(tmp, 'wall.obj');
+    writeFileSync(wall, 'v 100 0 0\nv 100 1 0\nv 100 0 1\nf 1 2 3\n');
+    const report = join(tmp, 'wall.json');
+    const r = rigless('adapt', walk, '--terrain', wall, '--out', join(tmp, 'wall.glb'), '--report', report);
+    expect(r.status).toBe(0);
+    expect(r.stdout + r.stderr).toMatch(/warning: the ground lies under the root on 0 of 344 frames \(none on frames 0-343\)/);
+    expect(JSON.parse(readFileSync(report, 'utf8')).notes.some((n) => /^warning: the ground lies under the root/.test(n))).toBe(true);
+    // On the flat preset under the whole walk: no such warning.
+    const flat = rigless('adapt', walk, '--terrain', 'flat', '--out', join(tmp, 'flat.glb'));
+    expect(flat.stdout + flat.stderr).not.toMatch(/ground lies under/);
+  });
+
   it.each([
     ['a missing clip', () => ['adapt', join(tmp, 'none.bvh'), '--terrain', 'flat', '--out', join(tmp, 'x.glb')], /none\.bvh: no such file/],
     ['a parameter out of range', () => ['adapt', walk, '--terrain', 'flat', '--out', join(tmp, 'x.glb'), '--set', 'terrain.stretchMax=9'],
-      /terrain\.stretchMax: 9 is outside \[1, 2\]/],
+      /terrain\.stretchMax: 9 is outside \[1, 2\]$/m],
     ['an unknown parameter', () => ['adapt', walk, '--terrain', 'flat', '--out', join(tmp, 'x.glb'), '--set', 'bogus=1'], /unknown parameter 'terrain\.bogus'/],
     ['a ground with no triangles', () => ['adapt', walk, '--terrain', join(tmp, 'points.obj'), '--out', join(tmp, 'x.glb')], /no triangles/],
     ['a clip without feet', () => ['adapt', join(tmp, 'blob.bvh'), '--terrain', 'flat', '--out', join(tmp, 'x.glb')], /found 0 foot/],

@@ -1270,10 +1270,11 @@ val terrainRootOffsets(const AssetHandle& asset, int clip, const GroundHandle& g
   o.window_above = p.ray_window_above;
   o.window_below = p.ray_window_below;
   std::vector<float> offsets;
-  root_offsets(hip, an.floor, ground.ground(), o, p.root_halflife, c->fps, offsets);
+  const std::vector<int> missed = root_offsets(hip, an.floor, ground.ground(), o, p.root_halflife, c->fps, offsets);
   val out = ok_value();
   out.set("offsets", floats(offsets));
   out.set("hip", vec3s_js(hip));
+  out.set("framesWithoutGround", static_cast<int>(missed.size()));
   return out;
 }
 

@@ -118,7 +118,9 @@ export function parseSetting(text) {
   if (def.type === 'number') value = raw === '' ? NaN : Number(raw);
   if (def.type === 'boolean') value = raw === 'true' ? true : raw === 'false' ? false : raw;
   const r = checkParam(key, value);
-  if (!r.ok || r.problem) return { ok: false, error: `--set ${text}: ${r.problem}` };
+  if (!r.ok) return { ok: false, error: `--set ${text}: ${r.problem}` };
+  // A refused setting names the range and uses nothing in its place.
+  if (r.problem) return { ok: false, error: `--set ${text}: ${key}: ${value} is outside [${def.min}, ${def.max}]` };
   return { ok: true, key, value: r.value };
 }
 

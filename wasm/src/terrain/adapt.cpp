@@ -29,6 +29,22 @@ std::string centimetres(float metres) {
   return buf;
 }
 
+// More than a tenth of the frames with no ground under the root: the ground is elsewhere, or
+// Z-up, or in other units than the clip, and the result there only holds the last height.
+std::string ground_miss_warning(const std::vector<int>& missed, int frames) {
+  std::string runs;
+  size_t i = 0;
+  for (int shown = 0; i < missed.size() && shown < 4; ++shown) {
+    size_t e = i;
+    while (e + 1 < missed.size() && missed[e + 1] == missed[e] + 1) ++e;
+    runs += (runs.empty() ? "" : ", ") + std::to_string(missed[i]) + (e > i ? "-" + std::to_string(missed[e]) : "");
+    i = e + 1;
+  }
+  return "warning: the ground lies under the root on " + std::to_string(frames - static_cast<int>(missed.size())) + " of " +
+         std::to_string(frames) + " frames (none on frames " + runs + (i < missed.size() ? ", ..." : "") +
+         "): there the result holds the last ground height; check the ground's position, up axis and units";
+}
+
 std::string floor_note(const CaptureFloor& floor) {
   const char* level = floor.level == FloorLevel::file       ? "the file's floor (y = 0)"
                       : floor.level == FloorLevel::contacts ? "the lowest foot contact"
@@ -219,7 +235,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   const double t1 = now_ms();
   std::vector<Vec3> hip(motion.frames);
   for (int f = 0; f < motion.frames; ++f) hip[f] = motion.position(f, an.feet.hip);
-  root_offsets(hip, an.floor, *ground, project_options(params), params.root_halflife, clip.fps, out.root_offset);
+  const std::vector<int> missed = root_offsets(hip, an.floor, *ground, project_options(params), params.root_halflife, clip.fps, out.root_offset);
+  const int analysed = motion.frames - an.first_frame;
+  if (missed.size() * 10 > static_cast<size_t>(std::max(analysed, 1)))
+    an.feet.notes.push_back(ground_miss_warning(missed, motion.frames));
   LegTargets legs;
   leg_targets(sk, an, motion, out.root_offset, *ground, params, legs);
   HipTargets hips;

@@ -13,8 +13,9 @@ namespace rigless {
 // the hips: spring_filter(ground height - capture floor height under the hip). The first
 // ground is searched from the hips down (so a start over raised ground is lifted onto it), the
 // later ones around the floor point raised by the last found height. Where the ray finds no
-// ground the last found height is held (the first found one before it).
-void root_offsets(const std::vector<Vec3>& hip, const CaptureFloor& floor, const Ground& ground,
+// ground the last found height is held (the first found one before it). Returns the frames on
+// which the ray found no ground.
+std::vector<int> root_offsets(const std::vector<Vec3>& hip, const CaptureFloor& floor, const Ground& ground,
                   const ProjectOptions& project, float halflife, float fps, std::vector<float>& out_offset);
 
 }  // namespace rigless
