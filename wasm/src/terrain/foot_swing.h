@@ -4,16 +4,9 @@
 #pragma once
 #include <vector>
 
-#include "ankle_targets.h"
+#include "contact_locks.h"
 
 namespace rigless {
-
-// A run of frames with any point of the foot down, and the displacement along the ground it
-// carried from the contact before (a swing too short to release it).
-struct ContactPhase {
-  int first, last;
-  Vec3 carried = Vec3::Zero();
-};
 
 // Foot up and the blends: every frame outside the phases gets the input ankle plus a fading
 // share of the displacement (contact_pos/rot against the input) of the contacts either side.

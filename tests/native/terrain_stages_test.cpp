@@ -1,0 +1,188 @@
+// Unit tests of the foot stages of the terrain adaptation (wasm/src/terrain), each checking the
+// invariant its stage keeps, on generated feet and grounds:
+//   terrain_stages_test          exit 0 and a last line "terrain_stages_test: ok N checks"
+// Run by tests/unit/terrain_stages.test.mjs after `make -C wasm native`.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "ground/presets.h"
+#include "terrain/ankle_targets.h"
+#include "terrain/contact_fit.h"
+#include "terrain/contact_locks.h"
+#include "terrain/foot_plane.h"
+#include "terrain/step_clear.h"
+
+using namespace rigless;
+
+static int checks = 0, failures = 0;
+static void check(bool ok, const std::string& what) {
+  ++checks;
+  if (!ok) ++failures, std::printf("FAIL %s\n", what.c_str());
+}
+static void near(float a, float b, float tol, const std::string& what) {
+  check(std::fabs(a - b) <= tol, what + ": " + std::to_string(a) + " vs " + std::to_string(b));
+}
+
+static Ground preset_ground(const GroundPreset& p) {
+  Mesh m;
+  Ground g;
+  if (!make_preset_ground(p, m) || !make_ground({m}, "test ground", g)) std::printf("FAIL cannot make %s\n", p.kind.c_str());
+  return g;
+}
+
+// A flat foot of three points (heel, ball, toe) walking along +z at `speed` m/frame, each
+// point's `down` pattern given as a string of '1'/'0' per frame, ankle 8 cm over the floor.
+static LegMotion walking_foot(const std::vector<std::string>& down, float speed, float yaw = 0.0f) {
+  LegMotion leg;
+  const int n = static_cast<int>(down[0].size());
+  const std::vector<Vec3> offsets = {{0, -0.08f, -0.05f}, {0, -0.08f, 0.10f}, {0, -0.08f, 0.16f}};
+  for (int f = 0; f < n; ++f) {
+    leg.ankle_position.push_back(Vec3(0, 0.08f, speed * f));
+    leg.ankle_rotation.push_back(Quat(Eigen::AngleAxisf(yaw * f, Vec3::UnitY())));
+  }
+  for (size_t k = 0; k < down.size(); ++k) {
+    leg.point_offset.push_back(std::vector<Vec3>(n, offsets[k]));
+    std::vector<uint8_t> d(n);
+    for (int f = 0; f < n; ++f) d[f] = down[k][f] == '1';
+    leg.down.push_back(d);
+    leg.clearance.push_back(0.0f);
+    leg.input_height.push_back(std::vector<float>(n, 0.0f));
+  }
+  return leg;
+}
+
+static void test_phases_and_locks() {
+  const LegMotion leg = walking_foot({"0011110000111", "0000111100011", "0000011100000"}, 0.0f);
+  const std::vector<ContactPhase> phases = contact_phases(leg);
+  check(phases.size() == 2, "two contact phases");
+  if (phases.size() == 2) {
+    check(phases[0].first == 2 && phases[0].last == 7, "phase 0 spans the union of its points' runs");
+    check(phases[1].first == 10 && phases[1].last == 12, "phase 1 runs to the clip's end");
+    const std::vector<Lock> locks = phase_locks(leg, phases[0]);
+    check(locks.size() == 3, "one lock per point run");
+    for (size_t i = 1; i < locks.size(); ++i) check(locks[i - 1].first <= locks[i].first, "locks ordered by touch-down");
+  }
+  const Lock l{0, 10, 20, Vec3::Zero()};
+  check(lock_weight(l, 15, 4) > lock_weight(l, 10, 4), "a lock weighs more mid-run than at touch-down");
+  near(lock_weight(l, 15, 4), 1.0f + 1e-3f, 1e-6f, "a settled lock weighs 1");
+}
+
+static void test_carried_displacement() {
+  LegMotion leg = walking_foot({"1100000011"}, 0.01f);
+  const ContactPhase a{0, 1}, b{8, 9};
+  std::vector<Vec3> pos(leg.ankle_position);
+  pos[1] += Vec3(0.5f, 0.02f, 0);  // 50 cm sideways: more than the 7 cm the ankle travels in the swing
+  const Vec3 c = carried_displacement(leg, a, b, pos);
+  near(c.norm(), 0.5f - 0.07f, 1e-4f, "a short swing releases as much as the ankle travels");
+  near(c.y(), 0.0f, 0.0f, "the carry lies along the ground");
+  pos[1] = leg.ankle_position[1] + Vec3(0.03f, 0, 0);
+  near(carried_displacement(leg, a, b, pos).norm(), 0.0f, 0.0f, "a swing long enough releases everything");
+}
+
+static void test_foot_plane() {
+  const Vec3 along(0, 0, 1), side = along.cross(Vec3::UnitY()), centre(0, 0, 0);
+  const std::vector<Vec3> pts = {{0, 0, -0.1f}, {0, 0, 0.1f}, {0.04f, 0, 0.1f}};
+  const std::vector<float> w(3, 1.0f);
+  const Vec3 none = foot_plane_fit(pts, {0, 0, 0}, w, centre, along, side);
+  check(none.norm() < 1e-6f, "points on their heights: no tilt, no lift");
+  const float pitch = 0.05f;  // heights of a plane rising 5 cm per metre along the foot
+  const Vec3 x = foot_plane_fit(pts, {-0.1f * pitch, 0.1f * pitch, 0.1f * pitch}, w, centre, along, side);
+  near(x.x(), pitch, 1e-3f, "the fit recovers the plane's pitch");
+  Vec3 ankle(0, 0.08f, 0);
+  Quat q = Quat::Identity();
+  turn_foot(x, centre, along, side, ankle, q);
+  const Vec3 toe = ankle + q * (pts[1] - Vec3(0, 0.08f, 0));
+  near(toe.y(), 0.1f * pitch, 2e-4f, "turning by the fitted pitch puts a point on its height");
+  const Vec3 one = foot_plane_fit({pts[0]}, {0.03f}, {1.0f}, pts[0], along, side);
+  near(one.x(), 0.0f, 1e-3f, "one point down leaves the pitch");
+  near(one.z(), 0.03f, 1e-4f, "one point down is lifted onto its height");
+}
+
+static void test_step_clear() {
+  GroundPreset stairs;
+  stairs.kind = "stairs";
+  stairs.origin = Vec3(0, 0, 0.2f);  // first riser 20 cm ahead of the ankle
+  const Ground g = preset_ground(stairs);
+  const CaptureFloor floor;
+  // The foot stands with its heel on the floor (z = -0.05) and its toe over the first tread (z = 0.21).
+  LegMotion leg = walking_foot({"11111", "11111", "11111"}, 0.0f);
+  for (auto& o : leg.point_offset) o.assign(5, o[0]);
+  leg.point_offset[2].assign(5, Vec3(0, -0.08f, 0.21f));
+  const ContactPhase ph{0, 4};
+  const std::vector<Lock> locks = phase_locks(leg, ph);
+  const Vec3 s = step_clear_shift(leg, locks, 0, 4, Quat::Identity(), Vec3::Zero(), g, floor, ProjectOptions());
+  check(s.norm() > 0.0f && s.norm() <= 0.30f, "a foot across a riser is moved, by at most 30 cm");
+  const float toe_z = 0.21f + s.z(), heel_z = -0.05f + s.z();
+  check((toe_z < 0.2f - 0.015f && heel_z < 0.2f) || heel_z > 0.2f + 0.015f, "after the shift the foot stands on one tread");
+  GroundPreset flat;
+  const Ground fg = preset_ground(flat);
+  const Vec3 none = step_clear_shift(leg, locks, 0, 4, Quat::Identity(), Vec3::Zero(), fg, floor, ProjectOptions());
+  check(none.norm() == 0.0f, "on flat ground the foot is not moved");
+}
+
+static void test_contact_fit() {
+  // The input foot turns about the vertical while planted on heel and ball: the fit keeps both on their locks.
+  LegMotion leg = walking_foot({"1111111111", "1111111111"}, 0.002f, 0.02f);
+  const ContactPhase ph{0, 9};
+  std::vector<Lock> locks = phase_locks(leg, ph);
+  for (Lock& l : locks) l.at = leg.ankle_position[0] + leg.ankle_rotation[0] * leg.point_offset[l.point][0];
+  std::vector<int> pivot(10, -1);
+  const ContactFit fit(leg, locks, 4, pivot);
+  float worst = 0.0f;
+  for (int f = 0; f < 10; ++f) {
+    Vec3 a = leg.ankle_position[f], c;
+    Quat q = leg.ankle_rotation[f];
+    check(fit.fit(f, q, locks.size(), a, c), "a planted frame fits");
+    for (const Lock& l : locks) worst = std::max(worst, (a + q * leg.point_offset[l.point][f] - l.at).norm());
+  }
+  check(worst < 1e-5f, "a rigid foot turning and sliding in the input stays on its locks (" + std::to_string(worst) + " m)");
+  check(pivot[5] >= 0, "planted frames name their pivot");
+}
+
+static void test_no_slide_on_flat() {
+  // A sliding input foot (1 cm/frame) planted over 12 frames on flat ground: every locked point
+  // stays on its spot while it is down, and frames outside the contact keep the input.
+  LegMotion leg = walking_foot({"0001111111111110000", "0000011111111111100", "0000000111111111110"}, 0.01f);
+  GroundPreset flat;
+  const Ground g = preset_ground(flat);
+  AnkleTargetOptions o;
+  o.blend_in = o.blend_out = 2;
+  AnkleTargets t;
+  ankle_targets(leg, g, CaptureFloor(), o, t);
+  float drift = 0.0f, depth = 0.0f;
+  for (size_t k = 0; k < leg.down.size(); ++k) {
+    Vec3 spot;
+    bool have = false;
+    for (int f = 0; f < 19; ++f) {
+      const Vec3 p = t.position[f] + t.rotation[f] * leg.point_offset[k][f];
+      depth = std::max(depth, -p.y());
+      if (!leg.down[k][f]) {
+        have = false;
+        continue;
+      }
+      // The weight of a lock grows from its touch-down: measure once it has settled.
+      if (!have) spot = p, have = true;
+      else drift = std::max(drift, std::hypot(p.x() - spot.x(), p.z() - spot.z()));
+    }
+  }
+  check(drift < 0.005f, "no locked point slides more than 5 mm (" + std::to_string(drift) + " m)");
+  check(depth < 1e-4f, "no foot point under the ground (" + std::to_string(depth) + " m)");
+  near((t.position[0] - leg.ankle_position[0]).norm(), 0.0f, 1e-6f, "before the first contact the foot is the input's");
+}
+
+int main() {
+  test_phases_and_locks();
+  test_carried_displacement();
+  test_foot_plane();
+  test_step_clear();
+  test_contact_fit();
+  test_no_slide_on_flat();
+  if (failures) {
+    std::printf("terrain_stages_test: %d of %d checks failed\n", failures, checks);
+    return 1;
+  }
+  std::printf("terrain_stages_test: ok %d checks\n", checks);
+  return 0;
+}
