@@ -169,7 +169,10 @@ static void test_no_slide_on_flat() {
   }
   check(drift < 0.005f, "no locked point slides more than 5 mm (" + std::to_string(drift) + " m)");
   check(depth < 1e-4f, "no foot point under the ground (" + std::to_string(depth) + " m)");
-  near((t.position[0] - leg.ankle_position[0]).norm(), 0.0f, 1e-6f, "before the first contact the foot is the input's");
+  // The heel comes down alone (frames 3..14): it is held at the middle of the input's slide.
+  const Vec3 heel = t.position[9] + t.rotation[9] * leg.point_offset[0][9];
+  const float start = leg.ankle_position[3].z() - 0.05f, end = leg.ankle_position[14].z() - 0.05f;
+  near(heel.z(), 0.5f * (start + end), 0.01f, "a sliding point down alone is held at the middle of its slide");
 }
 
 int main() {

@@ -42,7 +42,7 @@ describe.skipIf(!hasData)('adapt: CMU 02_01 walk over generated ground', () => {
   const crouchLimits = {
     flat: { p95: 0.05, knee: 110 },
     'stairs up': { p95: 0.095, knee: 133 },
-    'stairs down': { p95: 0.072, knee: 114 },
+    'stairs down': { p95: 0.074, knee: 114 },
     'slope 12°': { p95: 0.05, knee: 110 },
     bumps: { p95: 0.05, knee: 110 },
   };

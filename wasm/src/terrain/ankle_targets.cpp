@@ -17,12 +17,28 @@ struct ContactPoses {
   std::vector<Quat> rotation;
 };
 
+// Where a point that comes down alone is locked: the spot nearest, over its contact (weighted as
+// its lock is), to where the input has it, so that a capture sliding the point by a few cm over
+// its stance is held at the middle of that slide rather than its start. A point that comes down
+// while others hold the foot is locked where the foot puts it, which keeps the foot rigid.
+Vec3 settled_spot(const LegMotion& leg, const Lock& l, const Quat& slope, const Vec3& shift, int blend) {
+  Vec3 sum = Vec3::Zero();
+  float wsum = 0.0f;
+  for (int g = l.first; g <= l.last; ++g) {
+    const float w = lock_weight(l, g, blend);
+    sum += w * (leg.ankle_position[g] + shift + (slope * leg.ankle_rotation[g]).normalized() * leg.point_offset[l.point][g]);
+    wsum += w;
+  }
+  return sum / wsum;
+}
+
 // Locks each point where it touches down (the ground under the foot fitted onto the locks placed
 // before it, plus the point's clearance) and fits the foot along the ground onto its locks on
 // every frame of the phase.
 void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor, const AnkleTargetOptions& options,
                  const ContactFit& fit, const ContactPhase& ph, const Quat& slope, const Vec3& shift,
                  std::vector<Lock>& locks, ContactPoses& poses) {
+  const int B = std::max(1, options.blend_in);
   size_t placed = 0;
   ContactFit::HeldTurn held_turn;
   for (int f = ph.first; f <= ph.last; ++f) {
@@ -32,8 +48,8 @@ void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor&
       Vec3 a = leg.ankle_position[f] + shift, c;
       Quat q = q0;
       ContactFit::HeldTurn turn = held_turn;
-      fit.fit(f, q, placed, a, c, &turn);
-      const Vec3 p = a + q * leg.point_offset[l.point][f];
+      const bool held_by_others = fit.fit(f, q, placed, a, c, &turn);
+      const Vec3 p = held_by_others ? Vec3(a + q * leg.point_offset[l.point][f]) : settled_spot(leg, l, slope, shift, B);
       l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
     }
     Vec3 a = leg.ankle_position[f], c;
