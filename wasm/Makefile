@@ -6,6 +6,8 @@
 # Objects are rebuilt only when a source or header they include changed (-MMD).
 
 SRCS := $(sort $(wildcard src/*/*.cpp))
+# The Emscripten bindings (the only Emscripten code): one file per module, conversions in marshal.cpp.
+BINDING_SRCS := $(sort $(wildcard bindings/*.cpp))
 BUILD := build
 INCLUDE := $(BUILD)/include
 # ufbx (FBX reader, C): fetched by scripts/fetch_ufbx.mjs into the build tree, compiled as C.
@@ -44,13 +46,20 @@ $(UFBX_DIR)/ufbx.h:
 	node ../scripts/fetch_ufbx.mjs
 $(UFBX_DIR)/ufbx.c: $(UFBX_DIR)/ufbx.h
 
+# The C++ side of the parameter table, generated from wasm/js/params/terrain.mjs (the one
+# definition). The script rewrites the header only when its text changes, so an edit that leaves
+# it as it was (or a newer mtime alone) recompiles nothing.
+PARAM_TABLES := $(INCLUDE)/rigless/terrain_params_table.h
+$(PARAM_TABLES): ../scripts/gen_params.mjs js/params/terrain.mjs
+	@node ../scripts/gen_params.mjs $(INCLUDE)
+
 $(INCLUDE)/.stamp: $(UFBX_DIR)/ufbx.h
 	mkdir -p $(INCLUDE)
 	ln -sf /usr/include/tiny_gltf.h $(INCLUDE)/tiny_gltf.h
 	ln -sfn /usr/include/nlohmann $(INCLUDE)/nlohmann
 	touch $@
 
-$(BUILD)/wasm/%.o: %.cpp $(INCLUDE)/.stamp
+$(BUILD)/wasm/%.o: %.cpp $(INCLUDE)/.stamp | $(PARAM_TABLES)
 	@mkdir -p $(dir $@)
 	$(EMXX) $(WASM_FLAGS) -MMD -MP -c $< -o $@
 
@@ -58,11 +67,11 @@ $(BUILD)/wasm/ufbx.o: $(UFBX_DIR)/ufbx.c
 	@mkdir -p $(dir $@)
 	$(EMCC) $(UFBX_CFLAGS) -O3 -c $< -o $@
 
-$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) bindings/bindings.cpp) $(BUILD)/wasm/ufbx.o
+$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) $(BINDING_SRCS)) $(BUILD)/wasm/ufbx.o
 	@mkdir -p $(dir $@)
 	$(EMXX) $^ $(WASM_LINK) -o $@
 
-$(BUILD)/native/%.o: %.cpp $(INCLUDE)/.stamp
+$(BUILD)/native/%.o: %.cpp $(INCLUDE)/.stamp | $(PARAM_TABLES)
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(NATIVE_FLAGS) -MMD -MP -c $< -o $@
 
@@ -80,7 +89,7 @@ $(BUILD)/native/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/native/librigless.a
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(NATIVE_FLAGS) -Isrc $^ -o $@
 
-$(BUILD)/asan/%.o: %.cpp $(INCLUDE)/.stamp
+$(BUILD)/asan/%.o: %.cpp $(INCLUDE)/.stamp | $(PARAM_TABLES)
 	@mkdir -p $(dir $@)
 	$(NATIVE_CXX) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 
@@ -105,7 +114,7 @@ FUZZ_TOOLS := $(patsubst $(FUZZ_DIR)/%.cpp,$(BUILD)/fuzz/bin/%,$(wildcard $(FUZZ
 .PHONY: fuzz
 fuzz: $(FUZZ_TOOLS)
 
-$(BUILD)/fuzz/%.o: %.cpp $(INCLUDE)/.stamp
+$(BUILD)/fuzz/%.o: %.cpp $(INCLUDE)/.stamp | $(PARAM_TABLES)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 

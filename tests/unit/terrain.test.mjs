@@ -2,7 +2,7 @@
 // contacts, the root spring, the hip spheres; numbers on the real CMU walks where present.
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
-import { paramDefaults } from '../../wasm/js/params.mjs';
+import { paramGroups } from '../../wasm/js/params.mjs';
 import {
   analyse, coreTerrainDefaults, groundFromPreset, hipOffsets, placePreset, rootOffsets, springFilter, terrainDefaults, terrainParams,
 } from '../../wasm/js/terrain.mjs';
@@ -34,16 +34,48 @@ function mixamoBvh() {
 }
 
 describe('terrain parameters', () => {
-  it('the C++ defaults mirror the one registry definition', async () => {
+  it('the C++ table the core was built with is the registry\'s, field by field', async () => {
     const core = await loadCore();
-    const cpp = coreTerrainDefaults(core);
-    const registry = paramDefaults();
-    for (const [k, v] of Object.entries(cpp)) {
-      const r = registry[`terrain.${k}`];
-      if (typeof v !== 'number') expect([k, r]).toEqual([k, v]);
-      else expect([k, Math.abs(r - v) < 1e-6 * Math.max(1, Math.abs(v))]).toEqual([k, true]);
+    const cpp = core.module.terrainParamTable();
+    const registry = paramGroups().find((g) => g.group === 'terrain').params;
+    expect(cpp.map((e) => e.name)).toEqual(registry.map((d) => d.name));
+    const close = (a, b) => Math.abs(a - b) <= 1e-6 * Math.max(1, Math.abs(b)); // C++ holds floats
+    for (const [i, d] of registry.entries()) {
+      const e = cpp[i];
+      const kind = d.type === 'number' ? (d.integer ? 'integer' : 'number') : d.type === 'string' ? 'option' : 'boolean';
+      const field = d.field.replace(/\.([xyz])$/, (_, c) => `[${'xyz'.indexOf(c)}]`);
+      expect([d.name, e.kind, e.field, e.unit]).toEqual([d.name, kind, field, d.type === 'number' ? d.unit.replace('×', 'x') : '']);
+      if (d.type === 'number') {
+        expect([d.name, close(e.default, d.default), close(e.min, d.min), close(e.max, d.max)]).toEqual([d.name, true, true, true]);
+        if (d.integer) expect([d.name, [d.default, d.min, d.max, d.step].every(Number.isInteger)]).toEqual([d.name, true]);
+      } else expect([d.name, e.default]).toEqual([d.name, d.default]);
+      if (d.type === 'string') expect([d.name, e.options]).toEqual([d.name, d.options]);
     }
-    expect(Object.keys(registry).filter((k) => k.startsWith('terrain.')).length).toBe(Object.keys(cpp).length);
+    // terrainDefaults (the adapt report's params) is the same table
+    const defaults = coreTerrainDefaults(core);
+    expect(Object.keys(defaults)).toEqual(cpp.map((e) => e.name));
+    for (const e of cpp) expect([e.name, defaults[e.name]]).toEqual([e.name, e.default]);
+  });
+  it('the core refuses each number outside the table\'s range, naming it (the JS side clamps first)', async () => {
+    const core = await loadCore();
+    const walk = core.sample('walk').asset;
+    const ground = groundFromPreset(core, { kind: 'flat' }).ground;
+    const adaptWith = (params) => {
+      const out = new core.module.AssetHandle();
+      const r = core.module.terrainAdapt(out, walk.handle, 0, ground.handle, params, [], []);
+      out.delete();
+      return r;
+    };
+    for (const d of paramGroups().find((g) => g.group === 'terrain').params.filter((q) => q.type === 'number')) {
+      const span = Math.max(1, d.max - d.min);
+      for (const v of [d.min - span, d.max + span, ...(d.integer ? [] : [NaN])]) { // an integer is rounded first
+        const r = adaptWith({ ...terrainDefaults(), [d.name]: v });
+        expect([d.name, v, r.ok, r.error]).toEqual([d.name, v, false, `adapt: parameter ${d.name} is out of range`]);
+      }
+    }
+    expect(adaptWith({ ...terrainDefaults(), rayDirectionY: 0 })).toEqual({ ok: false, error: 'adapt: parameter rayDirection is out of range' });
+    ground.dispose();
+    walk.dispose();
   });
   it('out-of-range values are clamped and said so', () => {
     const { params, problems } = terrainParams({ speedThreshold: 99 });

@@ -18,7 +18,29 @@ double now_ms() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-bool in_range(float v, float lo, float hi) { return v >= lo && v <= hi; }
+template <typename T>
+bool in_range(T v, T lo, T hi) {
+  return v >= lo && v <= hi;  // false for NaN
+}
+
+// The name of the first parameter outside its range in the table (params.h), or nullptr.
+const char* out_of_range(const TerrainParams& p) {
+#define RIGLESS_RANGE_number(name, member, lo, hi) \
+  if (!in_range(p.member, lo, hi)) return name;
+#define RIGLESS_RANGE_integer RIGLESS_RANGE_number
+#define RIGLESS_RANGE_boolean(name, member, lo, hi)
+#define RIGLESS_RANGE_option(name, member, lo, hi)
+#define RIGLESS_RANGE(kind, name, member, lo, hi, unit) RIGLESS_RANGE_##kind(name, member, lo, hi)
+  RIGLESS_TERRAIN_PARAMS(RIGLESS_RANGE)
+#undef RIGLESS_RANGE
+#undef RIGLESS_RANGE_option
+#undef RIGLESS_RANGE_boolean
+#undef RIGLESS_RANGE_integer
+#undef RIGLESS_RANGE_number
+  // Each component is in [-1, 1]; the direction must not vanish.
+  if (!(p.ray_direction.norm() > 1e-6f)) return "rayDirection";
+  return nullptr;
+}
 
 // Contacts farther than this from the file's floor hint at an offset root.
 constexpr float kFloorWarnDistance = 0.03f;
@@ -152,33 +174,7 @@ Status TerrainAdaptJob::validate() const {
     return Status::error("adapt: the input has no clip " + std::to_string(clip_index));
   const Clip& c = input->clips[clip_index];
   if (c.frame_count < 3) return Status::error("adapt: clip '" + c.name + "' has fewer than 3 frames");
-  const TerrainParams& p = params;
-  struct Check {
-    const char* name;
-    bool ok;
-  } checks[] = {
-      {"speedThreshold", in_range(p.speed_threshold, 0.01f, 10.0f)},
-      {"heightThreshold", in_range(p.height_threshold, 0.001f, 1.0f)},
-      {"medianWindow", p.median_window >= 1 && p.median_window <= 61},
-      {"floorHeight", in_range(p.floor_height, -100.0f, 100.0f)},
-      {"rootHalflife", in_range(p.root_halflife, 0.0f, 2.0f)},
-      {"hipHalflife", in_range(p.hip_halflife, 0.0f, 2.0f)},
-      {"blendIn", p.blend_in >= 0 && p.blend_in <= 120},
-      {"blendOut", p.blend_out >= 0 && p.blend_out <= 120},
-      {"clearance", in_range(p.clearance, 0.0f, 0.5f)},
-      {"stretchMin", in_range(p.stretch_min, 0.5f, 1.0f)},
-      {"stretchMax", in_range(p.stretch_max, 1.0f, 2.0f)},
-      {"balanceGain", in_range(p.balance_gain, 0.0f, 2.0f)},
-      {"forwardSpeed", in_range(p.forward_speed, -10.0f, 10.0f)},
-      {"rayWindowAbove", in_range(p.ray_window_above, 0.0f, 10.0f)},
-      {"rayWindowBelow", in_range(p.ray_window_below, 0.01f, 100.0f)},
-      {"rayDirection", p.ray_direction.allFinite() && p.ray_direction.norm() > 1e-6f},
-      {"ikTolerance", in_range(p.ik_tolerance, 1e-5f, 0.1f)},
-      {"ikIterations", p.ik_iterations >= 1 && p.ik_iterations <= 1000},
-      {"ikDeadlockStep", p.ik_deadlock_step > 0.0f && p.ik_deadlock_step <= 6.2831853f},
-  };
-  for (const Check& ch : checks)
-    if (!ch.ok) return Status::error(std::string("adapt: parameter ") + ch.name + " is out of range");
+  if (const char* name = out_of_range(params)) return Status::error(std::string("adapt: parameter ") + name + " is out of range");
   return Status::success();
 }
 
