@@ -6,6 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
+import { param } from '../../wasm/js/params.mjs';
 import * as command from '../../wasm/js/commands/preroll.mjs';
 import { skinAssetMesh } from '../../wasm/js/autorig.mjs';
 import { quietContext, writeTubeObjs } from './run_fixtures.mjs';
@@ -55,7 +56,7 @@ describe.each(['smooth', 'linear'])('velocity match on the bending tube, %s ease
     const before = mismatch(step(without.seq.positions, N, count), shotStep);
     const after = mismatch(step(withShot.seq.positions, N, count), shotStep);
     console.log(`${ease}: last-step velocity mismatch ${(before * 100).toFixed(1)}% -> ${(after * 100).toFixed(2)}%`);
-    expect(withShot.info.matchFrames).toBe(8);
+    expect(withShot.info.matchFrames).toBe(param('preroll.matchFrames').default); // the core's default is the registry's
     expect(before).toBeGreaterThan(0.25);
     expect(after).toBeLessThan(0.03);
   });

@@ -169,7 +169,7 @@ class PrerollHandle {
         if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->shot_next, preroll_faces(o["shotNextTriangles"]), "the shot's next frame"); !s)
           return error_value(s.message);
       if (!o["shotStep"].isUndefined()) job_->shot_step = o["shotStep"].isNumber() ? o["shotStep"].as<double>() : -1.0;
-      if (!integer("matchFrames", 8, job_->match_frames)) return error_value(error);
+      if (!integer("matchFrames", job_->match_frames, job_->match_frames)) return error_value(error);
     }
     if (Status s = job_->prepare(); !s) return error_value(s.message);
     ready_ = true;

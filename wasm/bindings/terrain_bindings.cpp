@@ -4,6 +4,7 @@
 #include <emscripten/bind.h>
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../src/ground/ground.h"
@@ -22,6 +23,7 @@ using namespace rigless;
 using namespace rigless::bindings;
 
 namespace {
+
 // Fields of a parameter object from JS: a missing or mistyped one keeps the value it has.
 void read_param(const val& o, const char* name, float& v) { v = number_field(o, name, v); }
 void read_param(const val& o, const char* name, int& v) { v = integer_field(o, name, v); }
@@ -32,9 +34,9 @@ void read_param(const val& o, const char* name, Option& v) {
 }
 template <typename T>
 val param_js(T v) {
-  return val(v);
+  if constexpr (std::is_enum_v<T>) return val(std::string(option_name(v)));
+  else return val(v);
 }
-val param_js(FloorLevel v) { return val(std::string(option_name(v))); }
 
 // { speedThreshold, ... } keyed by the table's names; missing ones take the defaults.
 TerrainParams terrain_params(const val& o) {

@@ -1,6 +1,7 @@
 // rigless preroll: a CFX pre-roll from the neutral shape into the shot's first frame by Poisson
 // shape interpolation (seed section 5.3), written as an OBJ sequence or one GLB.
 import { parseArgs } from '../cli-context.mjs';
+import { param } from '../params.mjs';
 import { createPreroll, lastStepMismatch, shapeOfAsset } from '../preroll.mjs';
 import { rigPreroll } from '../autorig.mjs';
 import { argvOf, inputPath, recording, replay, reproducibility } from '../replay.mjs';
@@ -40,7 +41,7 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --shot NEXT        the shot's frame after the target (same topology): the last frames take on
                      the shot's per-vertex velocity instead of stopping at the target
   --shot-fps F       frames per second of the shot (default --fps)
-  --match-frames W   frames before the target over which the velocity is blended in (default 8)
+  --match-frames W   frames before the target over which the velocity is blended in (default ${param('preroll.matchFrames').default})
   --mesh NAME        the mesh to use in each file (default: the first)
   --unit-scale M     metres per file unit for OBJ (default: keep)
   --propose FILE     write the proposed intermediate shape (OBJ) for the first segment with
@@ -158,7 +159,7 @@ export async function run(argv, ctx) {
   const shot = flags.shot === undefined ? null : loadShape(ctx, flags.shot, flags.mesh, unitScale);
   const shotFps = flags['shot-fps'] === undefined ? fps : Number(flags['shot-fps']);
   if (!(shotFps > 0 && shotFps <= 1000)) ctx.fail(`--shot-fps must be a number in (0, 1000], got '${flags['shot-fps']}'`);
-  const matchFrames = flags['match-frames'] === undefined ? 8 : wholeNumber(ctx, 'match-frames', flags['match-frames']);
+  const matchFrames = flags['match-frames'] === undefined ? param('preroll.matchFrames').default : wholeNumber(ctx, 'match-frames', flags['match-frames']);
 
   const options = {
     neutral: neutral.positions,
@@ -312,7 +313,7 @@ function prerollReplay(ctx, flags, method) {
     keys: method === 'rig' ? flags.keys ?? '2' : undefined,
     shot: flags.shot === undefined ? undefined : inputPath(flags.shot),
     'shot-fps': flags.shot === undefined ? undefined : flags['shot-fps'] ?? flags.fps ?? '30',
-    'match-frames': flags.shot === undefined ? undefined : flags['match-frames'] ?? '8',
+    'match-frames': flags.shot === undefined ? undefined : flags['match-frames'] ?? String(param('preroll.matchFrames').default),
     'unit-scale': flags['unit-scale'] ?? '0',
     out: undefined, report: undefined, propose: undefined, replay: undefined, force: undefined,
   };

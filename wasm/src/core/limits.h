@@ -1,7 +1,7 @@
 // The documented input limits, in one place: importers refuse anything beyond them right after
 // reading a header or an accessor count, before allocating, so a hostile or corrupt file fails
-// instantly with a message instead of exhausting memory. Exposed to JS (coreLimits in bindings.cpp)
-// so the CLI and the page check the same numbers.
+// instantly with a message instead of exhausting memory. Exposed to JS (coreLimits, in
+// wasm/bindings/diagnostics_bindings.cpp) so the CLI and the page check the same numbers.
 #pragma once
 #include <cstdint>
 #include <string>
