@@ -990,6 +990,7 @@ EMSCRIPTEN_BINDINGS(rigless_preroll) {
 // Grounds live in a GroundHandle; clips come from AssetHandles. Parameters cross as one object
 // keyed by the names of wasm/js/params/terrain.mjs; results are JS-owned copies.
 #include "../src/ground/ground.h"
+#include "../src/ground/ground_frame.h"
 #include "../src/ground/presets.h"
 #include "../src/terrain/adapt.h"
 #include "../src/terrain/hip_target.h"
@@ -1129,6 +1130,24 @@ class GroundHandle {
  public:
   val fromAsset(const AssetHandle& asset, const std::string& what) {
     return status_value(make_ground(asset.asset().meshes, what, ground_));
+  }
+  // options { up: 'y' | 'z' | 'auto' (Z-up when the shape says so), unitScale: metres per unit (1) }
+  // → { ok, conversion ('' or what was done), zUpGuess, areaFacingY, areaFacingZ } or { ok: false, error }
+  val fromAssetInFrame(const AssetHandle& asset, const std::string& what, const val& options) {
+    const float scale = num(options, "unitScale", 1.0f);
+    if (!(scale > 0.0f) || !std::isfinite(scale)) return error_value(what + ": the unit scale must be a positive number");
+    const Status s = make_ground(asset.asset().meshes, what, ground_);
+    if (!s) return status_value(s);
+    const GroundFrameGuess g = guess_ground_frame(ground_, 0.0f);
+    const std::string up = text(options, "up", "y");
+    const bool z_up = up == "z" || (up == "auto" && g.z_up);
+    convert_ground_frame(ground_, z_up, scale);
+    val out = ok_value();
+    out.set("conversion", describe_ground_conversion(z_up, scale));
+    out.set("zUpGuess", g.z_up);
+    out.set("areaFacingY", g.area_facing_y);
+    out.set("areaFacingZ", g.area_facing_z);
+    return out;
   }
   val fromPreset(const val& preset) {
     Mesh m;
@@ -1394,6 +1413,7 @@ EMSCRIPTEN_BINDINGS(rigless_terrain) {
   emscripten::class_<GroundHandle>("GroundHandle")
       .constructor<>()
       .function("fromAsset", &GroundHandle::fromAsset)
+      .function("fromAssetInFrame", &GroundHandle::fromAssetInFrame)
       .function("fromPreset", &GroundHandle::fromPreset)
       .function("fromHeightField", &GroundHandle::fromHeightField)
       .function("triangleCount", &GroundHandle::triangleCount)

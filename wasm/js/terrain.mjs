@@ -69,8 +69,22 @@ function makeGround(core, fill) {
   });
 }
 
-/** The meshes of a loaded asset (OBJ / GLB / glTF) as a ground. */
-export const groundFromAsset = (core, asset, name = 'ground') => makeGround(core, (h) => h.fromAsset(asset.handle, name));
+/**
+ * The meshes of a loaded asset (OBJ / GLB / glTF) as a ground. frame { up: 'y' | 'z' | 'auto',
+ * unitScale } turns a Z-up ground to Y-up ('auto': when most of its area faces ±Z) and scales it
+ * to metres; the result's `conversion` then says what was done ('' for nothing).
+ */
+export function groundFromAsset(core, asset, name = 'ground', frame = null) {
+  if (!frame) return makeGround(core, (h) => h.fromAsset(asset.handle, name));
+  let conversion = '';
+  const r = makeGround(core, (h) => {
+    const f = h.fromAssetInFrame(asset.handle, name, { up: frame.up ?? 'y', unitScale: frame.unitScale ?? 1 });
+    conversion = f.conversion ?? '';
+    return f;
+  });
+  if (r.ok) r.ground.conversion = conversion;
+  return r.ok ? { ...r, conversion } : r;
+}
 
 /**
  * A generated ground: { kind: 'flat'|'stairs'|'slope'|'bumps', origin: [x,y,z], heading (rad),

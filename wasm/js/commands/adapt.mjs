@@ -9,12 +9,17 @@ import { usdaOfAsset } from '../usd.mjs';
 export const summary = 'adapt a walk to a ground (stairs, slopes, meshes) and clean up its footsteps';
 export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [--bvh OUT.bvh] [--report REPORT.json]
                     [--set name=value ...] [--tags TAGS.json] [--clip N] [--unit-scale M]
+                    [--terrain-up y|z] [--terrain-unit-scale M]
 
   CLIP            BVH, FBX, GLB or glTF with a walking clip, used where it stands (metres as rigless info says)
   --terrain G     an OBJ, GLB or glTF ground mesh, or a preset laid along the walk 1 m ahead of its start:
                   flat, stairs, stairs-down, slope, slope-down, bumps; options after a colon, e.g.
                   stairs:riser=0.17,tread=0.3,count=10  slope:slopeDegrees=12  bumps:amplitude=0.05,wavelength=1
                   (also ahead=M, extent=M)
+  --terrain-up z  the ground file is Z-up (3ds Max, Maya Z-up): turned to +Y up before adapting
+  --terrain-unit-scale M
+                  metres per unit of the ground file (0.01 for centimetres), applied after --terrain-up;
+                  a ground whose shape looks Z-up or in centimetres is warned about, not converted
   --out OUT.glb   the adapted clip on the input's skeleton (and skinned mesh when it had one);
                   OUT.usda writes it as a UsdSkel stage instead
   --bvh OUT.bvh   also write the adapted clip as BVH
@@ -80,10 +85,27 @@ function loadTags(ctx, path, points) {
 function adaptReplay(ctx, flags, { clipPath, clip, unitScale, params, tags, preset }) {
   const all = Object.entries(terrainParams(params).params).map(([k, v]) => [`terrain.${k}`, v]);
   const terrain = preset ? flags.terrain : inputPath(flags.terrain);
-  const argv = [inputPath(clipPath), '--terrain', terrain, '--clip', String(clip), '--unit-scale', String(unitScale),
+  const argv = [inputPath(clipPath), '--terrain', terrain, ...groundFrameArgs(flags), '--clip', String(clip), '--unit-scale', String(unitScale),
     ...all.flatMap(([k, v]) => ['--set', `${k}=${v}`]), ...(flags.tags ? ['--tags', inputPath(flags.tags)] : [])];
   const parameters = { clip, unitScale, terrain: flags.terrain, preset, tags, params: Object.fromEntries(all) };
   return reproducibility(ctx, { command: 'adapt', argv, out: flags.out, parameters, side: [flags.bvh] });
+}
+
+// The ground file's frame flags as given (replayed as given).
+const groundFrameArgs = (flags) => [
+  ...(flags['terrain-up'] ? ['--terrain-up', flags['terrain-up']] : []),
+  ...(flags['terrain-unit-scale'] ? ['--terrain-unit-scale', flags['terrain-unit-scale']] : []),
+];
+
+/** --terrain-up and --terrain-unit-scale → { up, unitScale } for groundFromAsset, or null when neither is given. */
+function groundFrame(flags, ctx) {
+  const up = flags['terrain-up'];
+  const scaleText = flags['terrain-unit-scale'];
+  if (up === undefined && scaleText === undefined) return null;
+  if (up !== undefined && up !== 'y' && up !== 'z') ctx.fail(`--terrain-up must be y or z, got '${up}'`);
+  const unitScale = scaleText === undefined ? 1 : Number(scaleText);
+  if (!(unitScale > 0) || !Number.isFinite(unitScale)) ctx.fail(`--terrain-unit-scale must be a positive number, got '${scaleText}'`);
+  return { up: up ?? 'y', unitScale };
 }
 
 /** The flags a single clip and a crowd share: --clip, --unit-scale and --set (terrain parameters). */
@@ -107,9 +129,10 @@ function commonOptions(flags, ctx) {
 export async function run(argv, ctx) {
   const { positional, flags } = parseArgs(argv, {
     terrain: 'string', out: 'string', bvh: 'string', report: 'string', set: 'list', tags: 'string', clip: 'string', 'unit-scale': 'string',
-    agents: 'string', workers: 'string', usd: 'string',
+    agents: 'string', workers: 'string', usd: 'string', 'terrain-up': 'string', 'terrain-unit-scale': 'string',
     replay: 'string', force: 'boolean',
   });
+  if (flags.agents && groundFrameArgs(flags).length) ctx.fail('--terrain-up and --terrain-unit-scale are for a single clip, not --agents: convert the ground file first');
   if (flags.agents) return runAgents(positional, flags, ctx, { parsePreset, commonOptions });
   if (flags.replay) return replay(ctx, 'adapt', { positional, flags }, run);
   ctx = recording(ctx);
@@ -120,6 +143,8 @@ export async function run(argv, ctx) {
   if (!flags.out.toLowerCase().endsWith('.glb') && !usd) ctx.fail(`--out ${flags.out}: the adapted clip is written as .glb or .usda`);
   if (flags.bvh && !flags.bvh.toLowerCase().endsWith('.bvh')) ctx.fail(`--bvh ${flags.bvh}: expected a .bvh path`);
   const { clip, unitScale, params } = commonOptions(flags, ctx);
+  const frame = groundFrame(flags, ctx);
+  if (frame && parsePreset(flags.terrain, ctx.fail)) ctx.fail(`--terrain-up and --terrain-unit-scale convert a ground file, not the preset '${flags.terrain}'`);
 
   const { core } = ctx;
   const [clipPath] = positional;
@@ -143,7 +168,8 @@ export async function run(argv, ctx) {
     } else {
       const mesh = ctx.loadAsset(flags.terrain);
       try {
-        g = groundFromAsset(core, mesh, flags.terrain);
+        g = groundFromAsset(core, mesh, flags.terrain, frame);
+        if (g.ok && g.conversion) ctx.log(`note: ground ${flags.terrain} ${g.conversion}`);
       } finally {
         mesh.dispose();
       }
@@ -191,7 +217,7 @@ export async function run(argv, ctx) {
         params: Object.fromEntries(Object.entries(r.params).map(([k, v]) => [`terrain.${k}`, v])),
         timingsMs: { ...r.timings, totalMs: performance.now() - t0 },
         quality: m,
-        notes: [...r.notes, ...r.problems],
+        notes: [...(g.conversion ? [`ground ${flags.terrain} ${g.conversion}`] : []), ...r.notes, ...r.problems],
         ...adaptReplay(ctx, flags, { clipPath, clip, unitScale, params, tags, preset: placed?.preset ?? null }),
       };
       ctx.writeOutput(flags.report, new TextEncoder().encode(JSON.stringify(report, null, 2) + '\n'));

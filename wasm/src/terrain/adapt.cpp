@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "../core/fk.h"
+#include "../ground/ground_frame.h"
 #include "adapt_stages.h"
 #include "figure_units.h"
 #include "motion.h"
@@ -239,6 +240,8 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   const int analysed = motion.frames - an.first_frame;
   if (missed.size() * 10 > static_cast<size_t>(std::max(analysed, 1)))
     an.feet.notes.push_back(ground_miss_warning(missed, motion.frames));
+  for (std::string& w : ground_frame_warnings(guess_ground_frame(*ground, an.feet.legs.empty() ? 0.0f : an.feet.legs[0].length)))
+    an.feet.notes.push_back(std::move(w));
   LegTargets legs;
   leg_targets(sk, an, motion, out.root_offset, *ground, params, legs);
   HipTargets hips;

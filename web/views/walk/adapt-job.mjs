@@ -23,11 +23,14 @@ function walkBounds(asset, clip, margin = MARGIN) {
   return { x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin };
 }
 
-/** A ground file's bytes (OBJ / GLB / glTF) as a ground → { ok, ground } or { ok: false, error } naming the file. */
+/**
+ * A ground file's bytes (OBJ / GLB / glTF) as a ground → { ok, ground } or { ok: false, error } naming
+ * the file. A ground whose area mostly faces ±Z is turned to Y-up (ground.conversion says so).
+ */
 export function groundFromFile(core, { bytes, name }) {
   const loaded = core.loadAsset(bytes, name);
   if (!loaded.ok) return loaded;
-  const r = groundFromAsset(core, loaded.asset, name);
+  const r = groundFromAsset(core, loaded.asset, name, { up: 'auto' });
   loaded.asset.dispose();
   return r;
 }
@@ -79,6 +82,7 @@ export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, st
   const g = buildGround(core, asset, clip, terrain, meshGround);
   if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
   const groundMesh = g.ground.mesh();
+  const groundConversion = terrain.kind === 'mesh' ? (meshGround?.conversion ?? '') : '';
   stage('adapting');
   const r = adapt(core, asset, g.ground, { clip, params, tags: coreTags(core, asset, clip, params, terrain.tags) });
   if (!g.shared) g.ground.dispose();
@@ -86,7 +90,7 @@ export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, st
   stage('copying the result');
   const local = r.asset.clipLocal(0);
   r.asset.dispose();
-  return { ok: true, local, report: r.report, groundMesh };
+  return { ok: true, local, report: { ...r.report, groundConversion }, groundMesh };
 }
 
 /**

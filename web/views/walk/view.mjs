@@ -73,6 +73,19 @@ export function createWalkView({ core, view, store, notice, shown }) {
    * An adaptWalk result (adapt-job.mjs) for state s shown in place of the current one → { ok, error }.
    * Its clip goes on the shown content's asset: the page reads no file for it.
    */
+  // The loaded ground's conversion and the warnings that the ground does not fit the clip, shown
+  // once for each new set of them.
+  let groundNotesShown = '';
+  function noticeGround(report) {
+    const lines = [
+      report.groundConversion ? `The ground file ${meshFile?.name ?? ''} was ${report.groundConversion}: its area mostly faces ±Z.` : '',
+      ...(report.notes ?? []).filter((n) => n.startsWith('warning: the ground')).map((n) => n.slice('warning: '.length)),
+    ].filter(Boolean);
+    const key = lines.join('\n');
+    if (key !== groundNotesShown) for (const line of lines) notice.info(line);
+    groundNotesShown = key;
+  }
+
   function showAdapted(s, { local, report, groundMesh }, where) {
     const built = adaptedAsset(core, view.character.asset, s.clip, local);
     if (!built.ok) return { ok: false, error: `The adapted clip could not be shown: ${built.error}` };
@@ -86,6 +99,7 @@ export function createWalkView({ core, view, store, notice, shown }) {
     adapts++;
     tracks.update(report, character.info.clips[0]?.frames ?? 1, store.get().terrain.tags);
     metrics.update(report);
+    noticeGround(report);
     display.set(view.character, character, report, s.clip);
     shown();
     return { ok: true };
