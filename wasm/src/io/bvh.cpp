@@ -13,7 +13,15 @@
 namespace rigless {
 namespace {
 
-enum Channel { kXpos, kYpos, kZpos, kXrot, kYrot, kZrot };
+// kScale: an Xscale, Yscale or Zscale column (some exporters write them). Skipping it loses
+// nothing while its value is 1, which the motion reader checks on every frame.
+enum Channel { kXpos, kYpos, kZpos, kXrot, kYrot, kZrot, kScale };
+
+bool scale_channel(std::string_view token) {
+  std::string lower(token);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower == "xscale" || lower == "yscale" || lower == "zscale";
+}
 
 bool channel_from_name(std::string_view token, Channel& out) {
   static const char* const kNames[] = {"xposition", "yposition", "zposition", "xrotation", "yrotation", "zrotation"};
@@ -38,6 +46,9 @@ constexpr int kMaxDepth = 256;  // deeper nesting is corrupt input, and would ex
 class HierarchyParser {
  public:
   explicit HierarchyParser(TextScanner& scanner) : s_(scanner) {}
+
+  // "joint 'Hips' Xscale" for every scale channel.
+  std::vector<std::string> scales;
 
   // Reads HIERARCHY and every ROOT up to MOTION.
   Status run(std::vector<BvhJoint>& joints) {
@@ -130,16 +141,19 @@ class HierarchyParser {
     if (!j.channels.empty()) return error(what + " has two CHANNELS lines");
     std::string_view tok;
     double count = 0;
-    if (!s_.next_token_any_line(tok) || !parse_finite(tok, count) || count < 0 || count > 6 || count != std::floor(count))
-      return error("CHANNELS of " + what + " needs a count from 0 to 6");
+    if (!s_.next_token_any_line(tok) || !parse_finite(tok, count) || count < 0 || count > 12 || count != std::floor(count))
+      return error("CHANNELS of " + what + " needs a count from 0 to 12");
     for (int k = 0; k < static_cast<int>(count); ++k) {
-      Channel c;
+      Channel c = kScale;
       if (!s_.next_token_any_line(tok)) return error("file ends inside the CHANNELS of " + what);
-      if (!channel_from_name(tok, c))
-        return error("CHANNELS of " + what + ": unknown channel " + quoted(tok) +
-                     " (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
+      if (!channel_from_name(tok, c)) {
+        if (!scale_channel(tok))
+          return error("CHANNELS of " + what + ": unknown channel " + quoted(tok) +
+                       " (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
+        scales.push_back(what + " " + std::string(tok));
+      }
       for (Channel seen : j.channels)
-        if (seen == c) return error("CHANNELS of " + what + " lists " + quoted(tok) + " twice");
+        if (seen == c && c != kScale) return error("CHANNELS of " + what + " lists " + quoted(tok) + " twice");
       j.channels.push_back(c);
     }
     return Status::success();
@@ -245,7 +259,8 @@ Status choose_unit_scale(const Skeleton& skeleton_file_units, float given, float
 Status import_bvh(const std::string& text, const BvhImportOptions& options, Asset& out) {
   TextScanner s(text);
   std::vector<BvhJoint> joints;
-  Status st = HierarchyParser(s).run(joints);
+  HierarchyParser hierarchy(s);
+  Status st = hierarchy.run(joints);
   if (!st) return st;
   st = name_joints(joints);
   if (!st) return st;
@@ -279,7 +294,7 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   clip.joint_count = skeleton.joint_count();
   const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
   std::vector<double> values(value_count);
-  int frame = 0;
+  int frame = 0, trailing_line = 0;
   if (value_count == 0) {  // no channels: the motion lines are empty, every frame is the rest pose
     frame = frames;
     for (int f = 0; f < frames; ++f) clip.local.insert(clip.local.end(), skeleton.rest_local.begin(), skeleton.rest_local.end());
@@ -287,6 +302,14 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   while (value_count > 0 && s.next_line()) {
     std::string_view tok;
     int n = 0;
+    if (frame == frames && s.next_token(tok)) {  // after the announced frames: numbers are more frames, text is junk
+      double x;
+      if (!parse_finite(tok, x)) {
+        trailing_line = s.line();
+        break;
+      }
+      ++n;
+    }
     while (s.next_token(tok)) {
       if (n < value_count && !parse_finite(tok, values[n]))
         return Status::error(s.where() + ": frame " + std::to_string(frame) + ", value " + std::to_string(n + 1) +
@@ -305,6 +328,12 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
       Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
       for (Channel c : j.channels) {
         const double x = values[v++];
+        if (c == kScale) {
+          if (std::abs(x - 1.0) > 1e-6)
+            return Status::error(s.where() + ": frame " + std::to_string(frame) + ": joint '" + j.name + "' is scaled by " +
+                                 format_number(x) + " (scale channels other than 1 are not supported)");
+          continue;
+        }
         if (c <= kZpos)
           position[c] += x;
         else
@@ -327,6 +356,13 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   out.unit_scale = scale;
   out.notes.push_back(unit_note);
   out.notes.push_back("axes: BVH is Y-up and right-handed like glTF, so axes are kept as in the file");
+  if (!hierarchy.scales.empty()) {
+    std::string list;
+    for (const std::string& c : hierarchy.scales) list += (list.empty() ? "" : ", ") + c;
+    out.notes.push_back("scale channels skipped (1 on every frame): " + list);
+  }
+  if (trailing_line)
+    out.notes.push_back("text after the " + std::to_string(frames) + " frames ignored (from line " + std::to_string(trailing_line) + ")");
   if (frames == 0)
     out.notes.push_back("the file has no frames: only the skeleton is imported");
   else

@@ -203,7 +203,7 @@ ufbx_load_opts fbx_load_options() {
   opts.space_conversion = UFBX_SPACE_CONVERSION_MODIFY_GEOMETRY;
   opts.geometry_transform_handling = UFBX_GEOMETRY_TRANSFORM_HANDLING_MODIFY_GEOMETRY;
   opts.inherit_mode_handling = UFBX_INHERIT_MODE_HANDLING_COMPENSATE;
-  opts.index_error_handling = UFBX_INDEX_ERROR_HANDLING_ABORT_LOADING;  // a bad index would give wrong geometry
+  opts.index_error_handling = UFBX_INDEX_ERROR_HANDLING_NO_INDEX;  // the mesh import refuses or drops, per attribute
   opts.load_external_files = false;
   opts.ignore_embedded = true;  // textures are not needed
   opts.temp_allocator.memory_limit = opts.result_allocator.memory_limit = 1024ull * 1024 * 1024;

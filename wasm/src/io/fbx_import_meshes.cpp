@@ -7,24 +7,29 @@
 
 #include "../core/limits.h"
 #include "fbx_import_parts.h"
+#include "mesh_import_notes.h"
 #include "skin_weights.h"
 
 namespace rigless {
 
 namespace {
 
-struct Notes {
-  int zero_weights = 0, extra_influences = 0, rigid = 0, baked = 0, mirrored = 0, in_between = 0;
-  int extra_skins = 0, skipped_faces = 0;
-};
+using Notes = MeshImportNotes;
 
 Vec3 vec3(const ufbx_vec3& v) { return Vec3(float(v.x), float(v.y), float(v.z)); }
 
 // The corners' vertices: file vertex, normal and UV index (-1: none) -> mesh vertex.
 using CornerKey = std::array<int64_t, 3>;
 
-int64_t attribute_index(const ufbx_vertex_vec3& a, size_t corner) { return a.exists ? int64_t(a.indices.data[corner]) : -1; }
-int64_t attribute_index(const ufbx_vertex_vec2& a, size_t corner) { return a.exists ? int64_t(a.indices.data[corner]) : -1; }
+int64_t attribute_index(bool kept, const ufbx_uint32_list& indices, size_t corner) { return kept ? int64_t(indices.data[corner]) : -1; }
+
+// The file is loaded with UFBX_INDEX_ERROR_HANDLING_NO_INDEX: an index past its values reads as
+// UFBX_NO_INDEX. True when every corner of the attribute has a value.
+bool every_corner_indexed(const ufbx_uint32_list& indices) {
+  for (size_t i = 0; i < indices.count; ++i)
+    if (indices.data[i] == UFBX_NO_INDEX) return false;
+  return true;
+}
 
 // Skin weights of each mesh vertex from its file vertex; joints outside the skin keep identity
 // inverse bind matrices.
@@ -119,27 +124,36 @@ Status import_mesh(const ufbx_node& node, const FbxJoints& joints, int joint_cou
   const Eigen::Matrix3f normal_matrix = linear.inverse().transpose();
   const bool mirrored = linear.determinant() < 0;
   notes.mirrored += mirrored;
+  // A corner without its vertex would move geometry: refused. One without its normal or UV loses
+  // no geometry: that attribute is dropped from the mesh, with a note.
+  for (size_t c = 0; c < mesh.vertex_indices.count; ++c)
+    if (mesh.vertex_indices.data[c] == UFBX_NO_INDEX)
+      return Status::error("face corner " + std::to_string(c) + " refers to a vertex the file does not have (" +
+                           std::to_string(mesh.num_vertices) + " vertices)");
+  const bool normals = mesh.vertex_normal.exists && every_corner_indexed(mesh.vertex_normal.indices);
+  const bool uvs = mesh.vertex_uv.exists && every_corner_indexed(mesh.vertex_uv.indices);
+  notes.dangling_attributes += (mesh.vertex_normal.exists && !normals) + (mesh.vertex_uv.exists && !uvs);
 
   std::map<CornerKey, uint32_t> vertex_of_corner;
   std::vector<uint32_t> file_vertex, tri(mesh.max_face_triangles * 3);
   for (size_t f = 0; f < mesh.faces.count; ++f) {
     const uint32_t n = ufbx_triangulate_face(tri.data(), tri.size(), &mesh, mesh.faces.data[f]);
-    if (n == 0) ++notes.skipped_faces;
+    if (n == 0) ++notes.skipped_primitives;
     for (uint32_t t = 0; t < n; ++t) {
       std::array<uint32_t, 3> v;
       for (int k = 0; k < 3; ++k) {
         const uint32_t corner = tri[3 * t + k];
-        const CornerKey key{mesh.vertex_indices.data[corner], attribute_index(mesh.vertex_normal, corner),
-                            attribute_index(mesh.vertex_uv, corner)};
+        const CornerKey key{mesh.vertex_indices.data[corner], attribute_index(normals, mesh.vertex_normal.indices, corner),
+                            attribute_index(uvs, mesh.vertex_uv.indices, corner)};
         auto [it, fresh] = vertex_of_corner.emplace(key, static_cast<uint32_t>(file_vertex.size()));
         if (fresh) {
           file_vertex.push_back(mesh.vertex_indices.data[corner]);
           const ufbx_vec3 q = mesh.vertices.data[mesh.vertex_indices.data[corner]];
           const Eigen::Vector4d p(q.x, q.y, q.z, 1.0);
           m.positions.push_back((geometry_to_model * p).head<3>().cast<float>());
-          if (mesh.vertex_normal.exists)
+          if (normals)
             m.normals.push_back((normal_matrix * vec3(mesh.vertex_normal.values.data[key[1]])).normalized());
-          if (mesh.vertex_uv.exists) {
+          if (uvs) {
             const ufbx_vec2 uv = mesh.vertex_uv.values.data[key[2]];
             m.uvs.emplace_back(float(uv.x), float(1.0 - uv.y));  // FBX's origin is bottom-left, glTF's top-left
           }
@@ -183,17 +197,7 @@ Status import_fbx_meshes(const ufbx_scene& scene, const FbxJoints& joints, Asset
     asset.meshes.push_back(std::move(m));
     blend_channels.push_back(std::move(channels));
   }
-  auto note = [&](int n, const std::string& text) {
-    if (n) asset.notes.push_back(std::to_string(n) + " " + text);
-  };
-  note(notes.zero_weights, "vertex(es) without skin weight bound to the skin's first bone");
-  note(notes.extra_influences, "vertex(es) with more than 4 influences kept their 4 strongest");
-  note(notes.rigid, "unskinned mesh node(s) baked to model space and bound rigidly to the joint above them");
-  note(notes.baked, "unskinned mesh node(s) baked to model space");
-  note(notes.mirrored, "mirrored mesh node(s): triangle winding reversed to stay counter-clockwise");
-  note(notes.in_between, "blend channel(s) with in-between shapes kept only their full-weight shape");
-  note(notes.extra_skins, "mesh(es) with several skin deformers kept the first");
-  note(notes.skipped_faces, "point/line face(s) skipped (meshes are triangles)");
+  append_mesh_notes(notes, asset.notes);
   return Status::success();
 }
 

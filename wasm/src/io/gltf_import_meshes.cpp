@@ -2,12 +2,14 @@
 // converted), skin weights remapped to skeleton joints, unskinned nodes baked to model space.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <string>
 
 #include "../core/limits.h"
 #include "gltf_accessor.h"
 #include "gltf_import_parts.h"
+#include "mesh_import_notes.h"
 #include "skin_weights.h"
 
 namespace rigless {
@@ -19,10 +21,7 @@ std::string number(double v) {
   return v == std::floor(v) && std::abs(v) < 1e15 ? std::to_string(static_cast<long long>(v)) : std::to_string(v);
 }
 
-struct Notes {
-  int skipped_modes = 0, zero_weights = 0, extra_influences = 0, rigid = 0, baked = 0;
-  int dropped_attributes = 0, dropped_morphs = 0;
-};
+using Notes = MeshImportNotes;
 
 // Triangles of one primitive (mode 4, 5 or 6) from its vertex indices; degenerate ones dropped.
 void triangulate(int mode, const std::vector<uint32_t>& idx, uint32_t base, std::vector<std::array<uint32_t, 3>>& out) {
@@ -59,6 +58,19 @@ std::vector<Vec3> vec3s(const std::vector<double>& v) {
   return out;
 }
 
+// The vertex attributes glTF 2.0 defines (a set index after the underscore) and application
+// ones, which start with an underscore.
+bool known_attribute(const std::string& name) {
+  if (name == "POSITION" || name == "NORMAL" || name == "TANGENT" || (!name.empty() && name[0] == '_')) return true;
+  for (const char* prefix : {"TEXCOORD_", "COLOR_", "JOINTS_", "WEIGHTS_"}) {
+    const size_t n = std::strlen(prefix);
+    if (name.size() > n && name.compare(0, n, prefix) == 0 &&
+        name.find_first_not_of("0123456789", n) == std::string::npos)
+      return true;
+  }
+  return false;
+}
+
 // Reads one primitive; skin joint values are mapped through `skin_to_joint` (empty: unskinned).
 Status read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p, const std::vector<int>& skin_to_joint,
                       Primitive& out, Notes& notes) {
@@ -79,14 +91,24 @@ Status read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p
                        : Status::error(std::string(what) + " has " + std::to_string(count) + " elements for " +
                                        std::to_string(nv) + " positions");
   };
-  if (attribute(p, "NORMAL") >= 0) {
+  // NORMAL and TEXCOORD_0 shape no geometry: one whose accessor does not exist or counts other
+  // elements than POSITION is dropped, with a note. A buffer too short for it still fails.
+  auto usable = [&](const char* name) {
+    const int a = attribute(p, name);
+    if (a < 0) return false;
+    if (a < int(model.accessors.size()) && model.accessors[a].count == nv) return true;
+    ++notes.dangling_attributes;
+    return false;
+  };
+  for (const auto& [name, accessor] : p.attributes)
+    notes.unknown_attributes += !known_attribute(name);
+  notes.missing_materials += p.material >= static_cast<int>(model.materials.size());
+  if (usable("NORMAL")) {
     if (!(s = read_accessor(model, attribute(p, "NORMAL"), 3, v, "NORMAL"))) return s;
     out.normals = vec3s(v);
-    if (!(s = same_count("NORMAL", out.normals.size()))) return s;
   }
-  if (attribute(p, "TEXCOORD_0") >= 0) {
+  if (usable("TEXCOORD_0")) {
     if (!(s = read_accessor(model, attribute(p, "TEXCOORD_0"), 2, v, "TEXCOORD_0"))) return s;
-    if (!(s = same_count("TEXCOORD_0", v.size() / 2))) return s;
     out.uvs.resize(nv);
     for (size_t i = 0; i < nv; ++i) out.uvs[i] = Eigen::Vector2f(float(v[2 * i]), float(v[2 * i + 1]));
   }
@@ -195,7 +217,7 @@ void merge(const std::vector<Primitive>& prims, const std::vector<int>& modes, M
   }
   bool any_normals = false, any_uvs = false;
   for (const Primitive& p : prims) any_normals |= !p.normals.empty(), any_uvs |= !p.uvs.empty();
-  notes.dropped_attributes += (any_normals && !normals) + (any_uvs && !uvs);
+  notes.mixed_attributes += (any_normals && !normals) + (any_uvs && !uvs);
 }
 
 // Unskinned node: positions to model space; rigidly bound to the nearest skeleton joint above it.
@@ -253,7 +275,7 @@ Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, 
       const tinygltf::Primitive& p = gm.primitives[pi];
       const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
       if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-        ++notes.skipped_modes;
+        ++notes.skipped_primitives;
         continue;
       }
       Primitive prim;
@@ -288,16 +310,7 @@ Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, 
     mesh_of_node[ni] = static_cast<int>(asset.meshes.size());
     asset.meshes.push_back(std::move(m));
   }
-  auto note = [&](int n, const std::string& text) {
-    if (n) asset.notes.push_back(std::to_string(n) + " " + text);
-  };
-  note(notes.skipped_modes, "point/line primitive(s) skipped (meshes are triangles)");
-  note(notes.zero_weights, "vertex(es) without skin weight bound to the skin's first joint");
-  note(notes.extra_influences, "vertex(es) with more than 4 influences kept their 4 strongest");
-  note(notes.rigid, "unskinned mesh node(s) baked to model space and bound rigidly to the joint above them");
-  note(notes.baked, "unskinned mesh node(s) baked to model space");
-  note(notes.dropped_attributes, "normal/UV set(s) dropped because not every primitive of the mesh has them");
-  note(notes.dropped_morphs, "mesh(es) lost their morph targets: primitives disagree on the target count");
+  append_mesh_notes(notes, asset.notes);
   return Status::success();
 }
 
