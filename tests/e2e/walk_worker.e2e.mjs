@@ -43,6 +43,8 @@ const editClearance = (page, v) => page.evaluate((v) => window.rigless.store.set
 // A level ground 0.3 m up (two triangles, 60 m across) and a ground file without triangles.
 const RAISED_OBJ = 'v -30 0.3 -30\nv 30 0.3 -30\nv 30 0.3 30\nv -30 0.3 30\nf 1 3 2\nf 1 4 3\n';
 const POINTS_OBJ = 'v 0 0 0\nv 1 0 0\nv 0 0 1\n';
+// RAISED_OBJ as a Z-up file (a 3ds Max export): (x, y, z) written as (x, -z, y).
+const RAISED_ZUP_OBJ = 'v -30 30 0.3\nv 30 30 0.3\nv 30 -30 0.3\nv -30 -30 0.3\nf 1 3 2\nf 1 4 3\n';
 
 describe('walk view worker', () => {
   it('a loaded clip file is adapted in the worker while the page thread runs, with the numbers of the page thread', async () => {
@@ -132,6 +134,18 @@ describe('walk view worker', () => {
     expect(clip.adaptedIn).toBe('worker');
     expect(await page.evaluate(() => window.rigless.store.get().terrain.kind)).toBe('mesh');
     expect(clip.rootY - flat.rootY).toBeCloseTo(0.3, 1);
+    expect(await notices(page, 'error')).toEqual([]);
+    await page.close();
+  });
+
+  it('a Z-up ground file is turned to Y-up, with a notice, and adapted onto like the Y-up one', async () => {
+    const { page } = await open();
+    await page.selectOption('[data-terrain="kind"] select', 'flat');
+    const flat = await adaptedAfter(page, 1);
+    await page.setInputFiles('#ground-input', { name: 'raised-zup.obj', mimeType: 'text/plain', buffer: Buffer.from(RAISED_ZUP_OBJ) });
+    const raised = await adaptedAfter(page, flat.adapts);
+    expect(raised.rootY - flat.rootY).toBeCloseTo(0.3, 2);
+    expect((await notices(page, 'info')).join('\n')).toContain('The ground file raised-zup.obj was turned from Z-up to Y-up: its area mostly faces ±Z.');
     expect(await notices(page, 'error')).toEqual([]);
     await page.close();
   });

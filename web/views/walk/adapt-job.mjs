@@ -82,7 +82,8 @@ export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, st
   const g = buildGround(core, asset, clip, terrain, meshGround);
   if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
   const groundMesh = g.ground.mesh();
-  const groundConversion = terrain.kind === 'mesh' ? (meshGround?.conversion ?? '') : '';
+  const groundConversion = terrain.kind === 'mesh' && meshGround?.conversion
+    ? `The ground file ${terrain.meshName} was ${meshGround.conversion}: its area mostly faces ±Z.` : '';
   stage('adapting');
   const r = adapt(core, asset, g.ground, { clip, params, tags: coreTags(core, asset, clip, params, terrain.tags) });
   if (!g.shared) g.ground.dispose();

@@ -78,7 +78,7 @@ export function createWalkView({ core, view, store, notice, shown }) {
   let groundNotesShown = '';
   function noticeGround(report) {
     const lines = [
-      report.groundConversion ? `The ground file ${meshFile?.name ?? ''} was ${report.groundConversion}: its area mostly faces ±Z.` : '',
+      report.groundConversion ?? '',
       ...(report.notes ?? []).filter((n) => n.startsWith('warning: the ground')).map((n) => n.slice('warning: '.length)),
     ].filter(Boolean);
     const key = lines.join('\n');
