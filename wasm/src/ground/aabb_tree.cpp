@@ -49,17 +49,24 @@ struct Builder {
   }
 };
 
+// A ray and what every box test of it reuses: 1 / direction, and which axes it runs parallel to
+// (1 / direction infinite there, where the slab test would compute 0 * inf).
+struct Ray {
+  Vec3 origin, inv_dir;
+  bool parallel[3];
+};
+
 // Slab test; returns the entry distance or +inf when the ray misses the box within t_max.
-float box_entry(const AabbNode& n, const Vec3& origin, const Vec3& inv_dir, float t_max) {
+float box_entry(const AabbNode& n, const Ray& r, float t_max) {
   float t0 = 0.0f, t1 = t_max;
   for (int a = 0; a < 3; ++a) {
-    float near = (n.lo[a] - origin[a]) * inv_dir[a];
-    float far = (n.hi[a] - origin[a]) * inv_dir[a];
-    if (near > far) std::swap(near, far);
-    if (std::isnan(near) || std::isnan(far)) {  // 0 * inf: ray parallel to the slab
-      if (origin[a] < n.lo[a] || origin[a] > n.hi[a]) return std::numeric_limits<float>::infinity();
+    if (r.parallel[a]) {  // inside the slab or not at all
+      if (r.origin[a] < n.lo[a] || r.origin[a] > n.hi[a]) return std::numeric_limits<float>::infinity();
       continue;
     }
+    float near = (n.lo[a] - r.origin[a]) * r.inv_dir[a];
+    float far = (n.hi[a] - r.origin[a]) * r.inv_dir[a];
+    if (near > far) std::swap(near, far);
     t0 = std::max(t0, near);
     t1 = std::min(t1, far);
     if (t0 > t1) return std::numeric_limits<float>::infinity();
@@ -102,15 +109,23 @@ RayHit ray_cast(const AabbTree& tree, const std::vector<Vec3>& V, const std::vec
                 const Vec3& origin, const Vec3& direction, float t_max) {
   RayHit best;
   if (tree.nodes.empty()) return best;
-  const Vec3 inv_dir = direction.cwiseInverse();
+  Ray ray{origin, direction.cwiseInverse(), {}};
+  for (int a = 0; a < 3; ++a) ray.parallel[a] = !std::isfinite(ray.inv_dir[a]);
   float best_t = t_max;
-  int stack[64];
+  // Each stacked node keeps its entry distance: a box entered before best_t shrank below it is
+  // skipped without testing it again (its entry does not depend on t_max).
+  struct Pending {
+    int node;
+    float entry;
+  };
+  Pending stack[64];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, box_entry(tree.nodes[0], ray, best_t)};
   while (top > 0) {
-    const AabbNode& n = tree.nodes[stack[--top]];
+    const Pending p = stack[--top];
+    const AabbNode& n = tree.nodes[p.node];
     ++best.nodes_visited;
-    if (box_entry(n, origin, inv_dir, best_t) > best_t) continue;
+    if (p.entry > best_t) continue;
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const auto& f = F[tree.order[i]];
@@ -125,15 +140,15 @@ RayHit ray_cast(const AabbTree& tree, const std::vector<Vec3>& V, const std::vec
       continue;
     }
     // Visit the nearer child first so far boxes are culled by the shrinking best_t.
-    const float tl = box_entry(tree.nodes[n.left], origin, inv_dir, best_t);
-    const float tr = box_entry(tree.nodes[n.right], origin, inv_dir, best_t);
+    const float tl = box_entry(tree.nodes[n.left], ray, best_t);
+    const float tr = box_entry(tree.nodes[n.right], ray, best_t);
     if (top + 2 > 64) continue;  // depth is ~log2(#F / 4): never reached below 2^60 triangles
     if (tl <= tr) {
-      if (tr <= best_t) stack[top++] = n.right;
-      if (tl <= best_t) stack[top++] = n.left;
+      if (tr <= best_t) stack[top++] = {n.right, tr};
+      if (tl <= best_t) stack[top++] = {n.left, tl};
     } else {
-      if (tl <= best_t) stack[top++] = n.left;
-      if (tr <= best_t) stack[top++] = n.right;
+      if (tl <= best_t) stack[top++] = {n.left, tl};
+      if (tr <= best_t) stack[top++] = {n.right, tr};
     }
   }
   return best;

@@ -120,26 +120,27 @@ JointFrame joint_frame(const Skeleton& skeleton, int joint) {
 }
 
 Status JointLimits::validate(const std::string& joint) const {
-  const std::string who = "joint '" + joint + "': ";
+  // The message's prefix is made only on failure: the leg solve validates every frame.
+  const auto who = [&joint] { return "joint '" + joint + "': "; };
   for (float x : {twist_min, twist_max, swing_pos_u, swing_neg_u, swing_pos_v, swing_neg_v, hinge_min, hinge_max,
                   length_min, length_max})
-    if (!finite(x)) return Status::error(who + "a limit is not a finite number");
-  if (!hinge_axis.allFinite()) return Status::error(who + "hinge axis is not finite");
+    if (!finite(x)) return Status::error(who() + "a limit is not a finite number");
+  if (!hinge_axis.allFinite()) return Status::error(who() + "hinge axis is not finite");
   if (twist && (twist_min > twist_max || twist_min < -kPi - 1e-4f || twist_max > kPi + 1e-4f))
-    return Status::error(who + "twist min " + std::to_string(twist_min) + " > max " + std::to_string(twist_max) +
+    return Status::error(who() + "twist min " + std::to_string(twist_min) + " > max " + std::to_string(twist_max) +
                          " or outside [-pi, pi]");
   if (swing) {
     for (float x : {swing_pos_u, swing_neg_u, swing_pos_v, swing_neg_v})
-      if (x < 0 || x > kPi + 1e-4f) return Status::error(who + "swing angles must lie in [0, pi]");
+      if (x < 0 || x > kPi + 1e-4f) return Status::error(who() + "swing angles must lie in [0, pi]");
   }
   if (hinge) {
-    if (hinge_axis.norm() < 1e-6f) return Status::error(who + "hinge axis has zero length");
+    if (hinge_axis.norm() < 1e-6f) return Status::error(who() + "hinge axis has zero length");
     if (hinge_min > hinge_max || hinge_min < -kPi - 1e-4f || hinge_max > kPi + 1e-4f)
-      return Status::error(who + "hinge min " + std::to_string(hinge_min) + " > max " + std::to_string(hinge_max) +
+      return Status::error(who() + "hinge min " + std::to_string(hinge_min) + " > max " + std::to_string(hinge_max) +
                            " or outside [-pi, pi]");
   }
   if (length_min <= 0 || length_min > length_max)
-    return Status::error(who + "bone length scale needs 0 < min <= max (got " + std::to_string(length_min) + ", " +
+    return Status::error(who() + "bone length scale needs 0 < min <= max (got " + std::to_string(length_min) + ", " +
                          std::to_string(length_max) + ")");
   return Status::success();
 }
