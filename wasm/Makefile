@@ -19,9 +19,10 @@ UFBX_CFLAGS := -std=c99 -DUFBX_NO_SUBDIVISION -DUFBX_NO_TESSELLATION -DUFBX_NO_G
 EMXX ?= em++
 EMCC ?= emcc
 export NODE_PATH := /usr/share/nodejs
-# No -msimd128: clang 14 miscompiled an in-place row update with it at -O3 (found in preroll),
-# and Eigen 3.4 gets no WASM SIMD from it anyway (TOOLCHAIN.md, pitfall 7).
-WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -fno-exceptions
+# WASM SIMD with Eigen's vector paths on: -msse4.1 makes Emscripten define __SSE*__ and map the SSE
+# intrinsics Eigen uses onto WASM SIMD; compat/ holds what Eigen 3.4 needs besides (docs/toolchain.md).
+WASM_SIMD := -msimd128 -msse4.1 -isystem compat -include compat/eigen_wasm_simd.h
+WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -fno-exceptions $(WASM_SIMD)
 WASM_LINK := -O3 -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 \
              -sEXPORT_NAME=createRiglessCore -sINITIAL_MEMORY=33554432 -sTOTAL_STACK=1048576
 WASM_OUT := js/generated/rigless_core.mjs

@@ -1777,3 +1777,22 @@ val terrainPlaceClip(AssetHandle& out, const AssetHandle& input, int clip, const
 
 EMSCRIPTEN_BINDINGS(rigless_crowd) { emscripten::function("terrainPlaceClip", &terrainPlaceClip); }
 // ---- end of crowd placement ----------------------------------------------------------------
+
+// ---- build info ----------------------------------------------------------------------------
+// The build is for WASM SIMD (wasm/Makefile) and must give Eigen its vector paths there: a flag
+// change that silently drops them fails here, at compile time, instead of in a benchmark.
+#if defined(__wasm_simd128__) && !defined(EIGEN_VECTORIZE_SSE2)
+#error "WASM SIMD build without Eigen's vector paths (EIGEN_VECTORIZE_SSE2): see docs/toolchain.md"
+#endif
+namespace {
+// Eigen's name for the vector instruction sets it compiled to ("SSE, SSE2, ...": on WASM, the SSE
+// intrinsics Emscripten maps onto WASM SIMD), or "none".
+std::string simdInstructionSets() {
+#ifdef EIGEN_VECTORIZE
+  return Eigen::SimdInstructionSetsInUse();
+#else
+  return "none";
+#endif
+}
+}  // namespace
+EMSCRIPTEN_BINDINGS(rigless_build_info) { emscripten::function("simdInstructionSets", &simdInstructionSets); }

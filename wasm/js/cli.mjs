@@ -33,6 +33,8 @@ async function main(argv) {
     process.stdout.write(`${command.usage}\n`);
     return 0;
   }
+  const { hasWasmSimd, SIMD_MISSING } = await import('./simd.mjs');
+  if (!hasWasmSimd()) throw new CliError(SIMD_MISSING);
   const { loadCore } = await import('./core.mjs');
   return command.run(rest, makeContext(await loadCore()));
 }

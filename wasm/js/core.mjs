@@ -2,10 +2,12 @@
 // It loads the same rigless_core.wasm everywhere: in the browser the glue fetches it next to
 // itself; in Node we hand it the bytes (Emscripten 3.1.6 predates Node's global fetch).
 import createRiglessCore from './generated/rigless_core.mjs';
+import { hasWasmSimd, SIMD_MISSING } from './simd.mjs';
 
 const isNode = typeof process !== 'undefined' && !!process.versions?.node && typeof window === 'undefined';
 
 async function instantiate() {
+  if (!hasWasmSimd()) throw new Error(SIMD_MISSING);
   if (!isNode) return createRiglessCore();
   const { readFileSync } = await import(/* @vite-ignore */ 'node:fs');
   const wasmBinary = readFileSync(new URL('./generated/rigless_core.wasm', import.meta.url));
@@ -97,6 +99,11 @@ export class Core {
   sampleNames() {
     return this.#module.sampleNames();
   }
+  /** Eigen's vector instruction sets in this build ("SSE, SSE2, ..." on WASM SIMD), or "none". */
+  simdInstructionSets() {
+    return this.#module.simdInstructionSets();
+  }
+
   /** The input limits of the core (src/core/limits.h): { fileBytes, vertices, triangles, frames, joints, clipTransforms, accessorElements, linkChars }. */
   limits() {
     return this.#module.coreLimits();
