@@ -89,6 +89,27 @@ console.log(`\nload average (1, 5, 15 min) at the end ${load()}`);
 console.log(line(header));
 console.log(widths.map((w) => '-'.repeat(w)).join('  '));
 for (const t of table) console.log(line(t));
+// The speed targets (issue 16), read off this run's ratios and wall times; load average with them,
+// as other work on a shared machine slows the WASM and native rows alike but not the wall time.
+const targets = [
+  { what: 'forward kinematics, WASM / native', row: (r) => r.case.startsWith('fk ') && r.impl === 'rigless-wasm', value: (r) => r.vs_native, ok: (v) => v >= 0.6, goal: '>= 0.60x' },
+  { what: 'terrain adaptation, WASM / native', row: (r) => r.case.startsWith('terrain adapt ') && r.impl === 'rigless-wasm', value: (r) => r.vs_native, ok: (v) => v >= 0.8, goal: '>= 0.80x' },
+  { what: 'crowd wall time, WASM', row: (r) => r.case.startsWith('crowd ') && r.impl === 'rigless-wasm', value: (r) => r.wall_s, ok: (v) => v <= 6, goal: '<= 6 s', unit: ' s' },
+  // CPU time per agent-frame does not grow with the machine's load as the wall time does.
+  { what: 'crowd, WASM CPU µs per agent-frame', row: (r) => r.case.startsWith('crowd ') && r.impl === 'rigless-wasm', value: (r) => (1e6 * r.cpu_s) / r.agent_frames },
+  { what: 'crowd, native CPU µs per agent-frame', row: (r) => r.case.startsWith('crowd ') && r.impl === 'rigless-native', value: (r) => (1e6 * r.cpu_s) / r.agent_frames },
+  { what: 'terrain adaptation, WASM µs per frame', row: (r) => r.case.startsWith('terrain adapt ') && r.impl === 'rigless-wasm', value: (r) => 1e6 / r.ops_per_s },
+  { what: 'terrain adaptation, native µs per frame', row: (r) => r.case.startsWith('terrain adapt ') && r.impl === 'rigless-native', value: (r) => 1e6 / r.ops_per_s },
+];
+const checks = targets.map((t) => ({ ...t, r: rows.find(t.row) })).filter((t) => t.r && t.value(t.r) != null);
+if (checks.length) {
+  console.log(`\ntargets (load average ${load()}):`);
+  for (const t of checks) {
+    const v = t.value(t.r);
+    const shown = t.unit ? `${v.toFixed(2)}${t.unit}` : t.goal?.endsWith('x') ? `${v.toFixed(2)}x` : v.toFixed(1);
+    console.log(`  ${t.what.padEnd(44)} ${shown.padStart(8)}${t.goal ? `  (target ${t.goal}: ${t.ok(v) ? 'met' : 'NOT met'})` : ''}`);
+  }
+}
 if (jsonOut) {
   writeFileSync(jsonOut, JSON.stringify({ results: rows }, null, 2));
   console.log(`\nwrote ${jsonOut}`);

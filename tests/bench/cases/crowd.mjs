@@ -3,7 +3,8 @@
 // written) on the worker pool of `rigless adapt --agents` (one WASM core per worker, one worker
 // per core), against the native build of the same sources on as many threads. ops/s = agent-
 // frames per second per core over the wall time, which counts starting the workers, parsing the
-// clip and building the ground; error = the worst foot drift over a contact (m). Target: <= 30 s.
+// clip and building the ground; error = the worst foot drift over a contact (m). Target: <= 6 s
+// on 2 workers (issue 16).
 // The machine is shared: each row also keeps the CPU seconds of all threads (cpu_s) and the console
 // line the load average at the start, so a slow wall time under load can be told apart.
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -48,9 +49,9 @@ export async function run({ hasData, dataPath, runNative }) {
   if (native.failed) throw new Error(`crowd: ${native.failed} agents failed natively`);
 
   const name = `crowd ${agents.length} agents x ${frames} frames, ${file.split('/').pop()} over bumps (${crowd.triangles} triangles), agent-frames/s per core, ${workers} cores`;
-  console.log(`${name}: wall ${wasm.wall_s.toFixed(2)} s WASM (target <= 30 s; CPU ${wasm.cpu_s.toFixed(1)} s), ${native.wall_s.toFixed(2)} s native (CPU ${native.cpu_s.toFixed(1)} s); load average at start ${load.toFixed(2)}`);
+  console.log(`${name}: wall ${wasm.wall_s.toFixed(2)} s WASM (target <= 6 s; CPU ${wasm.cpu_s.toFixed(1)} s), ${native.wall_s.toFixed(2)} s native (CPU ${native.cpu_s.toFixed(1)} s); load average at start ${load.toFixed(2)}`);
   return [
-    { case: name, impl: 'rigless-wasm', ops_per_s: wasm.perCore, error: wasm.drift, wall_s: wasm.wall_s, cpu_s: wasm.cpu_s },
-    { case: name, impl: 'rigless-native', ops_per_s: native.agent_frames_per_s_per_core, error: native.max_drift, wall_s: native.wall_s, cpu_s: native.cpu_s },
+    { case: name, impl: 'rigless-wasm', ops_per_s: wasm.perCore, error: wasm.drift, wall_s: wasm.wall_s, cpu_s: wasm.cpu_s, agent_frames: agentFrames },
+    { case: name, impl: 'rigless-native', ops_per_s: native.agent_frames_per_s_per_core, error: native.max_drift, wall_s: native.wall_s, cpu_s: native.cpu_s, agent_frames: native.agent_frames },
   ];
 }
