@@ -22,7 +22,16 @@ export NODE_PATH := /usr/share/nodejs
 # WASM SIMD with Eigen's vector paths on: -msse4.1 makes Emscripten define __SSE*__ and map the SSE
 # intrinsics Eigen uses onto WASM SIMD; compat/ holds what Eigen 3.4 needs besides (docs/toolchain.md).
 WASM_SIMD := -msimd128 -msse4.1 -isystem compat -include compat/eigen_wasm_simd.h
-WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -fno-exceptions $(WASM_SIMD)
+WASM_FLAGS := $(CXXFLAGS_COMMON) -O3 -fno-exceptions
+# SIMD where the tests pass with it: with it on in src/preroll and src/samples the pre-roll tests
+# fail (10 of 46 in tests/unit/preroll*.test.mjs), so those, src/io and src/autorig (not verified
+# yet) stay scalar. Eigen's fixed-size types have one layout either way (no static alignment on
+# wasm32), so the two kinds of object link together.
+$(BUILD)/wasm/src/core/%.o: WASM_FLAGS += $(WASM_SIMD)
+$(BUILD)/wasm/src/ground/%.o: WASM_FLAGS += $(WASM_SIMD)
+$(BUILD)/wasm/src/ik/%.o: WASM_FLAGS += $(WASM_SIMD)
+$(BUILD)/wasm/src/terrain/%.o: WASM_FLAGS += $(WASM_SIMD)
+$(BUILD)/wasm/bindings/%.o: WASM_FLAGS += $(WASM_SIMD)
 WASM_LINK := -O3 -lembind -sMODULARIZE=1 -sEXPORT_ES6=1 -sENVIRONMENT=web,worker -sALLOW_MEMORY_GROWTH=1 \
              -sEXPORT_NAME=createRiglessCore -sINITIAL_MEMORY=33554432 -sTOTAL_STACK=1048576
 WASM_OUT := js/generated/rigless_core.mjs
