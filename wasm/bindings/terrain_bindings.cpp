@@ -3,6 +3,8 @@
 // AssetHandles; parameters cross as one object keyed by the names of wasm/js/params/terrain.mjs.
 #include <emscripten/bind.h>
 
+#include <cmath>
+
 #include <string>
 #include <type_traits>
 #include <vector>
