@@ -16,6 +16,7 @@ import { DISPLAY_SAMPLES, crowdGround } from './ground.mjs';
 import { boundsOf, crowdBounds, layoutCrowd } from './layout.mjs';
 import { createCrowdPanel } from './panel.mjs';
 import { runPool } from './pool.mjs';
+import { packMatrices } from './pose-pack.mjs';
 import { createProgress } from './progress.mjs';
 
 const WALK_MARGIN = 1; // metres of ground around each agent's root path
@@ -91,7 +92,10 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       type: 'setup', source: sourceMessage, clip: sourceClip, terrain: s.terrain, params: terrainParamsOf(s), placed: placed.preset,
       bounds, mesh: s.terrain.kind === 'mesh' ? meshGround.mesh() : null,
     };
-    const skeleton = { parents: character.info.parents, frames: clip.frames, figureHeight: character.info.figureHeight };
+    const rest = new Float32Array(J * 8);
+    packMatrices(asset.modelMatrices(s.clip, 0), rest, 0);
+    const meshes = character.info.meshes.map((_, i) => asset.mesh(i)).filter((m) => m.skinJoints && m.skinWeights && m.inverseBind);
+    const skeleton = { parents: character.info.parents, names: character.info.jointNames, frames: clip.frames, figureHeight: character.info.figureHeight, rest, meshes };
     return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p }, ground };
   }
 
@@ -135,16 +139,16 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
   /** Starts the pool on the agents not yet adapted. */
   function launch() {
     if (!plan || run?.status === 'running') return;
-    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.joints[i]);
+    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.has(i));
     const total = plan.agents.length;
     const r = { total, done: total - todo.length, failed: 0, status: 'running', seconds: 0, t0: performance.now(), workers: 0, firstError: '' };
     r.pool = runPool({
       setup: plan.setup, agents: plan.agents, todo,
       onResult(m) {
         const agent = plan.agents[m.index];
-        const frames = m.positions?.length / (plan.skeleton.parents.length * 3);
+        const frames = m.pose?.length / (plan.skeleton.parents.length * 8);
         if (m.type === 'agent' && frames === plan.skeleton.frames) {
-          drawing.setAgent(m.index, m.positions, (agent.heading * Math.PI) / 180, agent.offset);
+          drawing.setAgent(m.index, m.pose, agent.offset);
           r.done++;
           sinks[m.index] = m.metrics.maxSink;
         } else {
@@ -196,7 +200,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       groundView.set(r.ground.ground); // a copy of its triangles: the core's ground is not needed after
       if (!r.ground.shared) r.ground.ground.dispose(); // a shared one is the walk view's loaded ground
       plan = r.plan;
-      drawing = new CrowdDrawing(view.scene, plan.skeleton, plan.agents.length);
+      drawing = new CrowdDrawing(view.scene, view.renderer, plan.skeleton, plan.agents.length);
       ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
       sinks = new Array(plan.agents.length).fill(null);
       setVisible(visible);
@@ -252,14 +256,9 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     get numbers() {
       if (!plan) return null;
       const { total, done, failed, status, seconds, workers } = run ?? {};
-      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
+      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
-    joint(i, f, j) {
-      const p = drawing?.joints[i], J = plan?.skeleton.parents.length;
-      if (!p || !(j >= 0 && j < J && f >= 0 && f < plan.skeleton.frames)) return null;
-      const k = (f * J + j) * 3;
-      return [p[k], p[k + 1], p[k + 2]];
-    },
+    joint: (i, f, j) => drawing?.joint(i, f, j) ?? null,
   };
 }

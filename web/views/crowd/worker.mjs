@@ -1,17 +1,18 @@
 // One worker of the crowd pool: loads its own core, the clip and the crowd's ground once ('setup'),
 // then per 'agent' message places the clip (the core's placeClip, as `rigless adapt --agents`
-// does), adapts it and posts its joints in world space. Nothing here blocks the page; the pool
+// does), adapts it and posts its bones in world space. Nothing here blocks the page; the pool
 // cancels a run by terminating the workers.
 //
 // → { type: 'setup', source: { sample } | { bytes, name }, clip, terrain, params, placed, bounds,
 //     mesh: { positions, indices } | null }
 // ← { type: 'ready' } | { type: 'error', error }
 // → { type: 'agent', index, agent }
-// ← { type: 'agent', index, positions: Float32Array #frames*#J*3 (world), metrics, ms } | { type: 'failed', index, error }
+// ← { type: 'agent', index, pose: Float32Array #frames*#J*8 (world, pose-pack.mjs), metrics, ms } | { type: 'failed', index, error }
 import { loadCore } from '../../../wasm/js/core.mjs';
 import { placeClip } from '../../../wasm/js/crowd/place.mjs';
 import { adapt, analyse, groundFromAsset } from '../../../wasm/js/terrain.mjs';
 import { WORKER_SAMPLES, crowdGround } from './ground.mjs';
+import { packClip } from './pose-pack.mjs';
 
 let job = null; // { core, asset, clip, params, tags, ground }
 
@@ -59,10 +60,10 @@ function runAgent(index, { position: [x, z], heading }) {
   const r = adapt(core, placed.asset, ground, { params, tags });
   placed.asset.dispose();
   if (!r.ok) return { type: 'failed', index, error: r.error };
-  const positions = r.asset.modelPositions(0);
+  const pose = packClip(r.asset, 0, r.asset.info.clips[0].frames, r.asset.info.parents.length);
   r.asset.dispose();
   const { maxSink, maxDrift } = r.report.metrics;
-  return { type: 'agent', index, positions, metrics: { maxSink, maxDrift }, ms: performance.now() - t0 };
+  return { type: 'agent', index, pose, metrics: { maxSink, maxDrift }, ms: performance.now() - t0 };
 }
 
 self.onmessage = async ({ data: m }) => {
@@ -71,6 +72,6 @@ self.onmessage = async ({ data: m }) => {
     self.postMessage(r.ok ? { type: 'ready' } : { type: 'error', error: r.error });
   } else if (m.type === 'agent') {
     const out = job ? runAgent(m.index, m.agent) : { type: 'failed', index: m.index, error: 'the worker was not set up' };
-    self.postMessage(out, out.positions ? [out.positions.buffer] : []);
+    self.postMessage(out, out.pose ? [out.pose.buffer] : []);
   }
 };
