@@ -138,6 +138,22 @@ class AssetHandle {
     return to_js("Float32Array", model.empty() ? nullptr : model[0].data(), model.size() * 16);
   }
 
+  // #frames x #J x 16 floats: the model-space matrices of every frame of a clip, in one call.
+  val clipModelMatrices(int clip) const {
+    if (!has_clip(clip)) return val::null();
+    const Clip& c = asset_.clips[clip];
+    std::vector<float> out;
+    out.reserve(static_cast<size_t>(c.frame_count) * c.joint_count * 16);
+    std::vector<Transform> local;
+    std::vector<Mat4> model;
+    for (int f = 0; f < c.frame_count; ++f) {
+      c.sample(static_cast<float>(f), local);
+      local_to_model(asset_.skeleton, local, model);
+      for (const Mat4& m : model) out.insert(out.end(), m.data(), m.data() + 16);
+    }
+    return floats(out);
+  }
+
   // #frames x #J x 3 floats: model-space joint positions on every frame of a clip.
   val modelPositions(int clip) const {
     if (!has_clip(clip)) return val::null();
@@ -271,6 +287,7 @@ EMSCRIPTEN_BINDINGS(rigless_core) {
       .function("clipLocal", &AssetHandle::clipLocal)
       .function("modelMatrices", &AssetHandle::modelMatrices)
       .function("modelPositions", &AssetHandle::modelPositions)
+      .function("clipModelMatrices", &AssetHandle::clipModelMatrices)
       .function("fkThroughput", &AssetHandle::fkThroughput)
       .function("mesh", &AssetHandle::mesh)
       .function("exportAs", &AssetHandle::exportAs);

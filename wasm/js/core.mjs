@@ -51,6 +51,10 @@ export class Asset {
   modelMatrices(clip, frame) {
     return this.#handle.modelMatrices(clip, frame);
   }
+  /** Float32Array #frames*#J*16: modelMatrices of every frame of a clip, in one call. */
+  clipModelMatrices(clip = 0) {
+    return this.#handle.clipModelMatrices(clip);
+  }
   /** Float32Array #frames*#J*3 model-space joint positions. */
   modelPositions(clip = 0) {
     return this.#handle.modelPositions(clip);

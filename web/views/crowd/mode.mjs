@@ -18,9 +18,12 @@ import { createCrowdPanel } from './panel.mjs';
 import { runPool } from './pool.mjs';
 import { packMatrices } from './pose-pack.mjs';
 import { createProgress } from './progress.mjs';
+import { groundChange, strokesChanged } from './ground-change.mjs';
 
 const WALK_MARGIN = 1; // metres of ground around each agent's root path
 const RUN_DELAY_MS = 400; // a slider drag starts one run, when it rests
+const ARRIVAL_REDRAW_MS = 250;
+const PATH_MARGIN = 0.3; // m around an agent's joints whose ground its adaptation reads
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(0.6, 0.8, 1).normalize();
 const INPUTS = ['crowd', 'terrain', 'params', 'clip', 'content'];
@@ -55,6 +58,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     return ids.get(c);
   };
   const keyOf = (s) => JSON.stringify([characterId(source().character), s.clip, { ...s.terrain, brush: 0, show: 0 }, terrainParamsOf(s), s.crowd]);
+  const layoutKeyOf = (s) => JSON.stringify([characterId(source().character), s.clip, s.crowd]); // the same agents
 
   /** The layout, grounds and worker setup for a state → { ok, plan } or { ok: false, error }. */
   function makePlan(s, key) {
@@ -96,7 +100,8 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     packMatrices(asset.modelMatrices(s.clip, 0), rest, 0);
     const meshes = character.info.meshes.map((_, i) => asset.mesh(i)).filter((m) => m.skinJoints && m.skinWeights && m.inverseBind);
     const skeleton = { parents: character.info.parents, names: character.info.jointNames, frames: clip.frames, figureHeight: character.info.figureHeight, rest, meshes };
-    return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p }, ground };
+    const terrain = { ...s.terrain, brush: 0, show: 0 };
+    return { ok: true, plan: { key, layoutKey: layoutKeyOf(s), terrain, params: terrainParamsOf(s), agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p, ground, stale: new Set() } };
   }
 
   function redraw() {
@@ -115,6 +120,16 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       redrawQueued = false;
       redraw();
     });
+  };
+  // Agents arriving redraw the crowd at most this often: a software GPU draws on the workers' cores.
+  let lastArrival = 0, arrivalTimer = null;
+  const arrivalRedraw = () => {
+    if (arrivalTimer) return;
+    arrivalTimer = setTimeout(() => {
+      arrivalTimer = null;
+      lastArrival = performance.now();
+      queueRedraw();
+    }, Math.max(0, lastArrival + ARRIVAL_REDRAW_MS - performance.now()));
   };
   view.controls.addEventListener('change', queueRedraw); // the level of detail follows the camera
 
@@ -136,12 +151,35 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     redraw();
   }
 
-  /** Starts the pool on the agents not yet adapted. */
+  /**
+   * The agents of `previous` whose adapted pose the edit to `next` (same agents) makes stale: those
+   * whose path crosses where the ground changed, all of them when the adapt parameters or tags did.
+   */
+  function staleAfter(previous, next) {
+    const stale = new Set(previous.stale); // not adapted again since an earlier edit
+    const rest = (t) => JSON.stringify({ ...t, strokes: 0, tags: 0 });
+    const strokes = strokesChanged(previous.terrain.strokes, next.terrain.strokes);
+    let change = null;
+    if (JSON.stringify([previous.params, previous.terrain.tags]) === JSON.stringify([next.params, next.terrain.tags])) {
+      if (!previous.ground.shared && !next.ground.shared) change = groundChange(previous.ground.ground, next.ground.ground, next.bounds, strokes);
+      else if (rest(previous.terrain) === rest(next.terrain)) change = groundChange(null, null, next.bounds, strokes);
+    }
+    for (let i = 0; i < next.agents.length; ++i) {
+      const b = drawing.bounds[i];
+      if (!b) continue;
+      const padded = { x0: b.x0 - PATH_MARGIN, x1: b.x1 + PATH_MARGIN, z0: b.z0 - PATH_MARGIN, z1: b.z1 + PATH_MARGIN };
+      if (!change || change.crosses(padded)) stale.add(i);
+    }
+    next.changedCells = change ? change.cells : null;
+    return stale;
+  }
+
+  /** Starts the pool on the agents not yet adapted, and those an edit made stale. */
   function launch() {
     if (!plan || run?.status === 'running') return;
-    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.has(i));
+    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.has(i) || plan.stale.has(i));
     const total = plan.agents.length;
-    const r = { total, done: total - todo.length, failed: 0, status: 'running', seconds: 0, t0: performance.now(), workers: 0, firstError: '' };
+    const r = { total, todo: todo.length, done: total - todo.length, failed: 0, status: 'running', seconds: 0, t0: performance.now(), workers: 0, firstError: '' };
     r.pool = runPool({
       setup: plan.setup, agents: plan.agents, todo,
       onResult(m) {
@@ -149,6 +187,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         const frames = m.pose?.length / (plan.skeleton.parents.length * 8);
         if (m.type === 'agent' && frames === plan.skeleton.frames) {
           drawing.setAgent(m.index, m.pose, agent.offset);
+          plan.stale.delete(m.index);
           r.done++;
           sinks[m.index] = m.metrics.maxSink;
         } else {
@@ -157,7 +196,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         }
         r.seconds = (performance.now() - r.t0) / 1000;
         progress.update(r);
-        queueRedraw();
+        arrivalRedraw();
       },
     });
     r.workers = r.pool.size;
@@ -195,15 +234,22 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         return;
       }
       failedKey = '';
-      drawing?.dispose();
-      ghost?.dispose();
-      groundView.set(r.ground.ground); // a copy of its triangles: the core's ground is not needed after
-      if (!r.ground.shared) r.ground.ground.dispose(); // a shared one is the walk view's loaded ground
+      const previous = plan;
       plan = r.plan;
-      drawing = new CrowdDrawing(view.scene, view.renderer, plan.skeleton, plan.agents.length);
-      ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
-      sinks = new Array(plan.agents.length).fill(null);
-      setVisible(visible);
+      groundView.set(plan.ground.ground); // a copy of its triangles
+      // The same agents on an edited ground: they stay drawn, and only those the edit touches are
+      // adapted again, each replaced when its new pose arrives.
+      if (!again && previous && drawing && previous.layoutKey === plan.layoutKey) plan.stale = staleAfter(previous, plan);
+      else {
+        drawing?.dispose();
+        ghost?.dispose();
+        drawing = new CrowdDrawing(view.scene, view.renderer, plan.skeleton, plan.agents.length);
+        ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
+        sinks = new Array(plan.agents.length).fill(null);
+        setVisible(visible);
+      }
+      // The previous core ground was kept to compare with; a shared one is the walk view's loaded ground.
+      if (previous && !previous.ground.shared) previous.ground.ground.dispose();
     }
     launch();
   }
@@ -255,8 +301,8 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     /** The run in numbers, for the browser tests. */
     get numbers() {
       if (!plan) return null;
-      const { total, done, failed, status, seconds, workers } = run ?? {};
-      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
+      const { total, todo, done, failed, status, seconds, workers } = run ?? {};
+      return { total, todo, done, failed, status, seconds, workers, stale: plan.stale.size, changedCells: plan.changedCells ?? null, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
     joint: (i, f, j) => drawing?.joint(i, f, j) ?? null,

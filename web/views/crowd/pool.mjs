@@ -1,7 +1,8 @@
 // A pool of Web Workers (worker.mjs) adapting agents: every worker is set up once, then takes the
-// next agent each time it posts one. cancel() terminates the workers at once (an adapt in progress
+// next agent each time it posts one, with one more queued so it never waits for the page. cancel() terminates the workers at once (an adapt in progress
 // is synchronous WASM and cannot be interrupted any other way); what was posted before is kept.
 const MAX_WORKERS = 8;
+const QUEUED = 1; // agents posted to a worker ahead of the one it adapts
 
 /** Workers for `agents` agents: one per logical core (navigator.hardwareConcurrency), at most 8. */
 export const poolSize = (agents) => Math.max(1, Math.min(navigator.hardwareConcurrency || 2, MAX_WORKERS, agents));
@@ -47,6 +48,7 @@ export function runPool({ setup, agents, todo, onResult }) {
       finish({ cancelled: false, error: `a crowd worker failed: ${e.message || 'it could not start'}` });
     };
     w.postMessage(setup);
+    for (let k = 0; k < QUEUED; ++k) feed(w);
   }
   return { size, done, cancel: () => finish({ cancelled: true }) };
 }

@@ -8,26 +8,28 @@ export const FLOATS_PER_BONE = 4 * TEXELS_PER_BONE;
 export function packMatrices(m, out, at) {
   for (let j = 0; j < m.length / 16; ++j) {
     const b = j * 16, o = at + j * FLOATS_PER_BONE;
-    const sx = Math.hypot(m[b], m[b + 1], m[b + 2]) || 1, sy = Math.hypot(m[b + 4], m[b + 5], m[b + 6]) || 1, sz = Math.hypot(m[b + 8], m[b + 9], m[b + 10]) || 1;
+    const sx = Math.sqrt(m[b] * m[b] + m[b + 1] * m[b + 1] + m[b + 2] * m[b + 2]) || 1;
+    const sy = Math.sqrt(m[b + 4] * m[b + 4] + m[b + 5] * m[b + 5] + m[b + 6] * m[b + 6]) || 1;
+    const sz = Math.sqrt(m[b + 8] * m[b + 8] + m[b + 9] * m[b + 9] + m[b + 10] * m[b + 10]) || 1;
     const m11 = m[b] / sx, m21 = m[b + 1] / sx, m31 = m[b + 2] / sx;
     const m12 = m[b + 4] / sy, m22 = m[b + 5] / sy, m32 = m[b + 6] / sy;
     const m13 = m[b + 8] / sz, m23 = m[b + 9] / sz, m33 = m[b + 10] / sz;
     const trace = m11 + m22 + m33;
-    let x, y, z, w;
+    let x, y, z, w, s;
     if (trace > 0) {
-      const s = 0.5 / Math.sqrt(trace + 1);
-      [w, x, y, z] = [0.25 / s, (m32 - m23) * s, (m13 - m31) * s, (m21 - m12) * s];
+      s = 0.5 / Math.sqrt(trace + 1);
+      w = 0.25 / s; x = (m32 - m23) * s; y = (m13 - m31) * s; z = (m21 - m12) * s;
     } else if (m11 > m22 && m11 > m33) {
-      const s = 2 * Math.sqrt(1 + m11 - m22 - m33);
-      [w, x, y, z] = [(m32 - m23) / s, 0.25 * s, (m12 + m21) / s, (m13 + m31) / s];
+      s = 2 * Math.sqrt(1 + m11 - m22 - m33);
+      w = (m32 - m23) / s; x = 0.25 * s; y = (m12 + m21) / s; z = (m13 + m31) / s;
     } else if (m22 > m33) {
-      const s = 2 * Math.sqrt(1 + m22 - m11 - m33);
-      [w, x, y, z] = [(m13 - m31) / s, (m12 + m21) / s, 0.25 * s, (m23 + m32) / s];
+      s = 2 * Math.sqrt(1 + m22 - m11 - m33);
+      w = (m13 - m31) / s; x = (m12 + m21) / s; y = 0.25 * s; z = (m23 + m32) / s;
     } else {
-      const s = 2 * Math.sqrt(1 + m33 - m11 - m22);
-      [w, x, y, z] = [(m21 - m12) / s, (m13 + m31) / s, (m23 + m32) / s, 0.25 * s];
+      s = 2 * Math.sqrt(1 + m33 - m11 - m22);
+      w = (m21 - m12) / s; x = (m13 + m31) / s; y = (m23 + m32) / s; z = 0.25 * s;
     }
-    const n = Math.hypot(x, y, z, w) || 1;
+    const n = Math.sqrt(x * x + y * y + z * z + w * w) || 1;
     out[o] = m[b + 12];
     out[o + 1] = m[b + 13];
     out[o + 2] = m[b + 14];
@@ -40,9 +42,10 @@ export function packMatrices(m, out, at) {
 }
 
 /** Every frame of clip `clip` of an asset (wasm/js/core.mjs) → Float32Array #frames*#J*8. */
-export function packClip(asset, clip, frames, joints) {
-  const out = new Float32Array(frames * joints * FLOATS_PER_BONE);
-  for (let f = 0; f < frames; ++f) packMatrices(asset.modelMatrices(clip, f), out, f * joints * FLOATS_PER_BONE);
+export function packClip(asset, clip) {
+  const m = asset.clipModelMatrices(clip);
+  const out = new Float32Array((m.length / 16) * FLOATS_PER_BONE);
+  packMatrices(m, out, 0);
   return out;
 }
 

@@ -60,17 +60,21 @@ function runAgent(index, { position: [x, z], heading }) {
   const r = adapt(core, placed.asset, ground, { params, tags });
   placed.asset.dispose();
   if (!r.ok) return { type: 'failed', index, error: r.error };
-  const pose = packClip(r.asset, 0, r.asset.info.clips[0].frames, r.asset.info.parents.length);
+  const pose = packClip(r.asset, 0);
   r.asset.dispose();
   const { maxSink, maxDrift } = r.report.metrics;
   return { type: 'agent', index, pose, metrics: { maxSink, maxDrift }, ms: performance.now() - t0 };
 }
 
+let settingUp = Promise.resolve(); // agents posted while the setup loads wait for it
+
 self.onmessage = async ({ data: m }) => {
   if (m.type === 'setup') {
-    const r = await setup(m).catch((e) => ({ ok: false, error: String(e?.message ?? e) }));
+    settingUp = setup(m).catch((e) => ({ ok: false, error: String(e?.message ?? e) }));
+    const r = await settingUp;
     self.postMessage(r.ok ? { type: 'ready' } : { type: 'error', error: r.error });
   } else if (m.type === 'agent') {
+    await settingUp;
     const out = job ? runAgent(m.index, m.agent) : { type: 'failed', index: m.index, error: 'the worker was not set up' };
     self.postMessage(out, out.pose ? [out.pose.buffer] : []);
   }
