@@ -1,6 +1,6 @@
 // The crowd mode in Chromium (issue 7): copies of the built-in walk adapted onto the walk view's
-// stairs in a pool of Web Workers, drawn with level of detail. Numbers come from the page's run
-// (window.__rigless.crowd), pictures from the canvas.
+// stairs in a pool of Web Workers, drawn as skinned characters with level of detail. Numbers come
+// from the page's run (window.__rigless.crowd), pictures from the canvas.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
 import { defaultState, encodeState } from '../../web/app/state.mjs';
@@ -33,7 +33,7 @@ describe('crowd mode', () => {
     expect(r.workers).toBeGreaterThanOrEqual(1);
     expect(await page.locator('#crowd-bar').getAttribute('aria-valuenow')).toBe('100');
     expect(await page.locator('#crowd-progress').innerText()).toContain('50 / 50 agents');
-    // Level of detail: the nearest agents as bones, the others as boxes, every agent once.
+    // Level of detail: the nearest agents as the mannequin, the others as capsule bodies, every agent once.
     expect(r.instances.near + r.instances.far).toBe(50);
     expect(r.instances.near).toBeGreaterThan(0);
     expect(r.instances.far).toBeGreaterThan(0);

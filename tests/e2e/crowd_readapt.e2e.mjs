@@ -53,13 +53,14 @@ describe('crowd: a ground edit re-adapts the agents it touches', () => {
     expect(moved[3] && moved[40]).toBe(true);
     expect(moved.filter(Boolean).length).toBeLessThanOrEqual(r.todo);
     // The same link from scratch: every agent, re-adapted or kept, is what a full run gives.
-    const fresh = await openPage(browser, inject('baseUrl') + (await page.evaluate(() => location.hash)));
+    const link = await page.evaluate(() => location.hash);
+    await page.close();
+    const fresh = await openPage(browser, inject('baseUrl') + link);
     await finished(fresh.page);
     expect((await run(fresh.page)).todo).toBe(64);
     const scratch = await allJoints(fresh.page);
     const gaps = scratch.map((p, i) => maxGap(p, after[i]));
     expect(Math.max(...gaps)).toBeLessThan(1e-5);
     await fresh.page.close();
-    await page.close();
   }, 600_000);
 });

@@ -57,7 +57,6 @@ export class CrowdDrawing {
     const { width, rows, stored, stride } = this.layout;
     this.poses = new Array(capacity).fill(null); // Float32Array #frames*#J*8 per agent (pose-pack.mjs)
     this.offsets = new Int32Array(capacity);
-    this.bounds = new Array(capacity).fill(null); // xz bounds of every joint on every frame
     this.near = []; // agent indices drawn with the full mesh
     this.far = [];
     this.solo = -1; // tests: ≥ 0 draws that agent alone, with the full mesh
@@ -106,13 +105,22 @@ export class CrowdDrawing {
     this.renderer.copyTextureToTexture(source, this.poseTexture, null, new THREE.Vector2(0, index * rows));
     this.poses[index] = pose;
     this.offsets[index] = offset;
-    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-    for (let i = 0; i < pose.length; i += FLOATS_PER_BONE) {
-      x0 = Math.min(x0, pose[i]); x1 = Math.max(x1, pose[i]);
-      z0 = Math.min(z0, pose[i + 2]); z1 = Math.max(z1, pose[i + 2]);
-    }
-    this.bounds[index] = { x0, x1, z0, z1 };
     this.listed = null; // the level of detail lists are rewritten on the next update
+  }
+
+  /** Whether `crosses(box)` holds for the xz bounds of agent i's joints on some frame, padded by margin. */
+  pathCrosses(i, crosses, margin) {
+    const p = this.poses[i], J = this.parents.length;
+    if (!p) return false;
+    for (let f = 0; f < this.frames; ++f) {
+      let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+      for (let k = f * J * FLOATS_PER_BONE, end = k + J * FLOATS_PER_BONE; k < end; k += FLOATS_PER_BONE) {
+        x0 = Math.min(x0, p[k]); x1 = Math.max(x1, p[k]);
+        z0 = Math.min(z0, p[k + 2]); z1 = Math.max(z1, p[k + 2]);
+      }
+      if (crosses({ x0: x0 - margin, x1: x1 + margin, z0: z0 - margin, z1: z1 + margin })) return true;
+    }
+    return false;
   }
 
   has(index) {

@@ -1,5 +1,5 @@
-// The ghost of the original in the crowd: for each agent drawn with bones (the nearest), the input
-// clip as translucent lines, placed as the core's placeClip places it (layout.mjs agentPoint: turned
+// The ghost of the original in the crowd: for each agent drawn with the full mesh (the nearest),
+// the input clip as translucent lines, placed as the core's placeClip places it (layout.mjs agentPoint: turned
 // about the walk's start and moved to the agent) but not adapted, so the ground's effect shows as
 // the gap between the ghost and the agent.
 import * as THREE from 'three';

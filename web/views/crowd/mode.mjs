@@ -1,7 +1,9 @@
 // The page's crowd mode (issue 7): up to 1,000 copies of the shown clip spread by a seeded layout
 // (state.crowd), each adapted onto the walk view's ground (state.terrain) in a pool of Web Workers,
-// drawn with level of detail (draw.mjs). A run shows its progress and can be cancelled; the agents
-// done so far stay. A failed plan (bad ground, no clip) keeps the previous crowd.
+// drawn as GPU-skinned characters with level of detail (draw.mjs). A run shows its progress and can
+// be cancelled; the agents done so far stay. A ground edit re-adapts only the agents whose paths
+// cross the change (ground-change.mjs), the newest edit cancelling a run still going. A failed plan
+// (bad ground, no clip) keeps the previous crowd.
 import * as THREE from 'three';
 import { placeClip } from '../../../wasm/js/crowd/place.mjs';
 import { placePreset } from '../../../wasm/js/terrain.mjs';
@@ -23,7 +25,7 @@ import { groundChange, strokesChanged } from './ground-change.mjs';
 const WALK_MARGIN = 1; // metres of ground around each agent's root path
 const RUN_DELAY_MS = 400; // a slider drag starts one run, when it rests
 const ARRIVAL_REDRAW_MS = 250;
-const PATH_MARGIN = 0.3; // m around an agent's joints whose ground its adaptation reads
+const PATH_MARGIN = 0.3; // m around an agent's joints on a frame: the ground its adaptation reads
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(0.6, 0.8, 1).normalize();
 const INPUTS = ['crowd', 'terrain', 'params', 'clip', 'content'];
@@ -153,7 +155,8 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
 
   /**
    * The agents of `previous` whose adapted pose the edit to `next` (same agents) makes stale: those
-   * whose path crosses where the ground changed, all of them when the adapt parameters or tags did.
+   * whose joints on some frame (their xz bounds, padded) cross where the ground changed; all of them
+   * when the adapt parameters or tags changed.
    */
   function staleAfter(previous, next) {
     const stale = new Set(previous.stale); // not adapted again since an earlier edit
@@ -164,12 +167,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       if (!previous.ground.shared && !next.ground.shared) change = groundChange(previous.ground.ground, next.ground.ground, next.bounds, strokes);
       else if (rest(previous.terrain) === rest(next.terrain)) change = groundChange(null, null, next.bounds, strokes);
     }
-    for (let i = 0; i < next.agents.length; ++i) {
-      const b = drawing.bounds[i];
-      if (!b) continue;
-      const padded = { x0: b.x0 - PATH_MARGIN, x1: b.x1 + PATH_MARGIN, z0: b.z0 - PATH_MARGIN, z1: b.z1 + PATH_MARGIN };
-      if (!change || change.crosses(padded)) stale.add(i);
-    }
+    for (let i = 0; i < next.agents.length; ++i) if (drawing.has(i) && (!change || drawing.pathCrosses(i, change.crosses, PATH_MARGIN))) stale.add(i);
     next.changedCells = change ? change.cells : null;
     return stale;
   }

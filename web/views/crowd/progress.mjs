@@ -1,5 +1,5 @@
-// The crowd run's progress bar: agents done of all, the time taken, Cancel while it runs and
-// Resume once it was cancelled with agents left.
+// The crowd run's progress bar: agents done of all (and how many an edit re-adapts), the time
+// taken, Cancel while it runs and Resume once it was cancelled with agents left.
 import './crowd.css';
 
 /** overlay: the element it goes in; actions: { cancel(), resume() }. Returns { update(run), setVisible(bool) }. */
@@ -20,7 +20,7 @@ export function createProgress(overlay, actions) {
   resume.addEventListener('click', actions.resume);
   let visible = false;
   return {
-    /** run: { total, done, failed, status: 'running'|'done'|'cancelled'|'failed', seconds, workers } */
+    /** run: { total, todo (adapted in this run), done, failed, status: 'running'|'done'|'cancelled'|'failed', seconds, workers } */
     update(run) {
       root.hidden = !visible || !run;
       if (!run) return;
@@ -30,7 +30,8 @@ export function createProgress(overlay, actions) {
       fill.style.width = `${percent}%`;
       const failed = run.failed ? `, ${run.failed} failed` : '';
       const when = run.status === 'running' ? `${run.workers} workers` : run.status;
-      count.textContent = `${run.done} / ${run.total} agents${failed} · ${run.seconds.toFixed(1)} s · ${when}`;
+      const again = run.todo < run.total ? ` (${run.todo} on the edit)` : ''; // the others kept their poses
+      count.textContent = `${run.done} / ${run.total} agents${again}${failed} · ${run.seconds.toFixed(1)} s · ${when}`;
       cancel.disabled = run.status !== 'running';
       resume.hidden = !(run.status === 'cancelled' && run.done + run.failed < run.total);
     },
