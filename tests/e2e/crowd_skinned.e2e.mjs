@@ -101,7 +101,8 @@ describe('crowd drawn as skinned characters', () => {
     await finished(page, 600_000);
     expect(await errors(page), logs.join('\n')).toEqual([]);
     const r = await run(page);
-    console.log(`crowd: 1000 agents × 121 frames adapted in ${r.seconds.toFixed(1)} s on ${r.workers} workers (load average ${load()})`);
+    console.log(`crowd: 1000 agents × 121 frames adapted in ${r.seconds.toFixed(1)} s on ${r.workers} workers ` +
+      `(the agents' adapt time summed: ${r.workSeconds.toFixed(1)} s; load average ${load()})`);
     expect(r).toMatchObject({ total: 1000, done: 1000, failed: 0, drawn: 1000 });
     // Every agent drawn once, the near ones with the mannequin, the rest with capsule bodies.
     expect(r.instances.near + r.instances.far).toBe(1000);
@@ -124,19 +125,20 @@ describe('crowd drawn as skinned characters', () => {
     expect(scene.calls).toBe(r.drawCalls);
     const frameMs = await page.evaluate(() => {
       const { view } = window.rigless, gl = view.renderer.getContext(), t0 = performance.now();
-      for (let k = 0; k < 5; ++k) view.render();
+      view.render();
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4)); // waits for the GPU
-      return (performance.now() - t0) / 5;
+      return performance.now() - t0;
     });
     console.log(`crowd: drawing the whole frame takes ${frameMs.toFixed(1)} ms in this Chromium's GPU (SwiftShader: the CPU)`);
     expect(scene.meshes.find((m) => m.name === 'crowd near').vertices).toBe(6002); // the mannequin
-    // Posing cost on the page's thread: the drawing's update (level of detail, frame uniform) per frame.
-    const costs = await page.evaluate(async () => {
-      const out = [];
+    // Posing cost on the page's thread: the drawing's update (level of detail, frame uniform) per
+    // frame, without the GPU's drawing.
+    const costs = await page.evaluate(() => {
+      const { view, store } = window.rigless, drawing = view.scene.getObjectByName('crowd').userData.drawing, out = [];
       for (let f = 0; f < 60; ++f) {
-        window.rigless.store.set({ frame: f + 0.5 });
-        await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
-        out.push(__rigless.crowd.poseMs);
+        const t0 = performance.now();
+        drawing.update(view.camera, f + 0.5, store.get().loop);
+        out.push(performance.now() - t0);
       }
       return out.sort((a, b) => a - b);
     });

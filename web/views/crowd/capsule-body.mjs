@@ -7,10 +7,11 @@ import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 
 /**
  * rest: { p(j) → [x, y, z], q(j) → [x, y, z, w] } world position and rotation of each joint in one
- * pose; parents: #J; names: #J; height: the figure's; detail: radial segments (≥ 3).
+ * pose; parents: #J; names: #J; height: the figure's; detail: radial segments (≥ 3); minBone:
+ * bones shorter than this fraction of the height get no capsule.
  * Returns a BufferGeometry with position, normal, index, skinIndex, skinWeight (vec4 each).
  */
-export function capsuleBody({ rest, parents, names, height, detail }) {
+export function capsuleBody({ rest, parents, names, height, detail, minBone = 0.01 }) {
   const parts = [];
   const hasChild = new Set(parents.filter((p) => p >= 0));
   const yAxis = new THREE.Vector3(0, 1, 0);
@@ -34,7 +35,7 @@ export function capsuleBody({ rest, parents, names, height, detail }) {
     if (p < 0) return;
     const d = local(p, rest.p(j));
     const length = d.length();
-    if (length < 0.01 * height) return;
+    if (length < minBone * height) return;
     const radius = THREE.MathUtils.clamp(0.2 * length, 0.022 * height, 0.06 * height);
     const g = new THREE.CapsuleGeometry(radius, Math.max(1e-4, length - radius), Math.max(1, detail >> 2), detail);
     g.translate(0, length / 2, 0);

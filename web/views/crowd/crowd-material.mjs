@@ -2,8 +2,8 @@
 // texture (pose-texture.mjs) instead of a THREE.Skeleton. Per instance: the agent's slot in the
 // texture, its start offset (frames) and its colour; per frame the page sets only `crowdFrame`.
 // The shader picks the agent's clip frame as layout.mjs agentFrame does, blends the two stored
-// frames around it (position lerp, rotation nlerp: pose-pack.mjs poseAt) and multiplies by the
-// mesh's inverse bind matrices (a texture of #J*4 texels).
+// frames around it (position lerp, rotation nlerp: pose-pack.mjs poseAt; far agents take the frame
+// below) and multiplies by the mesh's inverse bind matrices (a texture of #J*4 texels).
 import * as THREE from 'three';
 
 const PARS = /* glsl */ `
@@ -34,9 +34,13 @@ mat4 crowdBone(int slot, int k0, int k1, float t, int j) {
     xy - wz, 1.0 - (xx + zz), yz + wx, 0.0,
     xz + wy, yz - wx, 1.0 - (xx + yy), 0.0,
     p, 1.0);
+#ifdef CROWD_RIGID
+  return world;
+#else
   mat4 bind = mat4(texelFetch(crowdBind, ivec2(j * 4, 0), 0), texelFetch(crowdBind, ivec2(j * 4 + 1, 0), 0),
                    texelFetch(crowdBind, ivec2(j * 4 + 2, 0), 0), texelFetch(crowdBind, ivec2(j * 4 + 3, 0), 0));
   return world * bind;
+#endif
 }
 `;
 
@@ -48,16 +52,28 @@ const SKIN_BASE = /* glsl */ `
   float crowdS = crowdF / float(crowdStride);
   int crowdK0 = min(int(floor(crowdS)), crowdStored - 1), crowdK1 = min(crowdK0 + 1, crowdStored - 1);
   float crowdT = crowdS - floor(crowdS);
-  mat4 crowdSkin = mat4(0.0);
-  for (int i = 0; i < 4; ++i) {
-    float w = skinWeight[i];
-    if (w > 0.0) crowdSkin += w * crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex[i] + 0.5));
-  }
+#ifndef CROWD_BLEND
+  crowdT = 0.0; // the nearest stored frame below: far agents, half the texture reads
+  crowdK1 = crowdK0;
+#endif
+#ifdef CROWD_RIGID
+  mat4 crowdSkin = crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex.x + 0.5));
+#else
+  mat4 crowdSkin = skinWeight.x * crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex.x + 0.5));
+  if (skinWeight.y > 0.0) crowdSkin += skinWeight.y * crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex.y + 0.5));
+  if (skinWeight.z > 0.0) crowdSkin += skinWeight.z * crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex.z + 0.5));
+  if (skinWeight.w > 0.0) crowdSkin += skinWeight.w * crowdBone(crowdSlot, crowdK0, crowdK1, crowdT, int(skinIndex.w + 0.5));
+#endif
 `;
 
-/** uniforms: shared { crowdPose, crowdFrame, … } objects (the drawing's); bind: this mesh's DataTexture. */
-export function crowdMaterial(uniforms, bind) {
+/**
+ * uniforms: shared { crowdPose, crowdFrame, … } objects (the drawing's); bind: this mesh's DataTexture;
+ * rigid: every vertex on one joint with an identity inverse bind (the capsule bodies); blend: between
+ * frames (the near agents) rather than the stored frame below.
+ */
+export function crowdMaterial(uniforms, bind, { rigid, blend }) {
   const material = new THREE.MeshLambertMaterial({ side: THREE.DoubleSide });
+  material.defines = { ...(rigid && { CROWD_RIGID: '' }), ...(blend && { CROWD_BLEND: '' }) };
   material.onBeforeCompile = (shader) => {
     Object.assign(shader.uniforms, uniforms, { crowdBind: { value: bind } });
     shader.vertexShader = shader.vertexShader
@@ -69,7 +85,7 @@ export function crowdMaterial(uniforms, bind) {
       .replace('#include <common>', '#include <common>\nvarying vec3 vAgentColour;')
       .replace('#include <color_fragment>', 'diffuseColor.rgb *= vAgentColour;');
   };
-  material.customProgramCacheKey = () => 'rigless-crowd';
+  material.customProgramCacheKey = () => `rigless-crowd${rigid ? '-rigid' : ''}${blend ? '-blend' : ''}`;
   return material;
 }
 

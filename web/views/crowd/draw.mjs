@@ -9,10 +9,11 @@ import { bindTexture, crowdMaterial } from './crowd-material.mjs';
 import { agentFrame, unitRandom } from './layout.mjs';
 import { FLOATS_PER_BONE, TEXELS_PER_BONE, poseAt } from './pose-pack.mjs';
 
-export const NEAR_AGENTS = 40; // at most this many agents get the full mesh…
+export const NEAR_AGENTS = 24; // at most this many agents get the full mesh…
 const NEAR_HEIGHTS = 20; // … and only within this many figure heights of the camera
 const MAX_TEXELS = 16 * 2 ** 20; // 256 MB of bone texture at most: longer clips store every n-th frame
-const NEAR_DETAIL = 12, FAR_DETAIL = 5; // capsule segments round
+const NEAR_DETAIL = 12, FAR_DETAIL = 4; // capsule segments round
+const FAR_MIN_BONE = 0.06; // × figure height: shorter bones (fingers, toe ends) have no far capsule
 
 const agentColour = (i) => new THREE.Color().setHSL(0.55 + 0.3 * unitRandom(7, i, 0), 0.35, 0.55 + 0.15 * unitRandom(7, i, 1));
 
@@ -70,17 +71,17 @@ export class CrowdDrawing {
       crowdJoints: { value: J }, crowdWidth: { value: width }, crowdRows: { value: rows }, crowdStored: { value: stored }, crowdStride: { value: stride },
     };
     const restPose = { p: (j) => [0, 1, 2].map((k) => rest[j * FLOATS_PER_BONE + k]), q: (j) => [4, 5, 6, 7].map((k) => rest[j * FLOATS_PER_BONE + k]) };
-    const body = (detail) => capsuleBody({ rest: restPose, parents, names, height: this.size, detail });
-    const nearParts = meshes.length ? meshes.map((m) => ({ geometry: meshGeometry(m), inverseBind: m.inverseBind })) : [{ geometry: body(NEAR_DETAIL), inverseBind: null }];
+    const body = (detail, minBone) => capsuleBody({ rest: restPose, parents, names, height: this.size, detail, minBone });
+    const nearParts = meshes.length ? meshes.map((m) => ({ geometry: meshGeometry(m), inverseBind: m.inverseBind })) : [{ geometry: body(NEAR_DETAIL, 0.01), inverseBind: null }];
     this.group = new THREE.Group();
     this.group.name = 'crowd';
     this.group.userData.drawing = this; // the browser tests' way in (solo, cpuSkin)
-    this.nearMeshes = nearParts.map((p) => this.#instanced(p.geometry, p.inverseBind, 'crowd near'));
-    this.farMeshes = [this.#instanced(body(FAR_DETAIL), null, 'crowd far')];
+    this.nearMeshes = nearParts.map((p) => this.#instanced(p.geometry, p.inverseBind, 'crowd near', true));
+    this.farMeshes = [this.#instanced(body(FAR_DETAIL, FAR_MIN_BONE), null, 'crowd far', false)];
     scene.add(this.group);
   }
 
-  #instanced(base, inverseBind, name) {
+  #instanced(base, inverseBind, name, blend) {
     const g = new THREE.InstancedBufferGeometry();
     g.index = base.index;
     for (const k of ['position', 'normal', 'skinIndex', 'skinWeight']) g.setAttribute(k, base.attributes[k]);
@@ -88,7 +89,7 @@ export class CrowdDrawing {
       g.setAttribute(k, new THREE.InstancedBufferAttribute(new Float32Array(this.capacity * n), n).setUsage(THREE.DynamicDrawUsage));
     g.instanceCount = 0;
     const bind = bindTexture(inverseBind, this.parents.length);
-    const mesh = new THREE.Mesh(g, crowdMaterial(this.uniforms, bind));
+    const mesh = new THREE.Mesh(g, crowdMaterial(this.uniforms, bind, { rigid: !inverseBind, blend }));
     mesh.userData.bind = bind;
     mesh.name = name;
     mesh.frustumCulled = false; // the instances are placed by the shader

@@ -24,7 +24,7 @@ import { groundChange, strokesChanged } from './ground-change.mjs';
 
 const WALK_MARGIN = 1; // metres of ground around each agent's root path
 const RUN_DELAY_MS = 400; // a slider drag starts one run, when it rests
-const ARRIVAL_REDRAW_MS = 250;
+const ARRIVAL_REDRAW_MS = 1000;
 const PATH_MARGIN = 0.3; // m around an agent's joints on a frame: the ground its adaptation reads
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(0.6, 0.8, 1).normalize();
@@ -44,7 +44,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
   let plan = null; // { key, agents, bounds, setup, skeleton, clipPath, clip } of the crowd shown
   let drawing = null;
   let ghost = null; // CrowdGhost of the plan: the input clip over the near agents
-  let run = null; // { total, done, failed, status, seconds, workers, pool, firstError }
+  let run = null; // { total, todo, done, failed, status, seconds, workSeconds (the agents' adapt time summed), workers, pool, firstError }
   let failedKey = '';
   let timer = null;
   let visible = false;
@@ -177,7 +177,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     if (!plan || run?.status === 'running') return;
     const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.has(i) || plan.stale.has(i));
     const total = plan.agents.length;
-    const r = { total, todo: todo.length, done: total - todo.length, failed: 0, status: 'running', seconds: 0, t0: performance.now(), workers: 0, firstError: '' };
+    const r = { total, todo: todo.length, done: total - todo.length, failed: 0, status: 'running', seconds: 0, workSeconds: 0, t0: performance.now(), workers: 0, firstError: '' };
     r.pool = runPool({
       setup: plan.setup, agents: plan.agents, todo,
       onResult(m) {
@@ -186,6 +186,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         if (m.type === 'agent' && frames === plan.skeleton.frames) {
           drawing.setAgent(m.index, m.pose, agent.offset);
           plan.stale.delete(m.index);
+          r.workSeconds += m.ms / 1000;
           r.done++;
           sinks[m.index] = m.metrics.maxSink;
         } else {
@@ -299,8 +300,8 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     /** The run in numbers, for the browser tests. */
     get numbers() {
       if (!plan) return null;
-      const { total, todo, done, failed, status, seconds, workers } = run ?? {};
-      return { total, todo, done, failed, status, seconds, workers, stale: plan.stale.size, changedCells: plan.changedCells ?? null, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
+      const { total, todo, done, failed, status, seconds, workSeconds, workers } = run ?? {};
+      return { total, todo, done, failed, status, seconds, workSeconds, workers, stale: plan.stale.size, changedCells: plan.changedCells ?? null, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
     joint: (i, f, j) => drawing?.joint(i, f, j) ?? null,
