@@ -27,6 +27,7 @@ class AssetHandle {
   emscripten::val modelMatrices(int clip, float frame) const;
   // #frames x #J x 3 floats: model-space joint positions on every frame of a clip.
   emscripten::val modelPositions(int clip) const;
+  emscripten::val clipModelMatrices(int clip) const;
   // Runs FK over every frame `repeats` times; returns the number of joint transforms computed
   // (used by the benchmark to time the core without JS copies).
   double fkThroughput(int clip, int repeats) const;

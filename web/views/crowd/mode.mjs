@@ -1,7 +1,9 @@
 // The page's crowd mode (issue 7): up to 1,000 copies of the shown clip spread by a seeded layout
 // (state.crowd), each adapted onto the walk view's ground (state.terrain) in a pool of Web Workers,
-// drawn with level of detail (draw.mjs). A run shows its progress and can be cancelled; the agents
-// done so far stay. A failed plan (bad ground, no clip) keeps the previous crowd.
+// drawn as GPU-skinned characters with level of detail (draw.mjs). A run shows its progress and can
+// be cancelled; the agents done so far stay. A ground edit re-adapts only the agents whose paths
+// cross the change (ground-change.mjs), the newest edit cancelling a run still going. A failed plan
+// (bad ground, no clip) keeps the previous crowd.
 import * as THREE from 'three';
 import { placeClip } from '../../../wasm/js/crowd/place.mjs';
 import { placePreset } from '../../../wasm/js/terrain.mjs';
@@ -16,10 +18,14 @@ import { DISPLAY_SAMPLES, crowdGround } from './ground.mjs';
 import { boundsOf, crowdBounds, layoutCrowd } from './layout.mjs';
 import { createCrowdPanel } from './panel.mjs';
 import { runPool } from './pool.mjs';
+import { packMatrices } from './pose-pack.mjs';
 import { createProgress } from './progress.mjs';
+import { groundChange, strokesChanged } from './ground-change.mjs';
 
 const WALK_MARGIN = 1; // metres of ground around each agent's root path
 const RUN_DELAY_MS = 400; // a slider drag starts one run, when it rests
+const ARRIVAL_REDRAW_MS = 1000;
+const PATH_MARGIN = 0.3; // m around an agent's joints on a frame: the ground its adaptation reads
 const FOV = 40; // as the walk view's camera
 const VIEW_DIRECTION = new THREE.Vector3(0.6, 0.8, 1).normalize();
 const INPUTS = ['crowd', 'terrain', 'params', 'clip', 'content'];
@@ -38,7 +44,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
   let plan = null; // { key, agents, bounds, setup, skeleton, clipPath, clip } of the crowd shown
   let drawing = null;
   let ghost = null; // CrowdGhost of the plan: the input clip over the near agents
-  let run = null; // { total, done, failed, status, seconds, workers, pool, firstError }
+  let run = null; // { total, todo, done, failed, status, seconds, workSeconds (the agents' adapt time summed), workers, pool, firstError }
   let failedKey = '';
   let timer = null;
   let visible = false;
@@ -54,6 +60,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     return ids.get(c);
   };
   const keyOf = (s) => JSON.stringify([characterId(source().character), s.clip, { ...s.terrain, brush: 0, show: 0 }, terrainParamsOf(s), s.crowd]);
+  const layoutKeyOf = (s) => JSON.stringify([characterId(source().character), s.clip, s.crowd]); // the same agents
 
   /** The layout, grounds and worker setup for a state → { ok, plan } or { ok: false, error }. */
   function makePlan(s, key) {
@@ -91,8 +98,12 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       type: 'setup', source: sourceMessage, clip: sourceClip, terrain: s.terrain, params: terrainParamsOf(s), placed: placed.preset,
       bounds, mesh: s.terrain.kind === 'mesh' ? meshGround.mesh() : null,
     };
-    const skeleton = { parents: character.info.parents, frames: clip.frames, figureHeight: character.info.figureHeight };
-    return { ok: true, plan: { key, agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p }, ground };
+    const rest = new Float32Array(J * 8);
+    packMatrices(asset.modelMatrices(s.clip, 0), rest, 0);
+    const meshes = character.info.meshes.map((_, i) => asset.mesh(i)).filter((m) => m.skinJoints && m.skinWeights && m.inverseBind);
+    const skeleton = { parents: character.info.parents, names: character.info.jointNames, frames: clip.frames, figureHeight: character.info.figureHeight, rest, meshes };
+    const terrain = { ...s.terrain, brush: 0, show: 0 };
+    return { ok: true, plan: { key, layoutKey: layoutKeyOf(s), terrain, params: terrainParamsOf(s), agents, bounds, setup, skeleton, clipPath: clipPathOf(content), clip: s.clip, walk, input: p, ground, stale: new Set() } };
   }
 
   function redraw() {
@@ -111,6 +122,16 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
       redrawQueued = false;
       redraw();
     });
+  };
+  // Agents arriving redraw the crowd at most this often: a software GPU draws on the workers' cores.
+  let lastArrival = 0, arrivalTimer = null;
+  const arrivalRedraw = () => {
+    if (arrivalTimer) return;
+    arrivalTimer = setTimeout(() => {
+      arrivalTimer = null;
+      lastArrival = performance.now();
+      queueRedraw();
+    }, Math.max(0, lastArrival + ARRIVAL_REDRAW_MS - performance.now()));
   };
   view.controls.addEventListener('change', queueRedraw); // the level of detail follows the camera
 
@@ -132,19 +153,40 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     redraw();
   }
 
-  /** Starts the pool on the agents not yet adapted. */
+  /**
+   * The agents of `previous` whose adapted pose the edit to `next` (same agents) makes stale: those
+   * whose joints on some frame (their xz bounds, padded) cross where the ground changed; all of them
+   * when the adapt parameters or tags changed.
+   */
+  function staleAfter(previous, next) {
+    const stale = new Set(previous.stale); // not adapted again since an earlier edit
+    const rest = (t) => JSON.stringify({ ...t, strokes: 0, tags: 0 });
+    const strokes = strokesChanged(previous.terrain.strokes, next.terrain.strokes);
+    let change = null;
+    if (JSON.stringify([previous.params, previous.terrain.tags]) === JSON.stringify([next.params, next.terrain.tags])) {
+      if (!previous.ground.shared && !next.ground.shared) change = groundChange(previous.ground.ground, next.ground.ground, next.bounds, strokes);
+      else if (rest(previous.terrain) === rest(next.terrain)) change = groundChange(null, null, next.bounds, strokes);
+    }
+    for (let i = 0; i < next.agents.length; ++i) if (drawing.has(i) && (!change || drawing.pathCrosses(i, change.crosses, PATH_MARGIN))) stale.add(i);
+    next.changedCells = change ? change.cells : null;
+    return stale;
+  }
+
+  /** Starts the pool on the agents not yet adapted, and those an edit made stale. */
   function launch() {
     if (!plan || run?.status === 'running') return;
-    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.joints[i]);
+    const todo = plan.agents.map((_, i) => i).filter((i) => !drawing.has(i) || plan.stale.has(i));
     const total = plan.agents.length;
-    const r = { total, done: total - todo.length, failed: 0, status: 'running', seconds: 0, t0: performance.now(), workers: 0, firstError: '' };
+    const r = { total, todo: todo.length, done: total - todo.length, failed: 0, status: 'running', seconds: 0, workSeconds: 0, t0: performance.now(), workers: 0, firstError: '' };
     r.pool = runPool({
       setup: plan.setup, agents: plan.agents, todo,
       onResult(m) {
         const agent = plan.agents[m.index];
-        const frames = m.positions?.length / (plan.skeleton.parents.length * 3);
+        const frames = m.pose?.length / (plan.skeleton.parents.length * 8);
         if (m.type === 'agent' && frames === plan.skeleton.frames) {
-          drawing.setAgent(m.index, m.positions, (agent.heading * Math.PI) / 180, agent.offset);
+          drawing.setAgent(m.index, m.pose, agent.offset);
+          plan.stale.delete(m.index);
+          r.workSeconds += m.ms / 1000;
           r.done++;
           sinks[m.index] = m.metrics.maxSink;
         } else {
@@ -153,7 +195,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         }
         r.seconds = (performance.now() - r.t0) / 1000;
         progress.update(r);
-        queueRedraw();
+        arrivalRedraw();
       },
     });
     r.workers = r.pool.size;
@@ -191,15 +233,22 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
         return;
       }
       failedKey = '';
-      drawing?.dispose();
-      ghost?.dispose();
-      groundView.set(r.ground.ground); // a copy of its triangles: the core's ground is not needed after
-      if (!r.ground.shared) r.ground.ground.dispose(); // a shared one is the walk view's loaded ground
+      const previous = plan;
       plan = r.plan;
-      drawing = new CrowdDrawing(view.scene, plan.skeleton, plan.agents.length);
-      ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
-      sinks = new Array(plan.agents.length).fill(null);
-      setVisible(visible);
+      groundView.set(plan.ground.ground); // a copy of its triangles
+      // The same agents on an edited ground: they stay drawn, and only those the edit touches are
+      // adapted again, each replaced when its new pose arrives.
+      if (!again && previous && drawing && previous.layoutKey === plan.layoutKey) plan.stale = staleAfter(previous, plan);
+      else {
+        drawing?.dispose();
+        ghost?.dispose();
+        drawing = new CrowdDrawing(view.scene, view.renderer, plan.skeleton, plan.agents.length);
+        ghost = new CrowdGhost(view.scene, plan.skeleton.parents, plan.input, plan.walk, NEAR_AGENTS);
+        sinks = new Array(plan.agents.length).fill(null);
+        setVisible(visible);
+      }
+      // The previous core ground was kept to compare with; a shared one is the walk view's loaded ground.
+      if (previous && !previous.ground.shared) previous.ground.ground.dispose();
     }
     launch();
   }
@@ -251,15 +300,10 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     /** The run in numbers, for the browser tests. */
     get numbers() {
       if (!plan) return null;
-      const { total, done, failed, status, seconds, workers } = run ?? {};
-      return { total, done, failed, status, seconds, workers, sinks, agents: plan.agents, instances: counts, poseMs, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
+      const { total, todo, done, failed, status, seconds, workSeconds, workers } = run ?? {};
+      return { total, todo, done, failed, status, seconds, workSeconds, workers, stale: plan.stale.size, changedCells: plan.changedCells ?? null, sinks, agents: plan.agents, instances: counts, poseMs, drawCalls: drawing.drawCalls, drawn: drawing.agentCount, groundVertices: groundView.vertexCount, ghosts: ghost.shown };
     },
     /** World joint j of agent i at clip frame f (no offset), or null: for the browser tests. */
-    joint(i, f, j) {
-      const p = drawing?.joints[i], J = plan?.skeleton.parents.length;
-      if (!p || !(j >= 0 && j < J && f >= 0 && f < plan.skeleton.frames)) return null;
-      const k = (f * J + j) * 3;
-      return [p[k], p[k + 1], p[k + 2]];
-    },
+    joint: (i, f, j) => drawing?.joint(i, f, j) ?? null,
   };
 }
