@@ -1,8 +1,9 @@
 // Native FABRIK benchmark, the reference the WASM build is compared with (tests/bench/cases/ik.mjs).
 // Usage: ik_bench <solver> <joints> <bone_length> <tolerance> <max_iterations> <min_ms> < targets
-//   solver: general    FabrikSolver, prepared once (its result is always a pose)
-//           chain      FabrikChain, positions only
-//           chain-pose FabrikChain, positions and then the pose (local rotations)
+//   solver: general    FabrikSolver::prepare() once, solve_prepared() per target on its tree path
+//                      (chain_path = false: the path for trees, limits and orientations)
+//           chain      FabrikSolver::prepare_chain() once, solve_chain() per target (positions only)
+//           chain-pose the same, then chain_pose() (local rotations)
 // The chain is `joints` joints in a straight line along +Z (three-ik needs +Z bones), root fixed
 // at the origin, no limits; stdin holds #T*3 whitespace-separated target coordinates (model
 // space). Every target is solved from the rest pose, in passes over all targets until min_ms
@@ -14,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "ik/fabrik_chain.h"
 #include "ik/fabrik_solver.h"
 
 using namespace rigless;
@@ -54,14 +54,11 @@ int main(int argc, char** argv) {
   ik.max_iterations = max_iterations;
   ik.effectors.assign(1, IkEffector{});
   ik.effectors[0].joint = joints - 1;
+  ik.chain_path = solver != "general";
   FabrikResult result;
   FabrikContext context;
-  FabrikChain chain;
-  chain.tolerance = tolerance;
-  chain.max_iterations = max_iterations;
-  std::vector<Transform> local;
   const bool general = solver == "general", with_pose = solver == "chain-pose";
-  if (Status s = general ? ik.prepare(context) : chain.prepare(sk, joints - 1); !s) {
+  if (Status s = general ? ik.prepare(context) : ik.prepare_chain(context); !s) {
     std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
     return 1;
   }
@@ -70,18 +67,11 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   while (elapsed_ms < min_ms || solves == 0) {
     for (const Vec3& t : targets) {
-      float error;
-      Status s;
-      if (general) {
-        ik.effectors[0].target_model = t;
-        s = ik.solve_prepared(result, context);
-        iterations += result.iterations;
-        error = s ? result.residuals[0] : 0.0f;
-      } else {
-        s = chain.solve(t);
-        iterations += chain.result().iterations;
-        error = with_pose ? chain.pose(local) : chain.result().residual;
-      }
+      ik.effectors[0].target_model = t;
+      const Status s = general ? ik.solve_prepared(result, context) : ik.solve_chain(result, context);
+      float error = s ? result.residuals[0] : 0.0f;
+      if (s && with_pose) error = ik.chain_pose(result, context);
+      iterations += result.iterations;
       if (!s) {
         std::fprintf(stderr, "ik_bench: %s\n", s.message.c_str());
         return 1;

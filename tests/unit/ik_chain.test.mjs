@@ -1,5 +1,5 @@
-// The FABRIK chain kernel (wasm/src/ik/fabrik_chain.h, IkSolver.chain): the same results as the
-// general solver bit for bit (positions, pose, residual, iterations, restarts) on chains, on a
+// The FABRIK chain fast path (wasm/src/ik/fabrik_chain.h, IkSolver.prepareChain): the same results as the
+// tree path (solve() with chainPath: false) bit for bit (positions, pose, residual, iterations, restarts) on chains, on a
 // branch of a tree with a twisted, scaled start pose, with stretch limits, out of reach and in
 // deadlock; determinism; the batch call; views that survive a memory growth; bad input.
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -18,9 +18,9 @@ const make = (skeleton) => {
   return r.ik;
 };
 const prepare = (ik, joint, options) => {
-  const r = ik.chain(joint, options);
+  const r = ik.prepareChain(joint, options);
   expect(r.error).toBeUndefined();
-  return r.chain;
+  return r.joints;
 };
 // Element-wise ===, so that +0 and -0 count as equal (they are the same number).
 const same = (a, b) => a.length === b.length && Array.from(a).every((x, i) => x === b[i]);
@@ -44,35 +44,34 @@ function torso() {
 
 // Solves the same targets with the general solver and the chain; every output must be identical.
 function expectSameAsGeneral(ik, joint, targets, options = {}) {
-  const c = prepare(ik, joint, options);
+  const joints = prepare(ik, joint, options);
   const { chainRoot, ...settings } = options;
   let restarts = 0;
   for (const target of targets) {
-    const general = ik.solve({ effectors: [{ joint, target, chainRoot }], ...settings });
+    const general = ik.solve({ effectors: [{ joint, target, chainRoot }], ...settings, chainPath: false });
     expect(general.ok).toBe(true);
-    const residual = c.solve(...target);
-    const r = c.result;
+    const residual = ik.solveChain(...target);
+    const r = ik.chainResult;
     expect(r.iterations).toBe(general.iterations);
     expect(r.deadlockRestarts).toBe(general.deadlockRestarts);
     expect(r.converged).toBe(general.converged);
     expect(residual).toBe(r.residual);
-    const pose = c.pose();
+    const pose = ik.chainPose();
     expect(pose.residual).toBe(general.residuals[0]);
     expect(same(pose.local, general.local)).toBe(true);
     expect(same(pose.modelPositions, general.modelPositions)).toBe(true);
     // The chain's positions are those of the pose, up to the FK's rounding.
-    const positions = c.positions;
-    c.joints.forEach((j, k) => {
+    const positions = ik.chainPositions;
+    joints.forEach((j, k) => {
       const a = Array.from(positions.subarray(3 * k, 3 * k + 3));
       expect(norm(sub(a, Array.from(general.modelPositions.subarray(3 * j, 3 * j + 3))))).toBeLessThan(1e-5);
     });
     restarts += r.deadlockRestarts;
   }
-  c.dispose();
   return restarts;
 }
 
-describe('FABRIK chain kernel = general solver, bit for bit', () => {
+describe('FABRIK chain fast path = general solver, bit for bit', () => {
   it.each([2, 3, 10])('%i-joint chain, reachable and unreachable targets', (joints) => {
     const ik = make(chain(joints, 0.3, [0, 0, 1]));
     const reach = 0.3 * (joints - 1);
@@ -103,9 +102,9 @@ describe('FABRIK chain kernel = general solver, bit for bit', () => {
     const ik = make(chain(3, 0.5));
     const restarts = expectSameAsGeneral(ik, 2, [[0, 0.6, 0], [0, 0.3, 0], [0, -0.5, 0]]);
     expect(restarts).toBeGreaterThan(0);
-    const c = prepare(ik, 2, {});
-    c.solve(0, 0.6, 0);
-    expect(c.result.converged).toBe(true);
+    prepare(ik, 2, {});
+    ik.solveChain(0, 0.6, 0);
+    expect(ik.chainResult.converged).toBe(true);
     ik.dispose();
   });
 
@@ -114,105 +113,100 @@ describe('FABRIK chain kernel = general solver, bit for bit', () => {
     const ik = make(sk);
     const twisted = sk.restLocal.slice();
     twisted.set(qaxis([0, 1, 0], 0.7), 1 * 10 + 3);
-    const c = prepare(ik, 3, { pose: twisted });
-    expect(c.solve(0.35, 0.5, 0.2)).toBeLessThanOrEqual(1e-3);
-    const { local, residual } = c.pose();
+    prepare(ik, 3, { pose: twisted });
+    expect(ik.solveChain(0.35, 0.5, 0.2)).toBeLessThanOrEqual(1e-3);
+    const { local: view, residual } = ik.chainPose();
+    const local = view.slice(); // the next chainPose() overwrites the view
     expect(residual).toBeLessThanOrEqual(1e-3);
     const { pos } = fk(sk.parents, local);
     for (let j = 1; j < 4; j++) expect(norm(sub(pos[j], pos[j - 1]))).toBeCloseTo(0.3, 5);
     // Joint 1's bone direction moved, and its rotation is the input twist turned by the least rotation.
-    const rest = prepare(ik, 3, {});
-    rest.solve(0.35, 0.5, 0.2);
-    const plain = transformAt(rest.pose().local, 1).q;
+    prepare(ik, 3, {});
+    ik.solveChain(0.35, 0.5, 0.2);
+    const plain = transformAt(ik.chainPose().local, 1).q;
     const q = transformAt(local, 1).q;
     const delta = qmul([-plain[0], -plain[1], -plain[2], plain[3]], q);
     expect(Math.abs(delta[3])).toBeCloseTo(Math.cos(0.35), 4);
-    c.dispose();
-    rest.dispose();
     ik.dispose();
   });
 });
 
-describe('FABRIK chain kernel: determinism, batch, views, bad input', () => {
+describe('FABRIK chain fast path: determinism, batch, views, bad input', () => {
   it('the same input gives bit-identical output on every run', () => {
     const ik = make(chain(10, 0.1, [0, 0, 1]));
-    const c = prepare(ik, 9, { maxIterations: 64 });
-    c.solve(0.3, 0.2, 0.1);
-    const first = c.positions.slice();
-    const pose = c.pose().local.slice();
+    prepare(ik, 9, { maxIterations: 64 });
+    ik.solveChain(0.3, 0.2, 0.1);
+    const first = ik.chainPositions.slice();
+    const pose = ik.chainPose().local.slice();
     for (let i = 0; i < 3; i++) {
-      c.solve(-0.5, 0.1, 0.3); // other work in between
-      c.solve(0.3, 0.2, 0.1);
-      expect(Buffer.from(c.positions.slice().buffer).equals(Buffer.from(first.buffer))).toBe(true);
-      expect(Buffer.from(c.pose().local.slice().buffer).equals(Buffer.from(pose.buffer))).toBe(true);
+      ik.solveChain(-0.5, 0.1, 0.3); // other work in between
+      ik.solveChain(0.3, 0.2, 0.1);
+      expect(Buffer.from(ik.chainPositions.slice().buffer).equals(Buffer.from(first.buffer))).toBe(true);
+      expect(Buffer.from(ik.chainPose().local.slice().buffer).equals(Buffer.from(pose.buffer))).toBe(true);
     }
-    c.dispose();
     ik.dispose();
   });
 
-  it('solveMany (one call for all targets) gives the iterations and residuals of one solve per target', () => {
+  it('solveChainMany (one call for all targets) gives the iterations and residuals of one solve per target', () => {
     const ik = make(chain(5, 0.3));
-    const c = prepare(ik, 4, { maxIterations: 64 });
+    prepare(ik, 4, { maxIterations: 64 });
     const rand = random(3);
     const targets = new Float32Array(60);
     for (let i = 0; i < 20; i++) targets.set(randomInShell(rand, 0.2, 1.4), 3 * i); // some out of reach
     let sum = 0, worst = 0, iterations = 0;
     for (let i = 0; i < 20; i++) {
-      const r = c.solve(targets[3 * i], targets[3 * i + 1], targets[3 * i + 2]);
+      const r = ik.solveChain(targets[3 * i], targets[3 * i + 1], targets[3 * i + 2]);
       sum += r;
       worst = Math.max(worst, r);
-      iterations += c.result.iterations;
+      iterations += ik.chainResult.iterations;
     }
-    const many = c.solveMany(targets);
+    const many = ik.solveChainMany(targets);
     expect(many.ok).toBe(true);
     expect(many.solves).toBe(20);
     expect(many.meanResidual).toBeCloseTo(sum / 20, 6);
     expect(many.maxResidual).toBe(worst);
     expect(many.iterations).toBeCloseTo(iterations / 20, 5);
     expect(worst).toBeGreaterThan(0.1);
-    c.dispose();
     ik.dispose();
   });
 
   it('its views into the core stay valid across a memory growth', () => {
     const ik = make(chain(3, 0.5));
-    const c = prepare(ik, 2, {});
-    c.solve(0.3, 0.4, 0.2);
-    const before = c.positions.slice();
-    const buffer = c.positions.buffer;
+    prepare(ik, 2, {});
+    ik.solveChain(0.3, 0.4, 0.2);
+    const before = ik.chainPositions.slice();
+    const buffer = ik.chainPositions.buffer;
     // A 48 MB batch grows the heap (its first target is refused, so nothing is solved).
     const big = new Float32Array(4e6 * 3);
     big[0] = NaN;
-    expect(c.solveMany(big).error).toMatch(/not a finite position/);
+    expect(ik.solveChainMany(big).error).toMatch(/not a finite position/);
     expect(buffer.byteLength).toBe(0); // the old views are detached...
-    c.solve(0.3, 0.4, 0.2);
-    expect(same(c.positions, before)).toBe(true); // ...and fetched again
-    expect(c.result.converged).toBe(true);
-    c.dispose();
+    ik.solveChain(0.3, 0.4, 0.2);
+    expect(same(ik.chainPositions, before)).toBe(true); // ...and fetched again
+    expect(ik.chainResult.converged).toBe(true);
     ik.dispose();
   });
 
   it('rotation limits, a free root, bad joints and a NaN target are refused with a message', () => {
     const ik = make(chain(4, 0.5));
     expect(ik.setLimits(1, { hinge: { axis: [1, 0, 0], min: 0, max: 2 } }).ok).toBe(true);
-    expect(ik.chain(3).error).toMatch(/joint 'j1' limits its rotation/);
-    expect(ik.chain(3, { chainRoot: 2 }).ok).toBe(true); // the hinge is above the chain
+    expect(ik.prepareChain(3).error).toMatch(/joint 'j1' limits its rotation/);
+    expect(ik.prepareChain(3, { chainRoot: 2 }).ok).toBe(true); // the hinge is above the chain
     ik.clearLimits();
-    expect(ik.chain(3, { fixedRoot: false }).error).toMatch(/fixedRoot must be true/);
-    expect(ik.chain('hand').error).toMatch(/'hand' is not a joint/);
-    expect(ik.chain(1, { chainRoot: 3 }).error).toMatch(/chain root 'j3' is not one of its ancestors/);
-    expect(ik.chain(3, { tolerance: 0 }).error).toMatch(/tolerance/);
+    expect(ik.prepareChain(3, { fixedRoot: false }).error).toMatch(/fixedRoot must be true/);
+    expect(ik.prepareChain('hand').error).toMatch(/'hand' is not a joint/);
+    expect(ik.prepareChain(1, { chainRoot: 3 }).error).toMatch(/chain root 'j3' is not one of its ancestors/);
+    expect(ik.prepareChain(3, { tolerance: 0 }).error).toMatch(/tolerance/);
     const zero = chain(4, 0.5);
     zero.restLocal.fill(0, 2 * 10, 2 * 10 + 3);
-    expect(make(zero).chain(3).error).toMatch(/zero-length bone: joint 'j2'/);
+    expect(make(zero).prepareChain(3).error).toMatch(/zero-length bone: joint 'j2'/);
 
-    const c = prepare(ik, 3, {});
-    c.solve(0.5, 0.5, 0);
-    const kept = c.positions.slice();
-    expect(c.solve(0, NaN, 0)).toBe(-1);
-    expect(same(c.positions, kept)).toBe(true); // a refused target changes nothing
-    expect(c.solveMany(new Float32Array(4)).error).toMatch(/#T\*3/);
-    c.dispose();
+    prepare(ik, 3, {});
+    ik.solveChain(0.5, 0.5, 0);
+    const kept = ik.chainPositions.slice();
+    expect(ik.solveChain(0, NaN, 0)).toBe(-1);
+    expect(same(ik.chainPositions, kept)).toBe(true); // a refused target changes nothing
+    expect(ik.solveChainMany(new Float32Array(4)).error).toMatch(/#T\*3/);
     expect(core.broken).toBe(false);
   });
 });

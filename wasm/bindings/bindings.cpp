@@ -282,7 +282,6 @@ EMSCRIPTEN_BINDINGS(rigless_core) {
 #include <algorithm>
 #include <cmath>
 
-#include "../src/ik/fabrik_chain.h"
 #include "../src/ik/fabrik_solver.h"
 
 namespace {
@@ -316,13 +315,16 @@ Status skeleton_from_js(const val& names_js, const val& parents_js, const val& r
   return out.validate();
 }
 
-// A skeleton with per-joint limits, solved with FABRIK; JS must call delete().
+// A skeleton with per-joint limits, solved with FABRIK: one-off solves, and one prepared chain
+// for many targets (prepareChain). JS must call delete().
 class IkHandle {
  public:
   // names: #J strings; parents: #J ints (-1 root, parents first); rest: #J*10 restLocal layout.
   val setSkeleton(const val& names, const val& parents, const val& rest) {
     Status s = skeleton_from_js(names, parents, rest, skeleton_);
     limits_.assign(s ? skeleton_.joint_count() : 0, JointLimits{});
+    chain_job_ = FabrikSolver{};
+    chain_context_ = FabrikContext{};
     return status_value(s);
   }
 
@@ -365,7 +367,7 @@ class IkHandle {
 
   // effectors: #E joint indices; targets: #E*3 model positions; orientations: #E*4 quaternions
   // xyzw (NaN x = none); chain_roots: #E (-1 = skeleton root); pose: #J*10 local or empty;
-  // options: [tolerance, maxIterations, fixedRoot, deadlockWindow, deadlockStep].
+  // options: [tolerance, maxIterations, fixedRoot, deadlockWindow, deadlockStep, chainPath].
   val solve(const val& effectors, const val& targets, const val& orientations, const val& chain_roots, const val& pose,
             const val& options) {
     FabrikSolver job;
@@ -413,13 +415,13 @@ class IkHandle {
     return out;
   }
 
-  // Solver settings and start pose from JS, shared by solve(), solveMany() and IkChainHandle.
+  // Solver settings and start pose from JS, shared by solve(), solveMany() and prepareChain().
   // job.pose_local, when set, points into this handle.
   Status prepare(const val& pose_js, const val& options_js, FabrikSolver& job) {
     if (skeleton_.joint_count() == 0) return Status::error("IK: no skeleton set");
     const std::vector<float> pose = emscripten::convertJSArrayToNumberVector<float>(pose_js);
     const std::vector<float> opt = emscripten::convertJSArrayToNumberVector<float>(options_js);
-    if (opt.size() != 5) return Status::error("IK: expected 5 options");
+    if (opt.size() != 6) return Status::error("IK: expected 6 options");
     job.skeleton = &skeleton_;
     job.limits = &limits_;
     job.tolerance = opt[0];
@@ -427,6 +429,7 @@ class IkHandle {
     job.fixed_root = opt[2] != 0;
     job.deadlock_window = std::isfinite(opt[3]) ? static_cast<int>(opt[3]) : 0;
     job.deadlock_step = opt[4];
+    job.chain_path = opt[5] != 0;
     pose_.clear();
     if (!pose.empty()) {
       if (pose.size() != static_cast<size_t>(skeleton_.joint_count()) * 10)
@@ -443,7 +446,104 @@ class IkHandle {
     return Status::success();
   }
 
+  // One effector's chain on the solver's chain fast path (limits and start pose copied now), for
+  // many targets: per solve only three numbers cross the boundary; results stay in the WASM heap
+  // and JS reads them through views (fetched again after prepareChain() or a memory growth).
+  // pose: #J*10 local or empty; options as solve()'s. Returns { ok, joints: Int32Array #K }.
+  val prepareChain(int effector, int chain_root, const val& pose, const val& options) {
+    chain_job_ = FabrikSolver{};
+    Status s = prepare(pose, options, chain_job_);
+    if (s) {
+      chain_limits_ = limits_;
+      chain_pose_ = pose_;
+      chain_job_.limits = &chain_limits_;
+      if (chain_job_.pose_local) chain_job_.pose_local = &chain_pose_;
+      chain_job_.effectors.assign(1, IkEffector{});
+      chain_job_.effectors[0].joint = effector;
+      chain_job_.effectors[0].chain_root = chain_root;
+      s = chain_job_.prepare_chain(chain_context_);
+    }
+    if (!s) return error_value(s.message);
+    const int n = skeleton_.joint_count();
+    chain_local_.assign(static_cast<size_t>(n) * 10, 0.0f);
+    chain_model_.assign(static_cast<size_t>(n) * 3, 0.0f);
+    const std::vector<int>& joints = chain_context_.chain_joints();
+    val out = ok_value();
+    out.set("joints", to_js("Int32Array", joints.data(), joints.size()));
+    return out;
+  }
+
+  // Solves the prepared chain for one model-space target; returns the residual (metres), or -1
+  // if the target is not finite or no chain is prepared. chainResult(): [residual, iterations,
+  // deadlockRestarts, converged].
+  float solveChain(float x, float y, float z) {
+    if (!solve_chain(Vec3(x, y, z))) return -1.0f;
+    store_chain_result();
+    return chain_result_[0];
+  }
+
+  // #count*3 floats in the heap for solveChainBatch(); reallocates, so views must be fetched again.
+  val chainBatch(int count) {
+    chain_batch_.assign(static_cast<size_t>(std::max(count, 0)) * 3, 0.0f);
+    return emscripten::val(emscripten::typed_memory_view(chain_batch_.size(), chain_batch_.data()));
+  }
+
+  // Solves towards each target of chainBatch(); chainStats(): [solves, mean iterations, mean
+  // residual, max residual]. Returns the number solved, or -1 when a target is not finite.
+  int solveChainBatch() {
+    const size_t count = chain_batch_.size() / 3;
+    double iterations = 0, sum = 0, worst = 0;
+    for (size_t i = 0; i < count; ++i) {
+      if (!solve_chain(Vec3(chain_batch_[3 * i], chain_batch_[3 * i + 1], chain_batch_[3 * i + 2]))) return -1;
+      iterations += chain_out_.iterations;
+      sum += chain_out_.residuals[0];
+      worst = std::max(worst, static_cast<double>(chain_out_.residuals[0]));
+    }
+    store_chain_result();
+    chain_stats_[0] = static_cast<float>(count);
+    chain_stats_[1] = count ? static_cast<float>(iterations / count) : 0.0f;
+    chain_stats_[2] = count ? static_cast<float>(sum / count) : 0.0f;
+    chain_stats_[3] = static_cast<float>(worst);
+    return static_cast<int>(count);
+  }
+
+  // Recovers the pose of the last chain solve into chainLocal() (#J*10) and chainModelPositions()
+  // (#J*3); returns the residual measured on its FK.
+  float chainPose() {
+    const float residual = chain_job_.chain_pose(chain_out_, chain_context_);
+    for (size_t j = 0; j < chain_out_.local.size() && j * 10 < chain_local_.size(); ++j) {
+      const Transform& t = chain_out_.local[j];
+      const float v[10] = {t.translation.x(), t.translation.y(), t.translation.z(), t.rotation.x(), t.rotation.y(),
+                           t.rotation.z(), t.rotation.w(), t.scale.x(), t.scale.y(), t.scale.z()};
+      std::copy(v, v + 10, chain_local_.begin() + j * 10);
+      std::copy(chain_out_.model_positions[j].data(), chain_out_.model_positions[j].data() + 3, chain_model_.begin() + j * 3);
+    }
+    return residual;
+  }
+
+  val chainResult() { return view(chain_result_, 4); }
+  val chainStats() { return view(chain_stats_, 4); }
+  val chainPositions() {
+    const std::vector<Vec3>& p = chain_context_.chain_positions();
+    return view(p.empty() ? nullptr : p[0].data(), p.size() * 3);
+  }
+  val chainLocal() { return view(chain_local_.data(), chain_local_.size()); }
+  val chainModelPositions() { return view(chain_model_.data(), chain_model_.size()); }
+
  private:
+  static val view(const float* data, size_t count) { return val(emscripten::typed_memory_view(count, data)); }
+  Status solve_chain(const Vec3& target) {
+    if (chain_job_.effectors.size() != 1) return Status::error("IK chain: not prepared");
+    chain_job_.effectors[0].target_model = target;
+    return chain_job_.solve_chain(chain_out_, chain_context_);
+  }
+  void store_chain_result() {
+    chain_result_[0] = chain_out_.residuals[0];
+    chain_result_[1] = static_cast<float>(chain_out_.iterations);
+    chain_result_[2] = static_cast<float>(chain_out_.deadlock_restarts);
+    chain_result_[3] = chain_out_.converged ? 1.0f : 0.0f;
+  }
+
   Status parse_effectors(const val& effectors_js, const val& targets_js, const val& orientations_js,
                          const val& roots_js, FabrikSolver& job) const {
     const std::vector<int> joints = emscripten::convertJSArrayToNumberVector<int>(effectors_js);
@@ -473,107 +573,15 @@ class IkHandle {
   std::vector<Transform> pose_;
   FabrikResult result_;
   FabrikContext context_;
-};
-
-// One effector's chain of an IkHandle's skeleton (limits and start pose as at prepare()), solved
-// by FabrikChain. Per solve only three numbers cross the boundary; results stay in the WASM heap
-// and JS reads them through views (re-fetched after prepare() or a memory growth). JS must call delete().
-class IkChainHandle {
- public:
-  // pose: #J*10 local or empty; options as IkHandle::solve's (fixedRoot must be 1).
-  val prepare(IkHandle& ik, int effector, int chain_root, const val& pose, const val& options) {
-    FabrikSolver job;
-    Status s = ik.prepare(pose, options, job);
-    if (s && !job.fixed_root) s = Status::error("IK chain: the chain solver holds its base (fixedRoot must be true)");
-    if (s) {
-      chain_.tolerance = job.tolerance;
-      chain_.max_iterations = job.max_iterations;
-      chain_.deadlock_window = job.deadlock_window;
-      chain_.deadlock_step = job.deadlock_step;
-      s = chain_.prepare(*job.skeleton, effector, chain_root, job.limits, job.pose_local);
-    }
-    if (s) {
-      const int n = job.skeleton->joint_count();
-      local_.assign(static_cast<size_t>(n) * 10, 0.0f);
-      model_.assign(static_cast<size_t>(n) * 3, 0.0f);
-    }
-    if (s) s = chain_.validate_settings();
-    if (!s) return error_value(s.message);
-    val out = ok_value();
-    out.set("joints", to_js("Int32Array", chain_.joints().data(), chain_.joints().size()));
-    return out;
-  }
-
-  // Solves for one model-space target; returns the residual (metres), or -1 if the target is not
-  // finite (the settings were checked by prepare()). result(): [residual, iterations,
-  // deadlockRestarts, converged].
-  float solve(float x, float y, float z) {
-    if (!chain_.solve(Vec3(x, y, z))) return -1.0f;
-    store_result();
-    return result_[0];
-  }
-
-  // #count*3 floats in the heap for solveBatch(); reallocates, so views must be fetched again.
-  val batch(int count) {
-    batch_.assign(static_cast<size_t>(std::max(count, 0)) * 3, 0.0f);
-    return emscripten::val(emscripten::typed_memory_view(batch_.size(), batch_.data()));
-  }
-
-  // Solves towards each target of batch(); stats(): [solves, mean iterations, mean residual,
-  // max residual]. Returns the number solved, or -1 when a target is not finite.
-  int solveBatch() {
-    const size_t count = batch_.size() / 3;
-    double iterations = 0, sum = 0, worst = 0;
-    for (size_t i = 0; i < count; ++i) {
-      if (!chain_.solve(Vec3(batch_[3 * i], batch_[3 * i + 1], batch_[3 * i + 2]))) return -1;
-      iterations += chain_.result().iterations;
-      sum += chain_.result().residual;
-      worst = std::max(worst, static_cast<double>(chain_.result().residual));
-    }
-    store_result();
-    stats_[0] = static_cast<float>(count);
-    stats_[1] = count ? static_cast<float>(iterations / count) : 0.0f;
-    stats_[2] = count ? static_cast<float>(sum / count) : 0.0f;
-    stats_[3] = static_cast<float>(worst);
-    return static_cast<int>(count);
-  }
-
-  // Recovers the pose of the last solve into local() (#J*10) and modelPositions() (#J*3);
-  // returns the residual measured on its FK.
-  float pose() {
-    const float residual = chain_.pose(pose_local_, &pose_model_);
-    for (size_t j = 0; j < pose_local_.size(); ++j) {
-      const Transform& t = pose_local_[j];
-      const float v[10] = {t.translation.x(), t.translation.y(), t.translation.z(), t.rotation.x(), t.rotation.y(),
-                           t.rotation.z(), t.rotation.w(), t.scale.x(), t.scale.y(), t.scale.z()};
-      std::copy(v, v + 10, local_.begin() + j * 10);
-      std::copy(pose_model_[j].data(), pose_model_[j].data() + 3, model_.begin() + j * 3);
-    }
-    return residual;
-  }
-
-  val result() { return view(result_, 4); }
-  val stats() { return view(stats_, 4); }
-  val positions() { return view(chain_.positions().empty() ? nullptr : chain_.positions()[0].data(), chain_.positions().size() * 3); }
-  val local() { return view(local_.data(), local_.size()); }
-  val modelPositions() { return view(model_.data(), model_.size()); }
-
- private:
-  static val view(const float* data, size_t count) { return val(emscripten::typed_memory_view(count, data)); }
-  void store_result() {
-    const FabrikChainResult& r = chain_.result();
-    result_[0] = r.residual;
-    result_[1] = static_cast<float>(r.iterations);
-    result_[2] = static_cast<float>(r.deadlock_restarts);
-    result_[3] = r.converged ? 1.0f : 0.0f;
-  }
-
-  FabrikChain chain_;
-  float result_[4] = {0, 0, 0, 0};
-  float stats_[4] = {0, 0, 0, 0};
-  std::vector<float> batch_, local_, model_;
-  std::vector<Transform> pose_local_;
-  std::vector<Vec3> pose_model_;
+  // The prepared chain: its solver, copies of the limits and start pose it was prepared with.
+  FabrikSolver chain_job_;
+  std::vector<JointLimits> chain_limits_;
+  std::vector<Transform> chain_pose_;
+  FabrikContext chain_context_;
+  FabrikResult chain_out_;
+  float chain_result_[4] = {0, 0, 0, 0};
+  float chain_stats_[4] = {0, 0, 0, 0};
+  std::vector<float> chain_batch_, chain_local_, chain_model_;
 };
 
 }  // namespace
@@ -586,19 +594,17 @@ EMSCRIPTEN_BINDINGS(rigless_ik) {
       .function("clearLimits", &IkHandle::clearLimits)
       .function("jointFrames", &IkHandle::jointFrames)
       .function("solve", &IkHandle::solve)
-      .function("solveMany", &IkHandle::solveMany);
-  emscripten::class_<IkChainHandle>("IkChainHandle")
-      .constructor<>()
-      .function("prepare", &IkChainHandle::prepare)
-      .function("solve", &IkChainHandle::solve)
-      .function("batch", &IkChainHandle::batch)
-      .function("solveBatch", &IkChainHandle::solveBatch)
-      .function("pose", &IkChainHandle::pose)
-      .function("result", &IkChainHandle::result)
-      .function("stats", &IkChainHandle::stats)
-      .function("positions", &IkChainHandle::positions)
-      .function("local", &IkChainHandle::local)
-      .function("modelPositions", &IkChainHandle::modelPositions);
+      .function("solveMany", &IkHandle::solveMany)
+      .function("prepareChain", &IkHandle::prepareChain)
+      .function("solveChain", &IkHandle::solveChain)
+      .function("chainBatch", &IkHandle::chainBatch)
+      .function("solveChainBatch", &IkHandle::solveChainBatch)
+      .function("chainPose", &IkHandle::chainPose)
+      .function("chainResult", &IkHandle::chainResult)
+      .function("chainStats", &IkHandle::chainStats)
+      .function("chainPositions", &IkHandle::chainPositions)
+      .function("chainLocal", &IkHandle::chainLocal)
+      .function("chainModelPositions", &IkHandle::chainModelPositions);
 }
 // ---- end IK ----------------------------------------------------------------------------------
 

@@ -12,6 +12,7 @@ export const IK_DEFAULTS = Object.freeze({
   fixedRoot: true,
   deadlockWindow: 4,
   deadlockStep: 10 * DEG,
+  chainPath: true, // one effector on a chain without rotation limits takes the fast path (false: the tree path)
 });
 
 /**
@@ -35,6 +36,7 @@ export class IkSolver {
   #core;
   #handle;
   #names;
+  #views = {};
   constructor(core, handle, names) {
     this.#core = core;
     this.#handle = handle;
@@ -74,7 +76,7 @@ export class IkSolver {
    *   effectors: [{ joint: name | index, target: [x, y, z] (model space),
    *                 orientation?: [x, y, z, w] (model rotation), chainRoot?: name | index }]
    *   pose?: Float32Array #J*10 local start pose (restLocal layout; default the rest pose)
-   *   tolerance, maxIterations, fixedRoot, deadlockWindow, deadlockStep: see IK_DEFAULTS
+   *   tolerance, maxIterations, fixedRoot, deadlockWindow, deadlockStep, chainPath: see IK_DEFAULTS
    * → { ok, local: Float32Array #J*10, modelPositions: Float32Array #J*3, residuals: Float32Array #E,
    *     iterations, deadlockRestarts, converged } or { ok: false, error }
    */
@@ -113,25 +115,68 @@ export class IkSolver {
   }
 
   /**
-   * A prepared solver for one effector's chain (up to chainRoot, default the skeleton root), with a
-   * fixed base and free rotations (length limits apply; a rotation limit on the chain is refused):
-   * the same results as solve() with that one effector, for many targets (a drag, a benchmark).
-   * Limits and start pose are taken now. `pose`, options: as solve()'s (fixedRoot must be true).
-   * → { ok, chain: IkChain } or { ok: false, error }
+   * Prepares one effector's chain (up to chainRoot, default the skeleton root) on the solver's
+   * chain fast path: a held base, free rotations (length limits apply; a rotation limit on the
+   * chain, or fixedRoot false on a chain from the skeleton root, is refused). Then solveChain()
+   * gives the same results as solve() with that one effector, for many targets (a drag, a
+   * benchmark). Limits and start pose are taken now; `pose`, options: as solve()'s. One chain is
+   * prepared at a time: this replaces the previous one.
+   * → { ok, joints: Int32Array #K (the chain's joints, base first, effector last) } or { ok: false, error }
    */
-  chain(joint, { chainRoot, pose = null, ...options } = {}) {
+  prepareChain(joint, { chainRoot, pose = null, ...options } = {}) {
+    this.#views = {};
     const j = this.jointIndex(joint);
     if (j < 0) return failure(`IK chain: '${joint}' is not a joint of the skeleton`);
     const root = chainRoot === undefined ? -1 : this.jointIndex(chainRoot);
     if (root < 0 && chainRoot !== undefined) return failure(`IK chain: chain root '${chainRoot}' is not a joint of the skeleton`);
-    const module = this.#core.module;
-    const handle = new module.IkChainHandle();
-    const r = this.#call(() => handle.prepare(this.#handle, j, root, pose ?? new Float32Array(0), optionArray(options)));
-    if (!r.ok) {
-      handle.delete();
-      return r;
-    }
-    return { ok: true, chain: new IkChain(this.#core, handle, r.joints) };
+    return this.#call(() => this.#handle.prepareChain(j, root, pose ?? new Float32Array(0), optionArray(options)));
+  }
+
+  /**
+   * Solves the prepared chain towards a model-space target, passing three numbers and reading
+   * results from the WASM heap (no array conversion, no allocation in the core).
+   * → residual (metres, >= 0; -1 for a non-finite target); then `chainResult` and `chainPositions`
+   * describe this solve.
+   */
+  solveChain(x, y, z) {
+    return this.#handle.solveChain(x, y, z);
+  }
+
+  /** Of the last chain solve: { residual, iterations, deadlockRestarts, converged }. */
+  get chainResult() {
+    const r = this.#view('chainResult');
+    return { residual: r[0], iterations: r[1], deadlockRestarts: r[2], converged: r[3] === 1 };
+  }
+
+  /** Float32Array #K*3: model positions of the chain's joints after the last chain solve. A view
+   * into the core, overwritten by the next solve: copy it to keep it. */
+  get chainPositions() {
+    return this.#view('chainPositions');
+  }
+
+  /**
+   * The pose of the last chain solve (its local rotations keep the start pose's twist; off the
+   * chain, the start pose). → { local: Float32Array #J*10, modelPositions: Float32Array #J*3,
+   * residual (measured on its FK) }; the arrays are views into the core, overwritten by the next
+   * chainPose().
+   */
+  chainPose() {
+    const residual = this.#handle.chainPose();
+    return { local: this.#view('chainLocal'), modelPositions: this.#view('chainModelPositions'), residual };
+  }
+
+  /**
+   * Solves the prepared chain towards each target of a Float32Array #T*3 in one call into the core.
+   * → { ok, solves, iterations (mean), meanResidual, maxResidual } or { ok: false, error }
+   */
+  solveChainMany(targets) {
+    if (!(targets?.length % 3 === 0)) return failure('IK chain: targets must be #T*3 numbers');
+    let batch = this.#views.chainBatch;  // reallocated for a new count, fetched again once detached
+    if (batch?.length !== targets.length) this.#views.chainBatch = batch = this.#handle.chainBatch(targets.length / 3);
+    batch.set(targets);
+    if (this.#handle.solveChainBatch() < 0) return failure('IK chain: a target is not a finite position');
+    const s = this.#view('chainStats');
+    return { ok: true, solves: s[0], iterations: s[1], meanResidual: s[2], maxResidual: s[3] };
   }
 
   dispose() {
@@ -147,72 +192,6 @@ export class IkSolver {
       return failure(`internal error in the core: ${e?.message ?? e}`);
     }
   }
-}
-
-/**
- * One effector's chain, prepared in the core (see IkSolver.chain). A solve passes three numbers
- * and reads its results from the WASM heap: no array conversion, no allocation in the core.
- * Call dispose() when done.
- */
-export class IkChain {
-  #core;
-  #handle;
-  #views = {};
-  constructor(core, handle, joints) {
-    this.#core = core;
-    this.#handle = handle;
-    /** Int32Array #K: the chain's joints, base first, effector last. */
-    this.joints = joints;
-  }
-
-  /**
-   * Solves towards a model-space target. → residual (metres, >= 0; -1 for a non-finite target);
-   * then `result` and `positions` describe this solve.
-   */
-  solve(x, y, z) {
-    return this.#handle.solve(x, y, z);
-  }
-
-  /** Of the last solve: { residual, iterations, deadlockRestarts, converged }. */
-  get result() {
-    const r = this.#view('result');
-    return { residual: r[0], iterations: r[1], deadlockRestarts: r[2], converged: r[3] === 1 };
-  }
-
-  /** Float32Array #K*3: model positions of the chain's joints after the last solve. A view into
-   * the core, overwritten by the next solve: copy it to keep it. */
-  get positions() {
-    return this.#view('positions');
-  }
-
-  /**
-   * The pose of the last solve (its local rotations keep the start pose's twist; off the chain,
-   * the start pose). → { local: Float32Array #J*10, modelPositions: Float32Array #J*3, residual
-   * (measured on its FK) }; the arrays are views into the core, overwritten by the next pose().
-   */
-  pose() {
-    const residual = this.#handle.pose();
-    return { local: this.#view('local'), modelPositions: this.#view('modelPositions'), residual };
-  }
-
-  /**
-   * Solves towards each target of a Float32Array #T*3 in one call into the core.
-   * → { ok, solves, iterations (mean), meanResidual, maxResidual } or { ok: false, error }
-   */
-  solveMany(targets) {
-    if (!(targets?.length % 3 === 0)) return failure('IK chain: targets must be #T*3 numbers');
-    let batch = this.#views.batch;  // reallocated for a new count, fetched again once detached
-    if (batch?.length !== targets.length) this.#views.batch = batch = this.#handle.batch(targets.length / 3);
-    batch.set(targets);
-    if (this.#handle.solveBatch() < 0) return failure('IK chain: a target is not a finite position');
-    const s = this.#view('stats');
-    return { ok: true, solves: s[0], iterations: s[1], meanResidual: s[2], maxResidual: s[3] };
-  }
-
-  dispose() {
-    this.#handle?.delete();
-    this.#handle = null;
-  }
 
   // A view into the WASM heap; fetched again once a memory growth has detached it.
   #view(name) {
@@ -227,7 +206,7 @@ export class IkChain {
 
 function optionArray(options) {
   const o = { ...IK_DEFAULTS, ...options };
-  return new Float32Array([o.tolerance, o.maxIterations, o.fixedRoot ? 1 : 0, o.deadlockWindow, o.deadlockStep]);
+  return new Float32Array([o.tolerance, o.maxIterations, o.fixedRoot ? 1 : 0, o.deadlockWindow, o.deadlockStep, o.chainPath ? 1 : 0]);
 }
 
 /**

@@ -1,5 +1,6 @@
-// IK solves per second on identical chains and targets: our FABRIK in WASM (the chain kernel and
-// the general solver, in one call for all targets and through the JS API one call per solve), our
+// IK solves per second on identical chains and targets: our FABRIK in WASM (its chain fast path,
+// positions only or with the pose, and its tree path ('general', chainPath: false), in one call
+// for all targets and through the JS API one call per solve), our
 // native build, and the JS peers three-ik (FABRIK), @aminere/fullik (FABRIK, a Caliko port) and
 // three.js's CCDIKSolver. Like with like: every solver starts each target from the straight rest
 // chain (root fixed at the origin, bones along +Z, no joint limits: none of the peers is given
@@ -165,23 +166,23 @@ function ccdSolver(joints, bone) {
   };
 }
 
-// Our chain kernel through the JS API, one call per solve; with `pose`, each solve also recovers
+// Our prepared chain through the JS API, one call per solve; with `pose`, each solve also recovers
 // the pose (local rotations) and its error is measured on the FK of that pose.
-function chainSolver(chain, pose) {
+function chainSolver(ik, pose) {
   let last = null;
   return {
     solve(x, y, z) {
-      chain.solve(x, y, z);
-      if (pose) last = chain.pose();
+      ik.solveChain(x, y, z);
+      if (pose) last = ik.chainPose();
     },
     stats: () => {
-      const r = chain.result;
+      const r = ik.chainResult;
       return { iterations: r.iterations, error: pose ? last.residual : r.residual };
     },
   };
 }
 
-// Our general solver through the JS API (effectors as objects, results as new typed arrays).
+// Our solver's full solve through the JS API (effectors as objects, results as new typed arrays).
 function generalSolver(ik, joints, options) {
   let last = null;
   return {
@@ -248,16 +249,14 @@ export async function run({ core, nativeBin, timeIt }) {
     if (!made.ok) throw new Error(made.error);
     const { ik } = made;
     const options = { tolerance: TOLERANCE, maxIterations: MAX_ITERATIONS };
-    const prepared = ik.chain(joints - 1, options);
+    const prepared = ik.prepareChain(joints - 1, options);
     if (!prepared.ok) throw new Error(prepared.error);
-    const { chain } = prepared;
-    row('rigless-wasm chain (one call for all targets)', measureBatch((x) => chain.solveMany(x), t, timeIt));
-    row('rigless-wasm chain (one JS call per solve)', measureJs(chainSolver(chain, false), t, timeIt));
-    row('rigless-wasm chain + pose (one JS call per solve)', measureJs(chainSolver(chain, true), t, timeIt));
-    row('rigless-wasm general (one call for all targets)',
-      measureBatch((x) => ik.solveMany(joints - 1, x, options), t, timeIt));
-    row('rigless-wasm general (JS API solve() per target)', measureJs(generalSolver(ik, joints, options), t, timeIt));
-    chain.dispose();
+    row('rigless-wasm chain (one call for all targets)', measureBatch((x) => ik.solveChainMany(x), t, timeIt));
+    row('rigless-wasm chain (one JS call per solve)', measureJs(chainSolver(ik, false), t, timeIt));
+    row('rigless-wasm chain + pose (one JS call per solve)', measureJs(chainSolver(ik, true), t, timeIt));
+    const tree = { ...options, chainPath: false }; // the path for trees, limits and orientations
+    row('rigless-wasm general (one call for all targets)', measureBatch((x) => ik.solveMany(joints - 1, x, tree), t, timeIt));
+    row('rigless-wasm general (JS API solve() per target)', measureJs(generalSolver(ik, joints, tree), t, timeIt));
     ik.dispose();
 
     if (existsSync(nativeBin('ik_bench'))) {

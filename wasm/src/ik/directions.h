@@ -1,4 +1,4 @@
-// Direction helpers shared by the FABRIK solvers (fabrik_solver.cpp, fabrik_chain.cpp).
+// Direction helpers shared by the FABRIK tree path and chain fast path (fabrik_tree.cpp, fabrik_chain.cpp).
 #pragma once
 #include <cmath>
 

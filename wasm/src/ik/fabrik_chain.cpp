@@ -6,35 +6,22 @@
 #include "directions.h"
 #include "fabrik_solver.h"
 
-namespace rigless {
+namespace rigless::ik_detail {
 
 namespace {
 constexpr float kTwoPi = 6.28318531f;
 }
 
-Status FabrikChain::prepare(const Skeleton& sk, int effector, int chain_root, const std::vector<JointLimits>* limits,
-                            const std::vector<Transform>* pose_local) {
+void FabrikChain::prepare(const Skeleton& sk, int effector, int chain_root, const std::vector<JointLimits>* limits,
+                          const std::vector<Transform>* pose_local) {
   joints_.clear();
-  // The general solver's checks, messages included (structure, limits, start pose, bones).
-  FabrikSolver check;
-  check.skeleton = &sk;
-  check.pose_local = pose_local;
-  check.limits = limits;
-  check.effectors.resize(1);
-  check.effectors[0].joint = effector;
-  check.effectors[0].chain_root = chain_root;
-  if (Status s = check.validate(); !s) return s;
-
-  std::vector<int> up;
   for (int j = effector; j >= 0; j = sk.parents[j]) {
-    if (limits && (*limits)[j].limits_rotation())
-      return Status::error("IK chain: joint '" + sk.names[j] +
-                           "' limits its rotation, which this chain solver does not do (use FabrikSolver)");
-    up.push_back(j);
+    joints_.push_back(j);
     if (j == chain_root) break;
   }
+  std::reverse(joints_.begin(), joints_.end());  // base first
 
-  // Start pose FK over every joint, as FabrikSolver's.
+  // Start pose FK over every joint, as the tree path's.
   const int n = sk.joint_count();
   parents_ = sk.parents;
   start_local_.resize(n);
@@ -59,8 +46,7 @@ Status FabrikChain::prepare(const Skeleton& sk, int effector, int chain_root, co
   }
 
   // Bones: direction from the start pose, length range from the rest pose.
-  const int k_count = static_cast<int>(up.size());
-  joints_.assign(up.rbegin(), up.rend());
+  const int k_count = size();
   unit_offset_.assign(k_count, Vec3::Zero());
   model_per_local_.assign(k_count, 1.0f);
   len_min_.assign(k_count, 0.0f);
@@ -85,7 +71,7 @@ Status FabrikChain::prepare(const Skeleton& sk, int effector, int chain_root, co
     }
   }
   reach_ = fold_ = 0.0f;
-  for (int k = k_count - 1; k >= 1; --k) {  // effector first, as FabrikSolver sums
+  for (int k = k_count - 1; k >= 1; --k) {  // effector first, as the tree path sums
     reach_ += len_max_[k];
     fold_ = std::max(fold_, len_min_[k] + len_max_[k]);
   }
@@ -98,9 +84,8 @@ Status FabrikChain::prepare(const Skeleton& sk, int effector, int chain_root, co
   straight_ = start_;
   best_ = start_;
   target_ = start_.back();
-  result_ = FabrikChainResult{};
-  result_.converged = true;
-  return Status::success();
+  stats_ = Stats{};
+  stats_.converged = true;
 }
 
 // Chain positions by FK from the base's local rotation and the clamped start offsets.
@@ -115,13 +100,13 @@ void FabrikChain::place(const Quat& base_local, std::vector<Vec3>& out) const {
 }
 
 // Attempt 0 starts from the start pose; attempt k turns the chain about its base by k·step
-// towards the target, alternating in sign (+s, -s, +2s, ...) as FabrikSolver does.
-void FabrikChain::start_attempt(int attempt, const Vec3& target) {
+// towards the target, alternating in sign (+s, -s, +2s, ...) as the tree path does.
+void FabrikChain::start_attempt(int attempt, const Vec3& target, float step) {
   if (attempt == 0) {
     std::copy(start_.begin(), start_.end(), pos_.begin());
     return;
   }
-  const float angle = static_cast<float>((attempt + 1) / 2) * deadlock_step * (attempt % 2 ? 1.0f : -1.0f);
+  const float angle = static_cast<float>((attempt + 1) / 2) * step * (attempt % 2 ? 1.0f : -1.0f);
   const int base = joints_[0], p = parents_[base];
   const Vec3 to_effector = start_fk_[joints_.back()] - start_fk_[base];
   const Vec3 to_target = target - start_fk_[base];
@@ -160,34 +145,21 @@ void FabrikChain::pass(const Vec3& target, bool straight) {
   }
 }
 
-// A restart can only help a target inside the chain's reach shell (see FabrikSolver).
-bool FabrikChain::restart_may_help(const Vec3& target) const {
-  if (result_.residual <= tolerance) return false;
+// A restart can only help a target inside the chain's reach shell (as in the tree path).
+bool FabrikChain::restart_may_help(const Vec3& target, float tolerance) const {
+  if (stats_.residual <= tolerance) return false;
   const float d = (target - start_fk_[joints_[0]]).norm();
   return d < reach_ - tolerance && d > fold_ - reach_ + tolerance;
 }
 
-Status FabrikChain::validate_settings() const {
-  if (!(tolerance > 0) || !std::isfinite(tolerance)) return Status::error("IK: tolerance must be > 0");
-  if (max_iterations < 1) return Status::error("IK: max_iterations must be >= 1");
-  if (deadlock_window < 1) return Status::error("IK: deadlock_window must be >= 1");
-  if (!(deadlock_step > 0 && deadlock_step <= kTwoPi))
-    return Status::error("IK: deadlock_step must lie in (0, 2pi] radians");
-  return Status::success();
-}
-
-Status FabrikChain::solve(const Vec3& target) {
-  if (joints_.empty()) return Status::error("IK chain: not prepared");
-  if (!target.allFinite()) return Status::error("IK chain: target is not a finite position");
-  const bool settings_ok = tolerance > 0 && std::isfinite(tolerance) && max_iterations >= 1 && deadlock_window >= 1 &&
-                           deadlock_step > 0 && deadlock_step <= kTwoPi;
-  if (!settings_ok) return validate_settings();  // its message
+void FabrikChain::solve(const Vec3& target, const FabrikSolver& job) {
+  const float tolerance = job.tolerance;
   const int last = size() - 1;
-  const int window = deadlock_window;
+  const int window = job.deadlock_window;
   if (static_cast<int>(history_.size()) != window) history_.assign(window, 0.0f);
   target_ = target;
 
-  // Out of reach: every pass proposes the straight line towards the target (as FabrikSolver).
+  // Out of reach: every pass proposes the straight line towards the target (as the tree path).
   const Vec3 to_target = target - start_[0];
   const float distance = to_target.norm();
   const bool straight = last > 0 && distance > reach_;
@@ -200,23 +172,23 @@ Status FabrikChain::solve(const Vec3& target) {
     }
   }
 
-  result_ = FabrikChainResult{};
-  result_.residual = INFINITY;
+  stats_ = Stats{};
+  stats_.residual = INFINITY;
   for (int attempt = 0;; ++attempt) {
-    start_attempt(attempt, target);
+    start_attempt(attempt, target, job.deadlock_step);
     float total = (pos_[last] - target).norm();
-    if (total < result_.residual) {
-      result_.residual = total;
+    if (total < stats_.residual) {
+      stats_.residual = total;
       std::copy(pos_.begin(), pos_.end(), best_.begin());
     }
     bool stuck = false;
-    for (int it = 0, h = 0; it < max_iterations && !(total <= tolerance); ++it) {
+    for (int it = 0, h = 0; it < job.max_iterations && !(total <= tolerance); ++it) {
       history_[h++ % window] = total;
       pass(target, straight);
-      ++result_.iterations;
+      ++stats_.iterations;
       total = (pos_[last] - target).norm();
-      if (total < result_.residual) {
-        result_.residual = total;
+      if (total < stats_.residual) {
+        stats_.residual = total;
         std::copy(pos_.begin(), pos_.end(), best_.begin());
       }
       // No progress over the window (the entry written `window` passes ago is next in the ring).
@@ -226,23 +198,17 @@ Status FabrikChain::solve(const Vec3& target) {
       }
     }
     if (total <= tolerance || !stuck) break;
-    const int max_restarts = static_cast<int>(std::ceil(kTwoPi / deadlock_step - 1e-4f)) - 1;
-    if (attempt >= max_restarts || !restart_may_help(target)) break;
-    ++result_.deadlock_restarts;
+    const int max_restarts = static_cast<int>(std::ceil(kTwoPi / job.deadlock_step - 1e-4f)) - 1;
+    if (attempt >= max_restarts || !restart_may_help(target, tolerance)) break;
+    ++stats_.deadlock_restarts;
   }
-  result_.converged = result_.residual <= tolerance;
-  return Status::success();
+  stats_.converged = stats_.residual <= tolerance;
 }
 
-// FabrikSolver's recovery: each chain joint turns from its start model rotation by the smallest
+// The tree path's recovery: each chain joint turns from its start model rotation by the smallest
 // rotation from its start to its solved bone direction (keeps the start twist); the effector keeps
-// its local rotation. Then FK of the whole pose, as FabrikSolver's result.
-float FabrikChain::pose(std::vector<Transform>& local, std::vector<Vec3>* model_positions) {
-  if (joints_.empty()) {
-    local.clear();
-    if (model_positions) model_positions->clear();
-    return 0.0f;
-  }
+// its local rotation. Then FK of the whole pose, as the tree path's result.
+float FabrikChain::pose(std::vector<Transform>& local, std::vector<Vec3>& model) {
   local = start_local_;
   const int last = size() - 1;
   for (int k = 0; k <= last; ++k) {
@@ -263,7 +229,6 @@ float FabrikChain::pose(std::vector<Transform>& local, std::vector<Vec3>* model_
       local[joints_[k + 1]].translation =
           unit_offset_[k + 1] * ((best_[k + 1] - best_[k]).norm() / model_per_local_[k + 1]);
   }
-  std::vector<Vec3>& model = model_positions ? *model_positions : fk_;
   const int n = static_cast<int>(local.size());
   model.resize(n);
   for (int j = 0; j < n; ++j) {

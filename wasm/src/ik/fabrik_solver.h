@@ -3,7 +3,7 @@
 // points: each pass turns the moved positions back into local rotations by the smallest rotation
 // from the old to the new child direction, so the animator's twist is kept.
 //
-// Use (one call per frame):
+// Use (one call per frame; see prepare() for many solves of one structure):
 //   FabrikSolver ik;
 //   ik.skeleton = &asset.skeleton;
 //   ik.pose_local = &frame_local;            // optional, default rest pose
@@ -18,8 +18,12 @@
 // and the rotation that best fits all its child directions (their mean direction alone can be ~0,
 // e.g. a pelvis with the spine up and both legs down). Bone lengths are kept within
 // [length_min, length_max] × the rest length (exactly the rest length by default).
+// One effector whose chain has no rotation limit and no target orientation, from a held base,
+// takes a fast path that prepare() picks by itself: the same algorithm on flat position arrays,
+// with the same results bit for bit, and the pose recovered only when asked for.
 // Deterministic: the same inputs give bit-identical outputs.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "../core/skeleton.h"
@@ -27,6 +31,10 @@
 #include "constraints.h"
 
 namespace rigless {
+
+namespace ik_detail {
+struct FabrikState;  // fabrik_solver.cpp
+}
 
 struct IkEffector {
   int joint = -1;                            // effector joint index; validation fails outside [0, #J)
@@ -46,26 +54,22 @@ struct FabrikResult {
   bool converged = false;             // every residual <= tolerance
 };
 
-// Scratch memory of a solve; reuse one across calls to avoid allocations.
-struct FabrikContext {
-  std::vector<char> active, is_base, has_fwd_rot, straight;
-  std::vector<int> order, effector_of, child_start, children, chain_joint;
-  std::vector<JointFrame> frames;
-  std::vector<Vec3> unit_offset, pos, fwd_pos, model_scale, start_pos, fit_from, fit_to, best_pos;
-  std::vector<float> len_min, len_max, model_per_local, reach;
-  std::vector<Quat> rot, fwd_rot, start_rot, best_rot;
-  std::vector<Transform> state, start, best;
-  std::vector<float> residuals, best_residuals, history;
-  bool rotation_limits = false;  // some active joint limits its rotation
-  bool positions_only = false;   // no rotation limits nor target orientations: passes move positions only
-  // What FabrikSolver::prepare() checked and set up (null skeleton = not prepared).
-  const Skeleton* prepared_skeleton = nullptr;
-  const std::vector<JointLimits>* prepared_limits = nullptr;
-  std::vector<int> prepared_effectors;  // #E*2: joint, chain root
-  bool prepared_rest_pose = false;      // prepared with pose_local == null, so the start FK is cached
-};
+// Prepared structure and scratch memory of solves; reuse one across calls to avoid allocations.
+class FabrikContext {
+ public:
+  FabrikContext();
+  ~FabrikContext();
+  FabrikContext(FabrikContext&&) noexcept;
+  FabrikContext& operator=(FabrikContext&&) noexcept;
 
-namespace detail { class Solve; }
+  // The chain fast path, when the last prepare() or run() took it (empty otherwise):
+  const std::vector<int>& chain_joints() const;      // #K joints of the effector's chain, base first
+  const std::vector<Vec3>& chain_positions() const;  // #K their model positions after the last solve
+
+ private:
+  friend struct FabrikSolver;
+  std::unique_ptr<ik_detail::FabrikState> state_;
+};
 
 struct FabrikSolver {
   const Skeleton* skeleton = nullptr;                  // required, must validate (parents first, no cycles)
@@ -78,26 +82,45 @@ struct FabrikSolver {
   int deadlock_window = 4;      // k: no progress (summed error falls < tolerance/100) over k iterations
   float deadlock_step = 0.1745329f;  // radians the stuck chains turn towards their target per restart;
                                      // restarts stop after a full turn (0, 2π]
+  bool chain_path = true;  // prepare() and run() take the chain fast path where it applies; false:
+                           // always the tree path (the reference the fast path is tested against)
 
   // Checks every input; names the joint or effector at fault. Zero-length bones on a chain fail.
   Status validate() const;
-  // Validates, then solves. Always bounded: an unreachable target yields the best pose found.
+  // The four settings above (tolerance to deadlock_step), also checked by validate().
+  Status validate_settings() const;
+  // Validates, prepares, then solves. Always bounded: an unreachable target yields the best pose found.
   Status run(FabrikResult& out) const;
   Status run(FabrikResult& out, FabrikContext& context) const;
 
   // Many solves on one structure (a benchmark, a live drag): prepare() validates everything and
-  // sets up the topology, limit frames and, for the rest pose, the start FK once; solve_prepared()
-  // then checks only the settings, targets and start pose and solves. Between the two calls the
-  // skeleton, the limits and the effectors' joints and chain roots must not change (the context
-  // refuses another skeleton, limits array, effector set or pose kind); targets, orientations,
-  // settings and the values of pose_local may. Results equal run()'s bit for bit.
+  // sets up the topology, limit frames and, for the rest pose, the start FK once, on the chain
+  // fast path when it applies; solve_prepared() then checks only the settings, targets and start
+  // pose and solves. Between the two calls the skeleton, the limits and the effectors' joints and
+  // chain roots must not change (the context refuses another skeleton, limits array, effector set
+  // or pose kind); targets, orientations, settings and the values of pose_local may. Results
+  // equal run()'s bit for bit.
   Status prepare(FabrikContext& context) const;
   Status solve_prepared(FabrikResult& out, FabrikContext& context) const;
+
+  // prepare() that insists on the chain fast path (a drag handle, the benchmark): refuses, saying
+  // why, several effectors, a target orientation, a rotation limit on the chain or a free root.
+  Status prepare_chain(FabrikContext& context) const;
+  // On a context prepare_chain() set up: solves without recovering the pose. out gets residuals,
+  // iterations, restarts and converged of the solved positions (context.chain_positions());
+  // out.local and out.model_positions are left as they were.
+  Status solve_chain(FabrikResult& out, FabrikContext& context) const;
+  // The pose of the context's last solve_chain() into out.local and out.model_positions (FK);
+  // returns the residual measured on that FK (out.residuals keep those of the positions).
+  float chain_pose(FabrikResult& out, FabrikContext& context) const;
 
  private:
   Status validate_structure() const;  // skeleton, limits, effector joints and chain roots
   Status validate_inputs() const;     // settings, targets, orientations, start pose
-  void iterate(detail::Solve& solve, FabrikResult& out) const;
+  Status chain_path_refusal() const;  // why the chain fast path does not apply (success: it does)
+  Status prepare(FabrikContext& context, bool chain_only) const;
+  Status check_prepared(FabrikContext& context) const;
+  void solve(FabrikResult& out, ik_detail::FabrikState& state, bool with_pose) const;
 };
 
 }  // namespace rigless
