@@ -51,6 +51,40 @@ bool finite_transform(const Transform& t) {
 
 constexpr float kTwoPi = 6.28318531f;
 
+// Settings, targets and start pose: what may change between solves of a prepared context, and
+// (bones) that no bone a chain moves has zero length. Expects a valid structure.
+Status check_inputs(const FabrikSolver& job, bool bones) {
+  const Skeleton& sk = *job.skeleton;
+  const std::vector<Transform>* pose_local = job.pose_local;
+  const std::vector<IkEffector>& effectors = job.effectors;
+  const int n = sk.joint_count();
+  if (pose_local) {
+    if (static_cast<int>(pose_local->size()) != n)
+      return Status::error("IK pose has " + std::to_string(pose_local->size()) + " joints, the skeleton " +
+                           std::to_string(n));
+    for (int j = 0; j < n; ++j)
+      if (!finite_transform((*pose_local)[j]) || (*pose_local)[j].rotation.norm() < 1e-6f)
+        return Status::error("IK pose: joint '" + sk.names[j] + "' has a non-finite or zero transform");
+  }
+  if (Status s = job.validate_settings(); !s) return s;
+  for (size_t e = 0; e < effectors.size(); ++e) {
+    const IkEffector& eff = effectors[e];
+    const auto name = [&] { return "IK effector " + std::to_string(e) + " ('" + sk.names[eff.joint] + "')"; };
+    if (!eff.target_model.allFinite()) return Status::error(name() + ": target is not a finite position");
+    if (eff.has_orientation && (!eff.orientation_model.coeffs().allFinite() || eff.orientation_model.norm() < 1e-6f))
+      return Status::error(name() + ": target orientation is not a finite rotation");
+    // Every bone the chain moves needs a direction.
+    for (int j = eff.joint; bones && j != eff.chain_root && sk.parents[j] >= 0; j = sk.parents[j]) {
+      const Vec3& rest = sk.rest_local[j].translation;
+      const Vec3& now = pose_local ? (*pose_local)[j].translation : rest;
+      if (rest.norm() < 1e-6f || now.norm() < 1e-6f)
+        return Status::error(name() + ": zero-length bone: joint '" + sk.names[j] + "' sits on its parent '" +
+                             sk.names[sk.parents[j]] + "' (choose a chain root below it)");
+    }
+  }
+  return Status::success();
+}
+
 }  // namespace
 
 Status FabrikSolver::validate_structure() const {
@@ -95,37 +129,7 @@ Status FabrikSolver::validate_structure() const {
   return Status::success();
 }
 
-// Settings, targets and start pose: what may change between solves of a prepared context.
-// Expects a valid structure.
-Status FabrikSolver::validate_inputs() const {
-  const Skeleton& sk = *skeleton;
-  const int n = sk.joint_count();
-  if (pose_local) {
-    if (static_cast<int>(pose_local->size()) != n)
-      return Status::error("IK pose has " + std::to_string(pose_local->size()) + " joints, the skeleton " +
-                           std::to_string(n));
-    for (int j = 0; j < n; ++j)
-      if (!finite_transform((*pose_local)[j]) || (*pose_local)[j].rotation.norm() < 1e-6f)
-        return Status::error("IK pose: joint '" + sk.names[j] + "' has a non-finite or zero transform");
-  }
-  if (Status s = validate_settings(); !s) return s;
-  for (size_t e = 0; e < effectors.size(); ++e) {
-    const IkEffector& eff = effectors[e];
-    const auto name = [&] { return "IK effector " + std::to_string(e) + " ('" + sk.names[eff.joint] + "')"; };
-    if (!eff.target_model.allFinite()) return Status::error(name() + ": target is not a finite position");
-    if (eff.has_orientation && (!eff.orientation_model.coeffs().allFinite() || eff.orientation_model.norm() < 1e-6f))
-      return Status::error(name() + ": target orientation is not a finite rotation");
-    // Every bone the chain moves needs a direction.
-    for (int j = eff.joint; j != eff.chain_root && sk.parents[j] >= 0; j = sk.parents[j]) {
-      const Vec3& rest = sk.rest_local[j].translation;
-      const Vec3& now = pose_local ? (*pose_local)[j].translation : rest;
-      if (rest.norm() < 1e-6f || now.norm() < 1e-6f)
-        return Status::error(name() + ": zero-length bone: joint '" + sk.names[j] + "' sits on its parent '" +
-                             sk.names[sk.parents[j]] + "' (choose a chain root below it)");
-    }
-  }
-  return Status::success();
-}
+Status FabrikSolver::validate_inputs() const { return check_inputs(*this, true); }
 
 Status FabrikSolver::validate_settings() const {
   if (!(tolerance > 0) || !std::isfinite(tolerance)) return Status::error("IK: tolerance must be > 0");
@@ -205,7 +209,8 @@ Status FabrikSolver::check_prepared(FabrikContext& context) const {
   for (size_t e = 0; same && e < effectors.size(); ++e)
     same = c.prepared_effectors[2 * e] == effectors[e].joint && c.prepared_effectors[2 * e + 1] == effectors[e].chain_root;
   if (!same) return Status::error("IK: the context was not prepared for this skeleton, limits, effectors and start pose kind");
-  if (Status s = validate_inputs(); !s) return s;
+  // The rest pose's bones were checked by prepare(); a start pose may have changed.
+  if (Status s = check_inputs(*this, pose_local != nullptr); !s) return s;
   if (pose_local && c.chain_path) {
     c.chain.prepare(*skeleton, effectors[0].joint, effectors[0].chain_root, limits, pose_local);
   } else if (pose_local) {
