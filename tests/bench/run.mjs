@@ -1,12 +1,12 @@
 #!/usr/bin/env node
-// npm run bench [-- --json FILE] [--only CASE]
+// npm run bench [-- --json FILE] [--markdown FILE] [--only CASE]
 // Runs every tests/bench/cases/*.mjs in one process and prints one table; each row compares an
 // implementation (our WASM, our native build, peers) on the same case. Ratios, all measured in
 // this same run: each WASM row against our native build of the same work, and every row
 // against the fastest implementation of the case that is not ours (the peer).
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, writeFileSync } from 'node:fs';
-import { cpus, loadavg } from 'node:os';
+import { cpus, loadavg, release, totalmem } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { join } from 'node:path';
 import { loadCore } from '../../wasm/js/core.mjs';
@@ -16,6 +16,7 @@ const root = join(here, '..', '..');
 const dataDir = join(root, '..', 'shared', 'data');
 const args = process.argv.slice(2);
 const jsonOut = args.includes('--json') ? args[args.indexOf('--json') + 1] : null;
+const markdownOut = args.includes('--markdown') ? args[args.indexOf('--markdown') + 1] : null;
 const only = args.includes('--only') ? args[args.indexOf('--only') + 1] : null;
 
 /** Calls fn repeatedly for at least minMs (after a warm-up) and returns calls per second. */
@@ -43,9 +44,18 @@ const ctx = {
 };
 // The machine may be shared: the load at the start and the end tells a slow run from a slow core.
 const load = () => loadavg().map((x) => x.toFixed(2)).join(' ');
+const startedAt = new Date();
+const loadAtStart = load();
 console.log(`${cpus().length} cores; load average (1, 5, 15 min) at the start ${load()}`);
 if (!ctx.hasData) console.warn(`*** ${dataDir} is absent: cases on real files are skipped ***`);
 
+// What the cases print besides their rows (e.g. terrain quality) also goes into the Markdown file.
+const caseLines = [];
+const print = console.log;
+console.log = (...parts) => {
+  caseLines.push(parts.join(' '));
+  print(...parts);
+};
 const rows = [];
 const caseFiles = readdirSync(join(here, 'cases')).filter((f) => f.endsWith('.mjs')).sort();
 for (const file of caseFiles) {
@@ -58,6 +68,8 @@ for (const file of caseFiles) {
     process.exitCode = 1;
   }
 }
+
+console.log = print;
 
 // Ratio of each row's speed to the fastest row of the same case that is not ours (the peer).
 const ours = (impl) => impl.startsWith('rigless');
@@ -85,11 +97,56 @@ const table = rows.map((r) => [r.case, r.impl, fmt(r.ops_per_s), fmt(r.error), r
   r.vs_peer == null ? '-' : `${r.vs_peer.toFixed(2)}x ${r.peer}`]);
 const widths = header.map((h, i) => Math.max(h.length, ...table.map((t) => String(t[i]).length)));
 const line = (cells) => cells.map((c, i) => String(c).padEnd(widths[i])).join('  ');
-console.log(`\nload average (1, 5, 15 min) at the end ${load()}`);
+const loadAtEnd = load();
+console.log(`\nload average (1, 5, 15 min) at the end ${loadAtEnd}`);
 console.log(line(header));
 console.log(widths.map((w) => '-'.repeat(w)).join('  '));
 for (const t of table) console.log(line(t));
 if (jsonOut) {
   writeFileSync(jsonOut, JSON.stringify({ results: rows }, null, 2));
   console.log(`\nwrote ${jsonOut}`);
+}
+if (markdownOut) {
+  writeFileSync(markdownOut, markdown());
+  console.log(`\nwrote ${markdownOut}`);
+}
+
+/** The run as Markdown: machine and load, then one table per case with every row and ratio. */
+function markdown() {
+  const cell = (x) => String(x).replaceAll('|', '\\|').replaceAll('\n', ' ');
+  const mdRow = (cells) => `| ${cells.map(cell).join(' | ')} |`;
+  let commit = 'unknown';
+  try {
+    commit = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { cwd: root, encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim();
+  } catch {
+    // not a git checkout
+  }
+  const known = new Set(['case', 'impl', 'ops_per_s', 'error', 'vs_native', 'vs_peer', 'peer']);
+  const extra = (r) => Object.entries(r).filter(([k, v]) => !known.has(k) && v != null)
+    .map(([k, v]) => `${k} ${typeof v === 'number' ? fmt(v) : v}`).join(', ');
+  const out = [
+    '# Measured',
+    '',
+    'Written by `npm run bench -- --markdown docs/measured.md`; every figure below is from that one run.',
+    'ops/s and error are defined per case in `tests/bench/cases/*.mjs`; ratios compare rows of the same run.',
+    '',
+    mdRow(['', '']),
+    mdRow(['---', '---']),
+    mdRow(['date (UTC)', startedAt.toISOString().replace('T', ' ').slice(0, 16)]),
+    mdRow(['commit', commit]),
+    mdRow(['CPU', `${cpus()[0]?.model ?? 'unknown'}, ${cpus().length} cores`]),
+    mdRow(['memory', `${(totalmem() / 2 ** 30).toFixed(1)} GiB`]),
+    mdRow(['system', `${process.platform} ${release()}`]),
+    mdRow(['node', process.version]),
+    mdRow(['load average (1, 5, 15 min)', `${loadAtStart} at the start, ${loadAtEnd} at the end`]),
+    mdRow(['real data', ctx.hasData ? 'present' : 'absent: cases on real files skipped']),
+  ];
+  for (const name of [...new Set(rows.map((r) => r.case))]) {
+    out.push('', `## ${name}`, '', mdRow(header.slice(1).concat('other')), mdRow(header.slice(1).concat('other').map(() => '---')));
+    rows.forEach((r, i) => {
+      if (r.case === name) out.push(mdRow(table[i].slice(1).concat(extra(r) || '-')));
+    });
+  }
+  if (caseLines.length) out.push('', '## What the cases printed', '', '```', ...caseLines.map((l) => l.replace(/^\n+/, '')), '```');
+  return `${out.join('\n')}\n`;
 }
