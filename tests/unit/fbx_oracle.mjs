@@ -40,6 +40,7 @@ export function fbxBoneNames(bytes) {
   const text = latin1(bytes);
   const names = [];
   if (isBinaryFbx(bytes)) {
+    // eslint-disable-next-line no-control-regex -- binary FBX records are matched byte for byte
     const re = /([\x20-\x7e]+)\x00\x01ModelS\x08\x00\x00\x00LimbNode/g;
     for (let m; (m = re.exec(text)); ) names.push(m[1]);
   } else {
@@ -62,6 +63,7 @@ export function fbxStacks(bytes) {
   const text = latin1(bytes);
   const stacks = [];
   if (isBinaryFbx(bytes)) {
+    // eslint-disable-next-line no-control-regex -- binary FBX records are matched byte for byte
     const re = /([\x20-\x7e]+)\x00\x01AnimStack/g;
     const found = [];
     for (let m; (m = re.exec(text)); ) found.push({ name: m[1], at: m.index });

@@ -194,7 +194,7 @@ describe('glTF animation sampling', () => {
 
   it('LINEAR rotation takes the shortest path (slerp through 45°, not 135°)', () => {
     const k = clip('slerp');
-    const [, , , qx, qy, qz, qw] = local(k, 15, 1);
+    const [, , , qx, , qz, qw] = local(k, 15, 1);
     const angle = 2 * Math.acos(Math.min(1, Math.abs(qw)));
     expect(angle).toBeCloseTo(Math.PI / 4, 5);
     expect(Math.hypot(qx, qz)).toBeLessThan(1e-6);

@@ -34,7 +34,7 @@ function seeds() {
 
 const weird = [
   0, -1, 1e308, -1e308, 1.5, 2 ** 53, NaN, null, true, false, '', 'x'.repeat(300), '__proto__', 'constructor', [], [1, 2, 3],
-  [1e400, 0, 0], {}, { __proto__: { v: 1 } }, { kind: 'url', url: 'javascript:alert(1)' }, { kind: 'sample', name: '../x' },
+  [Infinity, 0, 0], {}, { __proto__: { v: 1 } }, { kind: 'url', url: 'javascript:alert(1)' }, { kind: 'sample', name: '../x' },
 ];
 const pick = (r, a) => a[Math.floor(r() * a.length)];
 

@@ -25,8 +25,6 @@ function usdFacts(path) {
   return JSON.parse(r.stdout);
 }
 
-// Our column-major 4x4 -> USD's row-vector rows (our columns are its rows).
-const rowsOf = (m, at = 0) => [0, 1, 2, 3].map((c) => [0, 1, 2, 3].map((r) => m[at + 4 * c + r]));
 function trsMatrix(p, at) {
   const [tx, ty, tz, x, y, z, w, sx, sy, sz] = Array.from(p.subarray(at, at + 10));
   return [

@@ -155,11 +155,9 @@ export class IkSolver {
  * Call dispose() when done.
  */
 export class IkChain {
-  #core;
   #handle;
   #views = {};
   constructor(core, handle, joints) {
-    this.#core = core;
     this.#handle = handle;
     /** Int32Array #K: the chain's joints, base first, effector last. */
     this.joints = joints;

@@ -24,10 +24,8 @@ export const terrainDefaults = () => terrainParams({}).params;
 
 /** A ground: triangles with a bounding-volume tree. */
 export class Ground {
-  #core;
   #handle;
   constructor(core, handle) {
-    this.#core = core;
     this.#handle = handle;
   }
   get triangleCount() {

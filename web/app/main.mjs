@@ -56,7 +56,7 @@ function scheduleHashWrite() {
 async function copyLink() {
   writeHash();
   const url = location.href;
-  let copied = false;
+  let copied;
   try {
     await navigator.clipboard.writeText(url);
     copied = true;
