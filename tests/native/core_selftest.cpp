@@ -42,7 +42,8 @@ static void round_trip(const Asset& a, const std::string& name) {
     if (std::string(format) != "obj" && b.skeleton.joint_count() != a.skeleton.joint_count())
       fail(name + " " + format + ": joints " + std::to_string(a.skeleton.joint_count()) + " -> " +
            std::to_string(b.skeleton.joint_count()));
-    if (std::string(format) != "obj" && clip >= 0 && (b.clips.empty() || b.clips[0].frame_count != a.clips[0].frame_count))
+    if (std::string(format) != "obj" && clip >= 0 &&
+        (b.clips.empty() || b.clips[0].frame_count != a.clips[0].frame_count))
       fail(name + " " + format + ": frame count changed");
   };
   std::string text;
@@ -102,7 +103,8 @@ static void adapt_on(const Asset& a, const char* kind) {
   if (!s) return fail(std::string("adapt on ") + kind + ": " + s.message);
   if (r.clip.frame_count != a.clips[0].frame_count) fail(std::string("adapt on ") + kind + ": frame count changed");
   for (const Transform& t : r.clip.local)
-    if (!t.translation.allFinite() || !t.rotation.coeffs().allFinite()) return fail(std::string("adapt on ") + kind + ": NaN");
+    if (!t.translation.allFinite() || !t.rotation.coeffs().allFinite())
+      return fail(std::string("adapt on ") + kind + ": NaN");
 }
 
 int main(int argc, char** argv) {
@@ -145,7 +147,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "core_selftest: %d failure(s)\n", failures);
     return 1;
   }
-  std::printf("core_selftest: ok, %d of %d data files loaded and round-tripped, %zu samples, IK, 2 adaptations\n", loaded,
-              files, sample_names().size());
+  std::printf("core_selftest: ok, %d of %d data files loaded and round-tripped, %zu samples, IK, 2 adaptations\n",
+              loaded, files, sample_names().size());
   return 0;
 }

@@ -105,11 +105,12 @@ int main(int argc, char** argv) {
   rusage use{};
   getrusage(RUSAGE_SELF, &use);
   const auto seconds = [](const timeval& t) { return t.tv_sec + t.tv_usec / 1e6; };
-  std::printf("{\"agents\": %zu, \"failed\": %d, \"agent_frames\": %ld, \"threads\": %d, \"wall_s\": %.3f, "
-              "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_sink\": %.5f, "
-              "\"agents_sinking\": %d}\n",
-              agents.size(), failed.load(), frames.load(), threads, wall, seconds(use.ru_utime) + seconds(use.ru_stime), frames / wall / threads,
-              *std::max_element(drift.begin(), drift.end()), *std::max_element(sink.begin(), sink.end()),
-              std::accumulate(sinking.begin(), sinking.end(), 0));
+  std::printf(
+      "{\"agents\": %zu, \"failed\": %d, \"agent_frames\": %ld, \"threads\": %d, \"wall_s\": %.3f, "
+      "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_sink\": %.5f, "
+      "\"agents_sinking\": %d}\n",
+      agents.size(), failed.load(), frames.load(), threads, wall, seconds(use.ru_utime) + seconds(use.ru_stime),
+      frames / wall / threads, *std::max_element(drift.begin(), drift.end()),
+      *std::max_element(sink.begin(), sink.end()), std::accumulate(sinking.begin(), sinking.end(), 0));
   return failed ? 1 : 0;
 }

@@ -50,7 +50,8 @@ bool check(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   Asset asset;
-  if (Status s = import_fbx(bytes, {}, asset); !s) return std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str()), false;
+  if (Status s = import_fbx(bytes, {}, asset); !s)
+    return std::fprintf(stderr, "%s: %s\n", path.c_str(), s.message.c_str()), false;
   ufbx_load_opts opts = fbx_load_options();
   ufbx_error error;
   ufbx_scene* scene = ufbx_load_memory(bytes.data(), bytes.size(), &opts, &error);
@@ -59,7 +60,8 @@ bool check(const std::string& path) {
   // The mesh nodes in the importer's order (scene order, with faces), paired with asset.meshes.
   std::vector<const ufbx_node*> mesh_nodes;
   for (size_t i = 0; i < scene->nodes.count; ++i)
-    if (scene->nodes.data[i]->mesh && scene->nodes.data[i]->mesh->num_faces > 0) mesh_nodes.push_back(scene->nodes.data[i]);
+    if (scene->nodes.data[i]->mesh && scene->nodes.data[i]->mesh->num_faces > 0)
+      mesh_nodes.push_back(scene->nodes.data[i]);
   bool ok = mesh_nodes.size() == asset.meshes.size();
   double worst = 0, worst_four = 0;
   size_t vertices = 0, frames = 0;
@@ -73,7 +75,8 @@ bool check(const std::string& path) {
       local_to_model(asset.skeleton, local, model);
       ufbx_evaluate_opts eval = {};
       eval.evaluate_skinning = true;
-      ufbx_scene* posed = ufbx_evaluate_scene(scene, stack->anim, stack->time_begin + f / double(clip.fps), &eval, &error);
+      ufbx_scene* posed =
+          ufbx_evaluate_scene(scene, stack->anim, stack->time_begin + f / double(clip.fps), &eval, &error);
       if (!posed) return std::fprintf(stderr, "%s: ufbx evaluate: %s\n", path.c_str(), error.description.data), false;
       ++frames;
       for (size_t mi = 0; mi < asset.meshes.size(); ++mi) {
@@ -82,14 +85,17 @@ bool check(const std::string& path) {
         const ufbx_node* rest_node = mesh_nodes[mi];
         const ufbx_node* node = posed->nodes.data[rest_node->typed_id];
         const ufbx_mesh& mesh = *node->mesh;
-        const ufbx_skin_deformer* deformer = rest_node->mesh->skin_deformers.count ? rest_node->mesh->skin_deformers.data[0] : nullptr;
+        const ufbx_skin_deformer* deformer =
+            rest_node->mesh->skin_deformers.count ? rest_node->mesh->skin_deformers.data[0] : nullptr;
         std::map<Cell, std::vector<Skinned>> ufbx_skinned;
         for (size_t corner = 0; corner < mesh.num_indices; ++corner) {
           const uint32_t fv = rest_node->mesh->vertex_indices.data[corner];
-          const Vec3 rest = fbx_matrix(rest_node->geometry_to_world).block<3, 4>(0, 0) * vec3(rest_node->mesh->vertices.data[fv]).homogeneous();
+          const Vec3 rest = fbx_matrix(rest_node->geometry_to_world).block<3, 4>(0, 0) *
+                            vec3(rest_node->mesh->vertices.data[fv]).homogeneous();
           ufbx_vec3 p = ufbx_get_vertex_vec3(&mesh.skinned_position, corner);
           if (mesh.skinned_is_local) p = ufbx_transform_position(&node->geometry_to_world, p);
-          ufbx_skinned[cell(rest)].push_back({rest, vec3(p), !deformer || deformer->vertices.data[fv].num_weights <= 4});
+          ufbx_skinned[cell(rest)].push_back(
+              {rest, vec3(p), !deformer || deformer->vertices.data[fv].num_weights <= 4});
         }
         for (int v = 0; v < m.vertex_count(); ++v) {
           const Vec3 ours = skin(m, model, v);
@@ -101,10 +107,13 @@ bool check(const std::string& path) {
                 auto it = ufbx_skinned.find({at[0] + dx, at[1] + dy, at[2] + dz});
                 if (it == ufbx_skinned.end()) continue;
                 for (const Skinned& u : it->second)
-                  if ((u.rest - m.positions[v]).norm() < 1e-5f && (!best || (ours - u.posed).norm() < (ours - best->posed).norm())) best = &u;
+                  if ((u.rest - m.positions[v]).norm() < 1e-5f &&
+                      (!best || (ours - u.posed).norm() < (ours - best->posed).norm()))
+                    best = &u;
               }
           if (!best) {
-            std::fprintf(stderr, "%s: mesh %s vertex %d has no ufbx vertex at its rest position\n", path.c_str(), m.name.c_str(), v);
+            std::fprintf(stderr, "%s: mesh %s vertex %d has no ufbx vertex at its rest position\n", path.c_str(),
+                         m.name.c_str(), v);
             ok = false;
             break;
           }
@@ -118,8 +127,8 @@ bool check(const std::string& path) {
     }
   }
   ufbx_free_scene(scene);
-  std::printf("%s: worst %.3g m (%.3g m where ufbx has at most 4 influences) over %zu vertices x %zu frames\n", path.c_str(), worst,
-              worst_four, vertices, frames);
+  std::printf("%s: worst %.3g m (%.3g m where ufbx has at most 4 influences) over %zu vertices x %zu frames\n",
+              path.c_str(), worst, worst_four, vertices, frames);
   return ok;
 }
 

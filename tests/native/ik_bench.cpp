@@ -82,7 +82,8 @@ int main(int argc, char** argv) {
     }
     elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
-  std::printf("{\"solves\": %.0f, \"solves_per_s\": %.1f, \"iterations\": %.3f, \"mean_error\": %.3g, \"max_error\": %.3g}\n",
-              solves, solves / (elapsed_ms / 1000.0), iterations / solves, error_sum / solves, error_max);
+  std::printf(
+      "{\"solves\": %.0f, \"solves_per_s\": %.1f, \"iterations\": %.3f, \"mean_error\": %.3g, \"max_error\": %.3g}\n",
+      solves, solves / (elapsed_ms / 1000.0), iterations / solves, error_sum / solves, error_max);
   return 0;
 }

@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
   const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PrerollSequence seq;
   evaluate_sequence(job, PrerollMethod::poisson, seq, false);
-  std::printf("{\"triangles\": %ld, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f, \"volume_deviation\": %.6f}\n",
-              static_cast<long>(job.F.rows()), job.poisson.factor_seconds, prepare_s, 1.0 / seq.seconds_per_frame,
-              seq.area_p95, seq.volume_deviation_max);
+  std::printf(
+      "{\"triangles\": %ld, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f, "
+      "\"volume_deviation\": %.6f}\n",
+      static_cast<long>(job.F.rows()), job.poisson.factor_seconds, prepare_s, 1.0 / seq.seconds_per_frame, seq.area_p95,
+      seq.volume_deviation_max);
   return 0;
 }

@@ -128,8 +128,11 @@ int main(int argc, char** argv) {
     }
     if (k == frames) endpoint_error = (X - V1).rowwise().norm().maxCoeff() / bounding_box_diagonal(V1);
   }
-  const double p95 = quantile(Eigen::Map<Eigen::VectorXd>(pooled.data(), static_cast<Eigen::Index>(pooled.size())), 0.95);
-  std::printf("{\"triangles\": %d, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f, \"endpoint_error\": %.3g}\n",
-              nf, factor_s, prepare_s, (frames + 1) / eval_s, p95, endpoint_error);
+  const double p95 =
+      quantile(Eigen::Map<Eigen::VectorXd>(pooled.data(), static_cast<Eigen::Index>(pooled.size())), 0.95);
+  std::printf(
+      "{\"triangles\": %d, \"factor_s\": %.6f, \"prepare_s\": %.6f, \"frames_per_s\": %.3f, \"area_p95\": %.6f, "
+      "\"endpoint_error\": %.3g}\n",
+      nf, factor_s, prepare_s, (frames + 1) / eval_s, p95, endpoint_error);
   return 0;
 }

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   std::printf(
       "{\"frames_per_s\": %.1f, \"max_sink\": %.5f, \"max_contact_error\": %.5f, \"max_drift\": %.5f, "
       "\"root_accel_input\": %.5f, \"root_accel_output\": %.5f, \"bone_scale_min\": %.4f, \"bone_scale_max\": %.4f, "
-      "\"min_knee_agreement\": %.4f, \"ik_unconverged_frames\": %d, \"first_frame\": %d, \"floor\": [%.5f, %.5f, %.4f], "
+      "\"min_knee_agreement\": %.4f, \"ik_unconverged_frames\": %d, \"first_frame\": %d, \"floor\": [%.5f, %.5f, "
+      "%.4f], "
       "\"ms\": [%.1f, %.1f, %.1f]}\n",
       frames / (elapsed_ms / 1000.0), m.max_sink, m.max_contact_error, m.max_drift, m.root_accel_input,
       m.root_accel_output, m.bone_scale_min, m.bone_scale_max, m.min_knee_agreement, r.ik_unconverged_frames,
@@ -119,8 +120,8 @@ int main(int argc, char** argv) {
         if (sink > ws) ws = sink, fs = f;
         if (r.analysis.down[k][f] && std::fabs(ho - c) > wc) wc = std::fabs(ho - c), fc = f;
       }
-      std::fprintf(stderr, "worst %s: sink %.3f at %d, contact %.3f at %d (pivot there %d)\n", pt.name.c_str(), ws, fs, wc, fc,
-                   fc >= 0 ? r.pivot[r.analysis.point_leg[k]][fc] : -9);
+      std::fprintf(stderr, "worst %s: sink %.3f at %d, contact %.3f at %d (pivot there %d)\n", pt.name.c_str(), ws, fs,
+                   wc, fc, fc >= 0 ? r.pivot[r.analysis.point_leg[k]][fc] : -9);
     }
   }
   for (const std::string& note : r.analysis.feet.notes) std::fprintf(stderr, "note: %s\n", note.c_str());

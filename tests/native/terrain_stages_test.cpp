@@ -28,7 +28,8 @@ static void near(float a, float b, float tol, const std::string& what) {
 static Ground preset_ground(const GroundPreset& p) {
   Mesh m;
   Ground g;
-  if (!make_preset_ground(p, m) || !make_ground({m}, "test ground", g)) std::printf("FAIL cannot make %s\n", p.kind.c_str());
+  if (!make_preset_ground(p, m) || !make_ground({m}, "test ground", g))
+    std::printf("FAIL cannot make %s\n", p.kind.c_str());
   return g;
 }
 
@@ -62,7 +63,8 @@ static void test_phases_and_locks() {
     check(phases[1].first == 10 && phases[1].last == 12, "phase 1 runs to the clip's end");
     const std::vector<Lock> locks = phase_locks(leg, phases[0]);
     check(locks.size() == 3, "one lock per point run");
-    for (size_t i = 1; i < locks.size(); ++i) check(locks[i - 1].first <= locks[i].first, "locks ordered by touch-down");
+    for (size_t i = 1; i < locks.size(); ++i)
+      check(locks[i - 1].first <= locks[i].first, "locks ordered by touch-down");
   }
   const Lock l{0, 10, 20, Vec3::Zero()};
   check(lock_weight(l, 15, 4) > lock_weight(l, 10, 4), "a lock weighs more mid-run than at touch-down");
@@ -115,7 +117,8 @@ static void test_step_clear() {
   const Vec3 s = step_clear_shift(leg, locks, 0, 4, Quat::Identity(), Vec3::Zero(), g, floor, ProjectOptions());
   check(s.norm() > 0.0f && s.norm() <= 0.30f, "a foot across a riser is moved, by at most 30 cm");
   const float toe_z = 0.21f + s.z(), heel_z = -0.05f + s.z();
-  check((toe_z < 0.2f - 0.015f && heel_z < 0.2f) || heel_z > 0.2f + 0.015f, "after the shift the foot stands on one tread");
+  check((toe_z < 0.2f - 0.015f && heel_z < 0.2f) || heel_z > 0.2f + 0.015f,
+        "after the shift the foot stands on one tread");
   GroundPreset flat;
   const Ground fg = preset_ground(flat);
   const Vec3 none = step_clear_shift(leg, locks, 0, 4, Quat::Identity(), Vec3::Zero(), fg, floor, ProjectOptions());
@@ -137,7 +140,8 @@ static void test_contact_fit() {
     check(fit.fit(f, q, locks.size(), a, c), "a planted frame fits");
     for (const Lock& l : locks) worst = std::max(worst, (a + q * leg.point_offset[l.point][f] - l.at).norm());
   }
-  check(worst < 1e-5f, "a rigid foot turning and sliding in the input stays on its locks (" + std::to_string(worst) + " m)");
+  check(worst < 1e-5f,
+        "a rigid foot turning and sliding in the input stays on its locks (" + std::to_string(worst) + " m)");
   check(pivot[5] >= 0, "planted frames name their pivot");
 }
 

@@ -161,7 +161,8 @@ val sampleNames() { return strings_js(sample_names()); }
 val assetWithClipLocal(AssetHandle& out, const AssetHandle& input, int clip, const val& local) {
   const Asset& in = input.asset();
   if (clip < 0 || clip >= static_cast<int>(in.clips.size()))
-    return error_value("clip " + std::to_string(clip) + " does not exist (the asset has " + std::to_string(in.clips.size()) + ")");
+    return error_value("clip " + std::to_string(clip) + " does not exist (the asset has " +
+                       std::to_string(in.clips.size()) + ")");
   Clip c = in.clips[clip];
   const std::vector<float> v = floats_from(local);
   if (v.size() != c.local.size() * 10)

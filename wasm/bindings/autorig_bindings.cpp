@@ -103,7 +103,8 @@ class AutoRigHandle {
     std::vector<Transform> pose;
     if (!finite_transforms_from(floats_from(local), 0, rig_.skeleton.joint_count(), pose))
       return error_value("a pose needs " + std::to_string(rig_.skeleton.joint_count()) + " x 10 finite numbers");
-    if (method != "linear" && method != "dq") return error_value("unknown skinning method '" + method + "' (linear or dq)");
+    if (method != "linear" && method != "dq")
+      return error_value("unknown skinning method '" + method + "' (linear or dq)");
     const Status s = ensure_weights();
     if (!s) return error_value(s.message);
     std::vector<Mat4> skin;
@@ -120,8 +121,7 @@ class AutoRigHandle {
   val interpolate(const val& a, const val& b, int count) const {
     const int J = rig_.skeleton.joint_count();
     std::vector<Transform> pa, pb;
-    if (!finite_transforms_from(floats_from(a), 0, J, pa) ||
-        !finite_transforms_from(floats_from(b), 0, J, pb))
+    if (!finite_transforms_from(floats_from(a), 0, J, pa) || !finite_transforms_from(floats_from(b), 0, J, pb))
       return error_value("a pose needs " + std::to_string(J) + " x 10 finite numbers");
     std::vector<ar::KeyPose> keys;
     ar::pose_interpolate(pa, pb, count, 1.0f, keys);
@@ -172,7 +172,8 @@ class AutoRigHandle {
     if (!s) return error_value(s.message);
     const int J = rig_.skeleton.joint_count();
     const std::vector<float> f = floats_from(frames);
-    if (f.size() % (J * 10)) return error_value("frames must hold whole poses of " + std::to_string(J) + " x 10 numbers");
+    if (f.size() % (J * 10))
+      return error_value("frames must hold whole poses of " + std::to_string(J) + " x 10 numbers");
     if (!(fps > 0) || !std::isfinite(fps)) return error_value("fps must be positive");
     Asset asset;
     asset.source_format = "autorig";
@@ -195,7 +196,8 @@ class AutoRigHandle {
       clip.resize(count, J);
       std::vector<Transform> pose;
       for (int k = 0; k < count; ++k) {
-        if (!finite_transforms_from(f, static_cast<size_t>(k) * J * 10, J, pose)) return error_value("frame " + std::to_string(k) + " has a non-finite value");
+        if (!finite_transforms_from(f, static_cast<size_t>(k) * J * 10, J, pose))
+          return error_value("frame " + std::to_string(k) + " has a non-finite value");
         for (int j = 0; j < J; ++j) clip.at(k, j) = pose[j];
       }
       asset.clips.push_back(std::move(clip));
@@ -226,7 +228,8 @@ class AutoRigHandle {
 
 // Linear-blend skinning of any skinned mesh (an imported character at a clip frame):
 // positions #V*3, joints #V*4, weights #V*4, skin #J*16 column-major model(pose) * inverse bind.
-val autorigSkin(const val& positions, const val& joints, const val& weights, const val& skin, const std::string& method) {
+val autorigSkin(const val& positions, const val& joints, const val& weights, const val& skin,
+                const std::string& method) {
   const std::vector<Vec3> rest = vec3s_from(positions);
   const std::vector<uint16_t> js = numbers_from<uint16_t>(joints);
   const std::vector<float> ws = floats_from(weights);
@@ -241,7 +244,8 @@ val autorigSkin(const val& positions, const val& joints, const val& weights, con
     for (int k = 0; k < 4; ++k) {
       w.joints[i][k] = js[4 * i + k];
       w.weights[i][k] = ws[4 * i + k];
-      if (w.weights[i][k] != 0 && w.joints[i][k] >= nj) return error_value("vertex " + std::to_string(i) + " uses a missing joint");
+      if (w.weights[i][k] != 0 && w.joints[i][k] >= nj)
+        return error_value("vertex " + std::to_string(i) + " uses a missing joint");
     }
   std::vector<Mat4> m(nj);
   for (size_t j = 0; j < nj; ++j) m[j] = Eigen::Map<const Mat4>(ms.data() + 16 * j);

@@ -54,7 +54,8 @@ class IkHandle {
 
   // params: 16 floats [twist?, min, max, swing?, +u, -u, +v, -v, hinge?, ax, ay, az, min, max, lenMin, lenMax].
   val setLimits(int joint, const val& params) {
-    if (joint < 0 || joint >= skeleton_.joint_count()) return error_value("limits: joint " + std::to_string(joint) + " is not in the skeleton");
+    if (joint < 0 || joint >= skeleton_.joint_count())
+      return error_value("limits: joint " + std::to_string(joint) + " is not in the skeleton");
     const std::vector<float> p = emscripten::convertJSArrayToNumberVector<float>(params);
     if (p.size() != 16) return error_value("limits: expected 16 numbers");
     JointLimits l;
@@ -231,9 +232,10 @@ class IkHandle {
     for (size_t j = 0; j < chain_out_.local.size() && j * 10 < chain_local_.size(); ++j) {
       const Transform& t = chain_out_.local[j];
       const float v[10] = {t.translation.x(), t.translation.y(), t.translation.z(), t.rotation.x(), t.rotation.y(),
-                           t.rotation.z(), t.rotation.w(), t.scale.x(), t.scale.y(), t.scale.z()};
+                           t.rotation.z(),    t.rotation.w(),    t.scale.x(),       t.scale.y(),    t.scale.z()};
       std::copy(v, v + 10, chain_local_.begin() + j * 10);
-      std::copy(chain_out_.model_positions[j].data(), chain_out_.model_positions[j].data() + 3, chain_model_.begin() + j * 3);
+      std::copy(chain_out_.model_positions[j].data(), chain_out_.model_positions[j].data() + 3,
+                chain_model_.begin() + j * 3);
     }
     return residual;
   }

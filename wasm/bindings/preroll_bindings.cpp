@@ -107,7 +107,9 @@ class PrerollHandle {
     if (o["triangles"].isUndefined()) return error_value("neutral: no triangles");
     job_->F = preroll_faces(o["triangles"]);
     if (!o["targetTriangles"].isUndefined() && !o["targetTriangles"].isNull())
-      if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->target, preroll_faces(o["targetTriangles"]), "target"); !s)
+      if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->target, preroll_faces(o["targetTriangles"]),
+                                             "target");
+          !s)
         return error_value(s.message);
     if (!o["via"].isUndefined()) {
       const int n = o["via"]["length"].as<int>();
@@ -118,7 +120,8 @@ class PrerollHandle {
         const std::string who = "intermediate shape '" + shape.name + "'";
         if (!preroll_shape(v["positions"], who, shape.V, error)) return error_value(error);
         if (!v["triangles"].isUndefined() && !v["triangles"].isNull())
-          if (Status s = pr::check_same_topology(job_->neutral, job_->F, shape.V, preroll_faces(v["triangles"]), who); !s)
+          if (Status s = pr::check_same_topology(job_->neutral, job_->F, shape.V, preroll_faces(v["triangles"]), who);
+              !s)
             return error_value(s.message);
         const double frame = v["frame"].isNumber() ? v["frame"].as<double>() : -1.0;
         if (frame != static_cast<int>(frame)) return error_value(who + ": its frame must be a whole number");
@@ -150,8 +153,7 @@ class PrerollHandle {
       job_->user_alignment.matrix() = Eigen::Map<const Eigen::Matrix4f>(m.data()).cast<double>();
       if (job_->user_alignment.matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1))
         return error_value("the alignment matrix must be affine (last row 0 0 0 1)");
-    } else
-      return error_value("align must be auto, similarity, none or matrix, got '" + align + "'");
+    } else return error_value("align must be auto, similarity, none or matrix, got '" + align + "'");
     const std::string path = o["path"].isUndefined() ? "consistent" : o["path"].as<std::string>();
     if (path != "consistent" && path != "shortest") return error_value("path must be consistent or shortest");
     job_->path = path == "shortest" ? pr::RotationPath::shortest : pr::RotationPath::consistent;
@@ -166,7 +168,9 @@ class PrerollHandle {
     if (!o["shotNext"].isUndefined() && !o["shotNext"].isNull()) {  // the shot's frame after the target
       if (!preroll_shape(o["shotNext"], "the shot's next frame", job_->shot_next, error)) return error_value(error);
       if (!o["shotNextTriangles"].isUndefined() && !o["shotNextTriangles"].isNull())
-        if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->shot_next, preroll_faces(o["shotNextTriangles"]), "the shot's next frame"); !s)
+        if (Status s = pr::check_same_topology(job_->neutral, job_->F, job_->shot_next,
+                                               preroll_faces(o["shotNextTriangles"]), "the shot's next frame");
+            !s)
           return error_value(s.message);
       if (!o["shotStep"].isUndefined()) job_->shot_step = o["shotStep"].isNumber() ? o["shotStep"].as<double>() : -1.0;
       if (!integer("matchFrames", job_->match_frames, job_->match_frames)) return error_value(error);
@@ -346,7 +350,8 @@ val prerollTube(const val& o) {
   const double length = num("length", 10.0);
   Vertices V, T;
   Faces F;
-  pr::make_tube(num("radius", 1.0), length, static_cast<int>(num("segments", 32)), static_cast<int>(num("rings", 48)), V, F);
+  pr::make_tube(num("radius", 1.0), length, static_cast<int>(num("segments", 32)), static_cast<int>(num("rings", 48)),
+                V, F);
   pr::bend_twist_tube(V, length, num("bend", 0.0), num("twist", 0.0), T);
   val out = ok_value();
   out.set("positions", preroll_positions(V));

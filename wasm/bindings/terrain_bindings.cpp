@@ -78,16 +78,15 @@ val terrainParamTable() {
 #define RIGLESS_ENTRY_integer RIGLESS_ENTRY_number
 #define RIGLESS_ENTRY_boolean(e, member, lo, hi)
 #define RIGLESS_ENTRY_option(e, member, lo, hi) set_options(e, p.member);
-#define RIGLESS_ENTRY(kind, name, member, lo, hi, unit) \
-  {                                                     \
-    val e = val::object();                              \
-    e.set("name", std::string(name));                   \
-    e.set("kind", std::string(#kind));                  \
-    e.set("field", std::string(#member));               \
-    e.set("default", param_js(p.member));               \
-    e.set("unit", std::string(unit));                   \
-    RIGLESS_ENTRY_##kind(e, member, lo, hi)             \
-    out.call<void>("push", e);                          \
+#define RIGLESS_ENTRY(kind, name, member, lo, hi, unit)                \
+  {                                                                    \
+    val e = val::object();                                             \
+    e.set("name", std::string(name));                                  \
+    e.set("kind", std::string(#kind));                                 \
+    e.set("field", std::string(#member));                              \
+    e.set("default", param_js(p.member));                              \
+    e.set("unit", std::string(unit));                                  \
+    RIGLESS_ENTRY_##kind(e, member, lo, hi) out.call<void>("push", e); \
   }
   RIGLESS_TERRAIN_PARAMS(RIGLESS_ENTRY)
 #undef RIGLESS_ENTRY
@@ -102,7 +101,8 @@ std::vector<FootSpec> foot_specs(const val& a) {
   std::vector<FootSpec> out;
   if (a.isUndefined() || a.isNull()) return out;
   for (int i = 0; i < a["length"].as<int>(); ++i)
-    out.push_back({text_field(a[i], "ankle", ""), text_field(a[i], "heel", ""), text_field(a[i], "ball", ""), text_field(a[i], "toe", "")});
+    out.push_back({text_field(a[i], "ankle", ""), text_field(a[i], "heel", ""), text_field(a[i], "ball", ""),
+                   text_field(a[i], "toe", "")});
   return out;
 }
 
@@ -147,7 +147,8 @@ class GroundHandle {
   // → { ok, conversion ('' or what was done), zUpGuess, areaFacingY, areaFacingZ } or { ok: false, error }
   val fromAssetInFrame(const AssetHandle& asset, const std::string& what, const val& options) {
     const float scale = number_field(options, "unitScale", 1.0f);
-    if (!(scale > 0.0f) || !std::isfinite(scale)) return error_value(what + ": the unit scale must be a positive number");
+    if (!(scale > 0.0f) || !std::isfinite(scale))
+      return error_value(what + ": the unit scale must be a positive number");
     const Status s = make_ground(asset.asset().meshes, what, ground_);
     if (!s) return status_value(s);
     const GroundFrameGuess g = guess_ground_frame(ground_, 0.0f);
@@ -277,7 +278,8 @@ val terrainAnalyse(const AssetHandle& asset, int clip, const val& params, const 
   const Clip* c = clip_of(asset, clip);
   if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
   TerrainAnalysis an;
-  const Status s = analyse_clip(asset.asset().skeleton, *c, terrain_params(params), foot_specs(feet), contact_tags(tags), an);
+  const Status s =
+      analyse_clip(asset.asset().skeleton, *c, terrain_params(params), foot_specs(feet), contact_tags(tags), an);
   if (!s) return error_value(s.message);
   return analysis_js(asset.asset().skeleton, an);
 }
@@ -309,12 +311,13 @@ val terrainRootOffsets(const AssetHandle& asset, int clip, const GroundHandle& g
 
 // Stage 6 alone. sockets, targets: Float32Array #L*#frames*3; radius: #L; bent: #L*#frames the
 // input's socket-ankle distances (empty: the straight legs'); max_accel m/frame^2 (<= 0: none).
-val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& radius_js, const val& bent_js, float halflife,
-                      float fps, float max_accel) {
+val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& radius_js, const val& bent_js,
+                      float halflife, float fps, float max_accel) {
   const std::vector<float> s = floats_from(sockets_js), t = floats_from(targets_js), radius = floats_from(radius_js),
                            bent = floats_from(bent_js);
   const size_t L = radius.size();
-  if (!L || s.size() != t.size() || s.size() % (3 * L)) return error_value("hip offsets: expected #L*#frames*3 sockets and targets");
+  if (!L || s.size() != t.size() || s.size() % (3 * L))
+    return error_value("hip offsets: expected #L*#frames*3 sockets and targets");
   const size_t n = s.size() / (3 * L);
   if (!bent.empty() && bent.size() != L * n) return error_value("hip offsets: expected #L*#frames bent leg lengths");
   if (!(halflife >= 0.0f && halflife <= 2.0f) || !(fps > 0.0f && fps <= 1000.0f))

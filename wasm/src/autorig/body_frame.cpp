@@ -50,21 +50,25 @@ Status detect_body_frame(const BodyMesh& body, BodyFrame& out) {
   int lateral = 0;
   float best = 2;
   for (int a = 0; a < 3; ++a) {
-    const float score = mirror_mismatch(samples, lo, hi, a, (a + 1) % 3) + mirror_mismatch(samples, lo, hi, a, (a + 2) % 3);
+    const float score =
+        mirror_mismatch(samples, lo, hi, a, (a + 1) % 3) + mirror_mismatch(samples, lo, hi, a, (a + 2) % 3);
     if (score < best) {
       best = score;
       lateral = a;
     }
   }
-  if (best > 0.5f) return Status::error("the mesh has no left-right mirror symmetry along any axis: not a standing human");
+  if (best > 0.5f)
+    return Status::error("the mesh has no left-right mirror symmetry along any axis: not a standing human");
   int vertical = (lateral + 1) % 3, depth = (lateral + 2) % 3;
   if (extent[depth] > extent[vertical]) std::swap(vertical, depth);
   // Up: the end slice (3% of the height) that spreads wider left-right holds the feet.
   const float h = extent[vertical], slice = 0.03f * h;
   float lo_min = hi[lateral], lo_max = lo[lateral], hi_min = hi[lateral], hi_max = lo[lateral];
   for (const Vec3& p : samples) {
-    if (p[vertical] < lo[vertical] + slice) lo_min = std::min(lo_min, p[lateral]), lo_max = std::max(lo_max, p[lateral]);
-    if (p[vertical] > hi[vertical] - slice) hi_min = std::min(hi_min, p[lateral]), hi_max = std::max(hi_max, p[lateral]);
+    if (p[vertical] < lo[vertical] + slice)
+      lo_min = std::min(lo_min, p[lateral]), lo_max = std::max(lo_max, p[lateral]);
+    if (p[vertical] > hi[vertical] - slice)
+      hi_min = std::min(hi_min, p[lateral]), hi_max = std::max(hi_max, p[lateral]);
   }
   const float up_sign = (lo_max - lo_min) >= (hi_max - hi_min) ? 1.0f : -1.0f;
   const float floor = up_sign > 0 ? lo[vertical] : hi[vertical];
@@ -76,7 +80,8 @@ Status detect_body_frame(const BodyMesh& body, BodyFrame& out) {
     if (y < 0.04f * h) feet += p[depth], ++nfeet;
     else if (y > 0.08f * h && y < 0.2f * h) shins += p[depth], ++nshins;
   }
-  if (!nfeet || !nshins) return Status::error("no feet and shins found at the bottom of the mesh: not a standing human");
+  if (!nfeet || !nshins)
+    return Status::error("no feet and shins found at the bottom of the mesh: not a standing human");
   const float facing_sign = feet / nfeet >= shins / nshins ? 1.0f : -1.0f;
   out.up = up_sign * Vec3::Unit(vertical);
   out.facing = facing_sign * Vec3::Unit(depth);

@@ -93,7 +93,8 @@ Status weld_mesh(const std::vector<Vec3>& positions, const std::vector<Triangle>
     parent[find_root(parent, t[1])] = find_root(parent, t[0]);
     parent[find_root(parent, t[2])] = find_root(parent, t[0]);
   }
-  for (size_t v = 0; v < parent.size(); ++v) out.shell_count += used[v] && find_root(parent, static_cast<int>(v)) == static_cast<int>(v);
+  for (size_t v = 0; v < parent.size(); ++v)
+    out.shell_count += used[v] && find_root(parent, static_cast<int>(v)) == static_cast<int>(v);
   return Status::success();
 }
 
@@ -138,7 +139,8 @@ float keep_largest_shell(const BodyMesh& all, BodyMesh& main, std::vector<uint32
   main.shell_count = 1;
   std::unordered_map<uint64_t, int> edge_use;
   for (const Triangle& t : main.triangles)
-    for (int k = 0; k < 3; ++k) ++edge_use[uint64_t(std::min(t[k], t[(k + 1) % 3])) << 32 | std::max(t[k], t[(k + 1) % 3])];
+    for (int k = 0; k < 3; ++k)
+      ++edge_use[uint64_t(std::min(t[k], t[(k + 1) % 3])) << 32 | std::max(t[k], t[(k + 1) % 3])];
   main.boundary_edges = 0;
   for (const auto& e : edge_use) main.boundary_edges += e.second == 1;
 
@@ -156,7 +158,8 @@ float keep_largest_shell(const BodyMesh& all, BodyMesh& main, std::vector<uint32
     if (closest[w] == kUnused) {
       const Vec3& p = all.positions[w];
       const ptrdiff_t start =
-          std::lower_bound(order.begin(), order.end(), p.x(), [&](uint32_t b, float x) { return M[b].x() < x; }) - order.begin();
+          std::lower_bound(order.begin(), order.end(), p.x(), [&](uint32_t b, float x) { return M[b].x() < x; }) -
+          order.begin();
       float best = std::numeric_limits<float>::max();
       for (ptrdiff_t k = start; k < static_cast<ptrdiff_t>(order.size()) && M[order[k]].x() - p.x() < best; ++k)
         if (const float d = (M[order[k]] - p).norm(); d < best) best = d, closest[w] = order[k];

@@ -26,8 +26,9 @@ Part part_of(int joint) {
 bool candidate(Part part, int joint) {
   const Part p = part_of(joint);
   if (part == kNoPart || p == part) return part != kTorso || (joint != kLToes && joint != kRToes);
-  if (part == kTorso) return joint == kLHipJoint || joint == kRHipJoint || joint == kLFemur || joint == kRFemur ||
-                             joint == kLClavicle || joint == kRClavicle || joint == kLHumerus || joint == kRHumerus;
+  if (part == kTorso)
+    return joint == kLHipJoint || joint == kRHipJoint || joint == kLFemur || joint == kRFemur || joint == kLClavicle ||
+           joint == kRClavicle || joint == kLHumerus || joint == kRHumerus;
   return p == kTorso && (joint == kLowerBack || joint == kThorax || joint == kUpperBack);
 }
 
@@ -40,7 +41,8 @@ float segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 }  // namespace
 
 Status BoneHeatJob::validate() const {
-  if (!rig || rig->skeleton.joint_count() == 0) return Status::error("no rest skeleton to skin (run Skeleton Rest first)");
+  if (!rig || rig->skeleton.joint_count() == 0)
+    return Status::error("no rest skeleton to skin (run Skeleton Rest first)");
   return Status::success();
 }
 
@@ -150,7 +152,9 @@ Status BoneHeatJob::run(SkinWeights& out) const {
   for (int i = 0; i < ninput; ++i) {
     // A smaller shell's vertex takes the weights of its nearest body vertex; a vertex no triangle
     // uses follows the root.
-    const uint32_t v = r.body.weld[i] != kUnused ? r.body.weld[i] : r.shell_nearest.empty() ? kUnused : r.shell_nearest[i];
+    const uint32_t v = r.body.weld[i] != kUnused ? r.body.weld[i]
+                       : r.shell_nearest.empty() ? kUnused
+                                                 : r.shell_nearest[i];
     if (v == kUnused) continue;
     const auto& t = top[v];
     const float sum = t[0].first + t[1].first + t[2].first + t[3].first;

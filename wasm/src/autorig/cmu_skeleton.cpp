@@ -4,20 +4,17 @@ namespace rigless::autorig {
 
 const std::vector<std::string>& cmu_joint_names() {
   static const std::vector<std::string> names = {
-      "root",      "lhipjoint", "lfemur",   "ltibia",    "lfoot",     "ltoes",    "rhipjoint",
-      "rfemur",    "rtibia",    "rfoot",    "rtoes",     "lowerback", "upperback", "thorax",
-      "lowerneck", "upperneck", "head",     "lclavicle", "lhumerus",  "lradius",  "lwrist",
-      "lhand",     "rclavicle", "rhumerus", "rradius",   "rwrist",    "rhand"};
+      "root",     "lhipjoint", "lfemur",    "ltibia",    "lfoot",     "ltoes",     "rhipjoint", "rfemur", "rtibia",
+      "rfoot",    "rtoes",     "lowerback", "upperback", "thorax",    "lowerneck", "upperneck", "head",   "lclavicle",
+      "lhumerus", "lradius",   "lwrist",    "lhand",     "rclavicle", "rhumerus",  "rradius",   "rwrist", "rhand"};
   return names;
 }
 
 const std::vector<int>& cmu_joint_parents() {
-  static const std::vector<int> parents = {-1, kRoot,      kLHipJoint, kLFemur,     kLTibia,   kLFoot,
-                                           kRoot,        kRHipJoint, kRFemur,     kRTibia,   kRFoot,
-                                           kRoot,        kLowerBack, kUpperBack,  kThorax,   kLowerNeck,
-                                           kUpperNeck,   kThorax,    kLClavicle,  kLHumerus, kLRadius,
-                                           kLWrist,      kThorax,    kRClavicle,  kRHumerus, kRRadius,
-                                           kRWrist};
+  static const std::vector<int> parents = {
+      -1,         kRoot,     kLHipJoint, kLFemur,    kLTibia,    kLFoot,     kRoot,      kRHipJoint, kRFemur,
+      kRTibia,    kRFoot,    kRoot,      kLowerBack, kUpperBack, kThorax,    kLowerNeck, kUpperNeck, kThorax,
+      kLClavicle, kLHumerus, kLRadius,   kLWrist,    kThorax,    kRClavicle, kRHumerus,  kRRadius,   kRWrist};
   return parents;
 }
 
@@ -25,7 +22,11 @@ int cmu_bone_child(int joint) {
   switch (joint) {
     case kRoot: return kLowerBack;
     case kThorax: return kLowerNeck;
-    case kLToes: case kRToes: case kHead: case kLHand: case kRHand: return -1;
+    case kLToes:
+    case kRToes:
+    case kHead:
+    case kLHand:
+    case kRHand: return -1;
     default: return joint + 1;
   }
 }

@@ -8,9 +8,33 @@
 namespace rigless::autorig {
 
 enum CmuJoint {
-  kRoot, kLHipJoint, kLFemur, kLTibia, kLFoot, kLToes, kRHipJoint, kRFemur, kRTibia, kRFoot, kRToes,
-  kLowerBack, kUpperBack, kThorax, kLowerNeck, kUpperNeck, kHead,
-  kLClavicle, kLHumerus, kLRadius, kLWrist, kLHand, kRClavicle, kRHumerus, kRRadius, kRWrist, kRHand,
+  kRoot,
+  kLHipJoint,
+  kLFemur,
+  kLTibia,
+  kLFoot,
+  kLToes,
+  kRHipJoint,
+  kRFemur,
+  kRTibia,
+  kRFoot,
+  kRToes,
+  kLowerBack,
+  kUpperBack,
+  kThorax,
+  kLowerNeck,
+  kUpperNeck,
+  kHead,
+  kLClavicle,
+  kLHumerus,
+  kLRadius,
+  kLWrist,
+  kLHand,
+  kRClavicle,
+  kRHumerus,
+  kRRadius,
+  kRWrist,
+  kRHand,
   kCmuJointCount
 };
 

@@ -103,8 +103,8 @@ Vec3 ring_centroid(const std::vector<Vec3>& points) {
   return (sum / area).cast<float>();
 }
 
-int pick_ring(const std::vector<Ring>& rings, const std::vector<Vec3>& positions, const Vec3& point,
-              const Vec3& normal, float max_distance) {
+int pick_ring(const std::vector<Ring>& rings, const std::vector<Vec3>& positions, const Vec3& point, const Vec3& normal,
+              float max_distance) {
   // Plane basis for the winding test.
   const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
   int best_enclosing = -1, best_near = -1;

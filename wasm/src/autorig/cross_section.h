@@ -32,8 +32,8 @@ Vec3 ring_centroid(const std::vector<Vec3>& points);
 // Index of the loop around `point`: the largest closed loop whose polygon, projected on the
 // plane, winds around the point; otherwise the loop nearest to the point if it is within
 // max_distance; -1 when there is none.
-int pick_ring(const std::vector<Ring>& rings, const std::vector<Vec3>& positions, const Vec3& point,
-              const Vec3& normal, float max_distance);
+int pick_ring(const std::vector<Ring>& rings, const std::vector<Vec3>& positions, const Vec3& point, const Vec3& normal,
+              float max_distance);
 
 // Rotation that best carries the ring's rest points about their centroid onto its posed points
 // (Kabsch, never a reflection): posed ~ R * (rest - rest_centroid) + posed_centroid.

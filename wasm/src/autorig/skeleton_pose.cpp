@@ -30,10 +30,12 @@ PosedSkeleton rest_pose(const AutoRig& rig) {
 }
 
 Status SkeletonPoseJob::validate() const {
-  if (!rig || rig->skeleton.joint_count() == 0) return Status::error("no rest skeleton to pose (run Skeleton Rest first)");
+  if (!rig || rig->skeleton.joint_count() == 0)
+    return Status::error("no rest skeleton to pose (run Skeleton Rest first)");
   if (static_cast<int>(positions.size()) != rig->body.input_vertex_count)
     return Status::error("the posed mesh has " + std::to_string(positions.size()) + " vertices, the rest mesh " +
-                         std::to_string(rig->body.input_vertex_count) + ": the posed mesh must have the rest mesh's topology");
+                         std::to_string(rig->body.input_vertex_count) +
+                         ": the posed mesh must have the rest mesh's topology");
   for (size_t i = 0; i < positions.size(); ++i)
     if (rig->body.weld[i] != kUnused && !positions[i].allFinite())
       return Status::error("posed vertex " + std::to_string(i) + " is not finite");

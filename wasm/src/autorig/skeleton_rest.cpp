@@ -63,7 +63,8 @@ class Builder {
   }
 
   // Ring as ring_at, kept in the rig for joint `joint`; returns its index or -1.
-  int record(AutoRig& rig, const Vec3& point, const Vec3& normal, int joint, const std::string& purpose, Vec3& centroid) {
+  int record(AutoRig& rig, const Vec3& point, const Vec3& normal, int joint, const std::string& purpose,
+             Vec3& centroid) {
     Ring ring;
     if (!ring_at(point, normal, centroid, &ring)) return -1;
     rig.rings.push_back({ring, joint, purpose});
@@ -101,7 +102,8 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   if (!s) return Status::error("rest mesh: " + s.message);
   const float main_share = keep_largest_shell(welded, rig.body, rig.shell_nearest);
   if (main_share < 0.5f)
-    return Status::error("the mesh has " + std::to_string(welded.shell_count) + " separate shells and the largest holds only " +
+    return Status::error("the mesh has " + std::to_string(welded.shell_count) +
+                         " separate shells and the largest holds only " +
                          std::to_string(std::lround(100 * main_share)) +
                          "% of the surface: the auto-rig needs one body shell (the Poisson route takes any mesh)");
   s = detect_body_frame(rig.body, rig.frame);
@@ -118,7 +120,8 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   float crotch = std::numeric_limits<float>::max();
   for (const Vec3& p : q)
     if (std::abs(p.x()) < 0.02f && p.y() > 0.3f && p.y() < 0.7f) crotch = std::min(crotch, p.y());
-  if (crotch > 0.65f) return Status::error("no gap between the legs found: the mesh does not look like a standing human");
+  if (crotch > 0.65f)
+    return Status::error("no gap between the legs found: the mesh does not look like a standing human");
   // Hand tips: the furthest reach left and right above the knees; toe tips: furthest forward per foot.
   int hand_tip[2] = {-1, -1}, toe_tip[2] = {-1, -1};
   for (int v = 0; v < static_cast<int>(q.size()); ++v) {
@@ -131,10 +134,12 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
     }
   }
   for (int side = 0; side < 2; ++side) {
-    if (toe_tip[side] < 0) return Status::error(std::string("no ") + (side ? "right" : "left") + " foot found on the floor");
+    if (toe_tip[side] < 0)
+      return Status::error(std::string("no ") + (side ? "right" : "left") + " foot found on the floor");
     if (std::abs(q[hand_tip[side]].x()) < 0.15f)
-      return Status::error(std::string("no ") + (side ? "right" : "left") +
-                           " arm found reaching out from the body: the mesh does not look like a human in A-pose or T-pose");
+      return Status::error(
+          std::string("no ") + (side ? "right" : "left") +
+          " arm found reaching out from the body: the mesh does not look like a human in A-pose or T-pose");
   }
 
   // Torso: depth of the body's core, then the pelvis.
@@ -161,8 +166,9 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
     for (float y = crotch - 0.03f; y > 0.075f; y -= 0.02f) {
       Vec3 next;
       if (!b.ring_at({c.x(), y, c.z()}, up, next, nullptr, 0.1f) || sx * next.x() < 0.01f)
-        return Status::error(std::string("the ") + (side ? "right" : "left") +
-                             " leg could not be followed down from the hip: the mesh does not look like a standing human");
+        return Status::error(
+            std::string("the ") + (side ? "right" : "left") +
+            " leg could not be followed down from the hip: the mesh does not look like a standing human");
       column.push_back(c = next);
     }
     auto column_at = [&](float y) {  // centroid interpolated at height y (column runs downwards)
@@ -208,7 +214,9 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
     const int rf = b.record(rig, Vec3(0.5f * (ankle.x() + toe.x()), 0.4f * kAnkleHeight, 0.5f * (ankle.z() + toe.z())),
                             forward, foot, "mid foot", mid);
     add(rig.twist_rings[foot], rf), add(rig.twist_rings[toes], rf), add(rig.anchor_rings[toes], rf);
-    if (rf < 0) add(rig.anchor_rings[toes], rig.anchor_rings[foot].back()), add(rig.twist_rings[toes], rig.twist_rings[tibia].back());
+    if (rf < 0)
+      add(rig.anchor_rings[toes], rig.anchor_rings[foot].back()),
+          add(rig.twist_rings[toes], rig.twist_rings[tibia].back());
     joint[hipjoint] = pelvis;  // lhipjoint starts at the root, its bone runs to the hip
     joint[femur] = hip;
     joint[tibia] = knee;
@@ -237,7 +245,8 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   for (float y = 0.55f; y < 0.985f; y += 0.005f) {
     Vec3 next;
     if (!b.ring_at({c.x(), y, c.z()}, up, next, nullptr, 0.05f))
-      return Status::error("the torso has no cross-section at " + std::to_string(std::lround(100 * y)) + "% of the height");
+      return Status::error("the torso has no cross-section at " + std::to_string(std::lround(100 * y)) +
+                           "% of the height");
     c = next;
     spine.push_back(c);
     widths.push_back(b.last_width());
@@ -248,18 +257,22 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
     if (y < 0.62f || y > 0.95f) continue;
     const float below = *std::max_element(widths.begin(), widths.begin() + i + 1);
     const float above = *std::max_element(widths.begin() + i, widths.end());
-    if (below > 1.6f * widths[i] && above > 1.2f * widths[i] && (neck < 0 || widths[i] < widths[neck])) neck = static_cast<int>(i);
+    if (below > 1.6f * widths[i] && above > 1.2f * widths[i] && (neck < 0 || widths[i] < widths[neck]))
+      neck = static_cast<int>(i);
   }
-  if (neck < 0) return Status::error("no neck found between the shoulders and the head: the mesh does not look like a human");
+  if (neck < 0)
+    return Status::error("no neck found between the shoulders and the head: the mesh does not look like a human");
   const float neck_y = 0.55f + 0.005f * neck;
   auto spine_at = [&](float y) {
-    const int i = std::clamp(static_cast<int>(std::lround((y - 0.55f) / 0.005f)), 0, static_cast<int>(spine.size()) - 1);
+    const int i =
+        std::clamp(static_cast<int>(std::lround((y - 0.55f) / 0.005f)), 0, static_cast<int>(spine.size()) - 1);
     return Vec3(spine[i].x(), y, spine[i].z());
   };
   joint[kUpperBack] = spine_at(root.y() + 0.35f * (neck_y - root.y()));
   joint[kThorax] = spine_at(root.y() + 0.6f * (neck_y - root.y()));
   // The head joint sits at the top of the neck, behind the chin: it keeps the neck's depth.
-  const float chest_width = widths[std::clamp(static_cast<int>(std::lround((joint[kThorax].y() - 0.55f) / 0.005f)), 0, neck)];
+  const float chest_width =
+      widths[std::clamp(static_cast<int>(std::lround((joint[kThorax].y() - 0.55f) / 0.005f)), 0, neck)];
   joint[kLowerNeck] = spine_at(neck_y - 0.02f);
   joint[kUpperNeck] = spine_at(neck_y);
   joint[kHead] = Vec3(joint[kUpperNeck].x(), neck_y + 0.04f, joint[kUpperNeck].z());
@@ -301,7 +314,8 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
       const int q50 = b.record(rig, lerp(elbow, wr, 0.5f), wr - elbow, radius, "forearm 50%", f50);
       const int q75 = b.record(rig, lerp(elbow, wr, 0.75f), wr - elbow, radius, "forearm 75%", f75);
       if (r40 < 0 || r60 < 0 || re < 0 || q50 < 0 || q75 < 0)
-        return Status::error(std::string("the ") + (side ? "right" : "left") + " arm has no cross-section at the elbow");
+        return Status::error(std::string("the ") + (side ? "right" : "left") +
+                             " arm has no cross-section at the elbow");
       // Along the arm the joints keep their proportions of the path; across it they move to the axis.
       shoulder = project_on_line(shoulder, u40, u60);
       elbow = e;
@@ -324,7 +338,9 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
     Vec3 palm;
     const int rpalm = b.record(rig, lerp(wr, finger, 0.5f), finger - wr, hand, "palm", palm);
     add(rig.anchor_rings[hand], rpalm), add(rig.twist_rings[hand], rpalm);
-    if (rpalm < 0) add(rig.anchor_rings[hand], rig.anchor_rings[wrist].back()), add(rig.twist_rings[hand], rig.twist_rings[wrist].back());
+    if (rpalm < 0)
+      add(rig.anchor_rings[hand], rig.anchor_rings[wrist].back()),
+          add(rig.twist_rings[hand], rig.twist_rings[wrist].back());
     joint[humerus] = shoulder;
     joint[radius] = elbow;
     joint[wrist] = wr;
@@ -350,15 +366,18 @@ Status SkeletonRestJob::run(AutoRig& rig) const {
   rig.skeleton.rest_local.assign(J, Transform{});
   for (int j = 0; j < J; ++j) {
     const int p = rig.skeleton.parents[j];
-    rig.skeleton.rest_local[j].translation = p < 0 ? rig.joints_model[j] : Vec3(rig.joints_model[j] - rig.joints_model[p]);
+    rig.skeleton.rest_local[j].translation =
+        p < 0 ? rig.joints_model[j] : Vec3(rig.joints_model[j] - rig.joints_model[p]);
   }
   for (int j = 0; j < J; ++j)
-    if (rig.anchor_rings[j].empty()) return Status::error("joint '" + rig.skeleton.names[j] + "' has no cross-section to follow");
+    if (rig.anchor_rings[j].empty())
+      return Status::error("joint '" + rig.skeleton.names[j] + "' has no cross-section to follow");
   if (welded.shell_count > 1)
-    rig.notes.push_back("the mesh has " + std::to_string(welded.shell_count) + " separate shells: rigged the largest (" +
-                        std::to_string(std::lround(100 * main_share)) +
+    rig.notes.push_back("the mesh has " + std::to_string(welded.shell_count) +
+                        " separate shells: rigged the largest (" + std::to_string(std::lround(100 * main_share)) +
                         "% of the surface); the others take the weights of the nearest body vertex");
-  if (rig.body.boundary_edges > 0) rig.notes.push_back("the mesh is open (" + std::to_string(rig.body.boundary_edges) + " boundary edges)");
+  if (rig.body.boundary_edges > 0)
+    rig.notes.push_back("the mesh is open (" + std::to_string(rig.body.boundary_edges) + " boundary edges)");
   return rig.skeleton.validate();
 }
 

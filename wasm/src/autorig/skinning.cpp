@@ -19,7 +19,8 @@ void skin_mesh(const std::vector<Vec3>& rest, const SkinWeights& weights, const 
     for (size_t i = 0; i < rest.size(); ++i) {
       Eigen::Vector4f p = Eigen::Vector4f::Zero();
       for (int k = 0; k < 4; ++k)
-        if (weights.weights[i][k] > 0) p += weights.weights[i][k] * (skin[weights.joints[i][k]] * rest[i].homogeneous());
+        if (weights.weights[i][k] > 0)
+          p += weights.weights[i][k] * (skin[weights.joints[i][k]] * rest[i].homogeneous());
       out[i] = p.head<3>();
     }
     return;

@@ -27,9 +27,7 @@ struct Clip {
 
   float duration() const { return frame_count > 1 ? (frame_count - 1) / fps : 0.0f; }
   Transform& at(int frame, int joint) { return local[static_cast<size_t>(frame) * joint_count + joint]; }
-  const Transform& at(int frame, int joint) const {
-    return local[static_cast<size_t>(frame) * joint_count + joint];
-  }
+  const Transform& at(int frame, int joint) const { return local[static_cast<size_t>(frame) * joint_count + joint]; }
   // Every per-frame array follows the new frame count; values are reset (identity, weight 0).
   void resize(int frames, int joints) {
     frame_count = frames;

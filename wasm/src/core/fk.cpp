@@ -23,9 +23,7 @@ void model_positions(const Skeleton& skeleton, const Clip& clip, float frame, st
   for (size_t j = 0; j < model.size(); ++j) out_positions[j] = model[j].block<3, 1>(0, 3);
 }
 
-Quat rotation_of(const Mat4& model) {
-  return Quat(model.block<3, 3>(0, 0).colwise().normalized().eval()).normalized();
-}
+Quat rotation_of(const Mat4& model) { return Quat(model.block<3, 3>(0, 0).colwise().normalized().eval()).normalized(); }
 
 void set_model_rotation(const Skeleton& skeleton, const std::vector<Mat4>& model, int joint, const Quat& want,
                         std::vector<Transform>& local) {

@@ -8,12 +8,10 @@
 namespace rigless {
 
 // local: #J local transforms; out_model: #J model-space matrices (parents-first order).
-void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local,
-                    std::vector<Mat4>& out_model);
+void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local, std::vector<Mat4>& out_model);
 
 // Convenience: model-space joint positions of one (fractional) frame of a clip.
-void model_positions(const Skeleton& skeleton, const Clip& clip, float frame,
-                     std::vector<Vec3>& out_positions);
+void model_positions(const Skeleton& skeleton, const Clip& clip, float frame, std::vector<Vec3>& out_positions);
 
 // The rotation of a model matrix, its columns normalised (scale and stretch dropped).
 Quat rotation_of(const Mat4& model);

@@ -10,9 +10,10 @@ Status Mesh::validate(int skeleton_joint_count) const {
   for (size_t f = 0; f < triangles.size(); ++f)
     for (uint32_t v : triangles[f])
       if (v >= nv)
-        return Status::error(who + " triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) +
-                             " of " + std::to_string(nv));
-  if (!normals.empty() && normals.size() != nv) return Status::error(who + " has a normal count unlike its vertex count");
+        return Status::error(who + " triangle " + std::to_string(f) + " uses vertex " + std::to_string(v) + " of " +
+                             std::to_string(nv));
+  if (!normals.empty() && normals.size() != nv)
+    return Status::error(who + " has a normal count unlike its vertex count");
   if (!uvs.empty() && uvs.size() != nv) return Status::error(who + " has a UV count unlike its vertex count");
   if (!skin_joints.empty()) {
     if (skin_joints.size() != nv || skin_weights.size() != nv)

@@ -25,8 +25,7 @@ static bool finite(const Transform& t) {
 Status Skeleton::validate() const {
   const size_t n = names.size();
   if (n == 0) return Status::error("skeleton has no joints");
-  if (parents.size() != n || rest_local.size() != n)
-    return Status::error("skeleton arrays differ in size");
+  if (parents.size() != n || rest_local.size() != n) return Status::error("skeleton arrays differ in size");
   std::unordered_set<std::string> seen;
   for (size_t i = 0; i < n; ++i) {
     if (parents[i] < -1 || parents[i] >= static_cast<int>(i))

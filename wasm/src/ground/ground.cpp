@@ -34,7 +34,8 @@ Status make_height_field_ground(const std::vector<float>& heights, int nx, int n
   for (int iz = 0; iz < nz; ++iz)
     for (int ix = 0; ix < nx; ++ix) {
       const float h = heights[static_cast<size_t>(iz) * nx + ix];
-      if (!std::isfinite(h)) return Status::error("height field: height " + std::to_string(iz * nx + ix) + " is not finite");
+      if (!std::isfinite(h))
+        return Status::error("height field: height " + std::to_string(iz * nx + ix) + " is not finite");
       m.positions.emplace_back(x0 + ix * dx, h, z0 + iz * dz);
     }
   for (int iz = 0; iz + 1 < nz; ++iz)

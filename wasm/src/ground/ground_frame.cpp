@@ -41,12 +41,14 @@ GroundFrameGuess guess_ground_frame(const Ground& ground, float leg_length) {
 std::vector<std::string> ground_frame_warnings(const GroundFrameGuess& g) {
   std::vector<std::string> out;
   if (g.z_up)
-    out.push_back("warning: the ground looks Z-up (" + format_number(100 * g.area_facing_z) + "% of its area faces ±Z, " +
-                  format_number(100 * g.area_facing_y) + "% ±Y): convert it with --terrain-up z");
+    out.push_back("warning: the ground looks Z-up (" + format_number(100 * g.area_facing_z) +
+                  "% of its area faces ±Z, " + format_number(100 * g.area_facing_y) +
+                  "% ±Y): convert it with --terrain-up z");
   if (g.metres_per_unit != 1.0f)
-    out.push_back("warning: the ground's relief is " + format_number(g.relief) +
-                  " m, tens of the figure's leg lengths: it looks like centimetres (convert it with --terrain-unit-scale " +
-                  format_number(g.metres_per_unit, 6) + ")");
+    out.push_back(
+        "warning: the ground's relief is " + format_number(g.relief) +
+        " m, tens of the figure's leg lengths: it looks like centimetres (convert it with --terrain-unit-scale " +
+        format_number(g.metres_per_unit, 6) + ")");
   return out;
 }
 

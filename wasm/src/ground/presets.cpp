@@ -29,7 +29,8 @@ void extrude_profile(const GroundPreset& p, const std::vector<std::pair<float, f
 Status make_preset_ground(const GroundPreset& p, Mesh& out) {
   out = Mesh{};
   out.name = p.kind;
-  if (!p.origin.allFinite() || !std::isfinite(p.heading)) return Status::error("ground preset: origin and heading must be finite");
+  if (!p.origin.allFinite() || !std::isfinite(p.heading))
+    return Status::error("ground preset: origin and heading must be finite");
   if (!(p.extent > 0.0f) || p.extent > 1e4f) return Status::error("ground preset: extent must be in (0, 10000] m");
   const float e = p.extent;
   if (p.kind == "flat") {
@@ -54,7 +55,8 @@ Status make_preset_ground(const GroundPreset& p, Mesh& out) {
     if (!(p.wavelength > 0.0f) || !std::isfinite(p.amplitude) || !(p.spacing >= 0.01f))
       return Status::error("ground preset bumps: need a positive wavelength, a finite amplitude and spacing >= 0.01 m");
     const int n = static_cast<int>(std::ceil(2 * e / p.spacing)) + 1;
-    if (static_cast<long>(n) * n > 4'000'000) return Status::error("ground preset bumps: too many vertices (raise spacing)");
+    if (static_cast<long>(n) * n > 4'000'000)
+      return Status::error("ground preset bumps: too many vertices (raise spacing)");
     const float k = 2.0f * static_cast<float>(M_PI) / p.wavelength;
     const Vec3 along(std::sin(p.heading), 0, std::cos(p.heading));
     const Vec3 across(along.z(), 0, -along.x());

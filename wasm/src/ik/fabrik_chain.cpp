@@ -245,4 +245,4 @@ float FabrikChain::pose(std::vector<Transform>& local, std::vector<Vec3>& model)
   return (model[joints_.back()] - target_).norm();
 }
 
-}  // namespace rigless
+}  // namespace rigless::ik_detail

@@ -154,7 +154,8 @@ Status FabrikSolver::chain_path_refusal() const {
   int base = e.joint;
   for (int j = e.joint; j >= 0; j = sk.parents[j]) {
     if (limits && (*limits)[j].limits_rotation())
-      return Status::error("IK chain: joint '" + sk.names[j] + "' limits its rotation, which the chain path does not do");
+      return Status::error("IK chain: joint '" + sk.names[j] +
+                           "' limits its rotation, which the chain path does not do");
     base = j;
     if (j == e.chain_root) break;
   }
@@ -197,7 +198,8 @@ Status FabrikSolver::prepare(FabrikContext& context, bool chain_only) const {
   c.prepared_limits = limits;
   c.prepared_rest_pose = pose_local == nullptr;
   c.prepared_effectors.clear();
-  for (const IkEffector& e : effectors) c.prepared_effectors.insert(c.prepared_effectors.end(), {e.joint, e.chain_root});
+  for (const IkEffector& e : effectors)
+    c.prepared_effectors.insert(c.prepared_effectors.end(), {e.joint, e.chain_root});
   return Status::success();
 }
 
@@ -207,8 +209,10 @@ Status FabrikSolver::check_prepared(FabrikContext& context) const {
   bool same = c.prepared_skeleton == skeleton && skeleton && c.prepared_limits == limits &&
               c.prepared_effectors.size() == 2 * effectors.size() && c.prepared_rest_pose == (pose_local == nullptr);
   for (size_t e = 0; same && e < effectors.size(); ++e)
-    same = c.prepared_effectors[2 * e] == effectors[e].joint && c.prepared_effectors[2 * e + 1] == effectors[e].chain_root;
-  if (!same) return Status::error("IK: the context was not prepared for this skeleton, limits, effectors and start pose kind");
+    same =
+        c.prepared_effectors[2 * e] == effectors[e].joint && c.prepared_effectors[2 * e + 1] == effectors[e].chain_root;
+  if (!same)
+    return Status::error("IK: the context was not prepared for this skeleton, limits, effectors and start pose kind");
   // The rest pose's bones were checked by prepare(); a start pose may have changed.
   if (Status s = check_inputs(*this, pose_local != nullptr); !s) return s;
   if (pose_local && c.chain_path) {

@@ -275,8 +275,8 @@ void FabrikTree::forward() {
     if (q_ok.coeffs() == q_child.coeffs()) continue;
     c.fwd_rot[j] = (c.fwd_rot[ch] * q_ok.conjugate()).normalized();
     const float len = (c.fwd_pos[ch] - c.fwd_pos[j]).norm();
-    c.fwd_pos[j] = c.fwd_pos[ch] - c.fwd_rot[j] * c.model_scale[j].cwiseProduct(c.unit_offset[ch]) *
-                                       (len / c.model_per_local[ch]);
+    c.fwd_pos[j] =
+        c.fwd_pos[ch] - c.fwd_rot[j] * c.model_scale[j].cwiseProduct(c.unit_offset[ch]) * (len / c.model_per_local[ch]);
   }
 }
 
@@ -371,7 +371,8 @@ void FabrikTree::backward_positions() {
       for (int i = b; i < end; ++i) {
         const int ch = c.children[i];
         const float len = std::clamp((c.fwd_pos[ch] - c.pos[j]).norm(), c.len_min[ch], c.len_max[ch]);
-        c.pos[ch] = c.pos[j] + c.rot[j] * (c.model_scale[j].cwiseProduct(c.unit_offset[ch]) * (len / c.model_per_local[ch]));
+        c.pos[ch] =
+            c.pos[j] + c.rot[j] * (c.model_scale[j].cwiseProduct(c.unit_offset[ch]) * (len / c.model_per_local[ch]));
       }
     }
   }

@@ -58,7 +58,8 @@ class FabrikTree {
   // Model rotation from the child directions in c_.fit_from[0, n) to those in c_.fit_to: the
   // smallest rotation for one child (keeps the twist), the best fit for several.
   Quat turn_towards(int n) const {
-    return n == 1 ? rotation_between(c_.fit_from[0], c_.fit_to[0]) : fit_rotation(c_.fit_from.data(), c_.fit_to.data(), n);
+    return n == 1 ? rotation_between(c_.fit_from[0], c_.fit_to[0])
+                  : fit_rotation(c_.fit_from.data(), c_.fit_to.data(), n);
   }
   static Quat fit_rotation(const Vec3* from, const Vec3* to, int count);
   Vec3 collinear_turn_axis(int chain_joint, int effector, const Vec3& to_effector) const;

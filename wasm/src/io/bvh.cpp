@@ -141,7 +141,8 @@ class HierarchyParser {
     if (!j.channels.empty()) return error(what + " has two CHANNELS lines");
     std::string_view tok;
     double count = 0;
-    if (!s_.next_token_any_line(tok) || !parse_finite(tok, count) || count < 0 || count > 12 || count != std::floor(count))
+    if (!s_.next_token_any_line(tok) || !parse_finite(tok, count) || count < 0 || count > 12 ||
+        count != std::floor(count))
       return error("CHANNELS of " + what + " needs a count from 0 to 12");
     for (int k = 0; k < static_cast<int>(count); ++k) {
       Channel c = kScale;
@@ -279,7 +280,8 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   std::string unit_note;
   st = choose_unit_scale(skeleton, options.unit_scale, scale, unit_note);
   if (!st) return st;
-  for (size_t i = 0; i < joints.size(); ++i) skeleton.rest_local[i].translation = (joints[i].offset * scale).cast<float>();
+  for (size_t i = 0; i < joints.size(); ++i)
+    skeleton.rest_local[i].translation = (joints[i].offset * scale).cast<float>();
 
   int frames = 0;
   double frame_time = 0;
@@ -297,7 +299,8 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
   int frame = 0, trailing_line = 0;
   if (value_count == 0) {  // no channels: the motion lines are empty, every frame is the rest pose
     frame = frames;
-    for (int f = 0; f < frames; ++f) clip.local.insert(clip.local.end(), skeleton.rest_local.begin(), skeleton.rest_local.end());
+    for (int f = 0; f < frames; ++f)
+      clip.local.insert(clip.local.end(), skeleton.rest_local.begin(), skeleton.rest_local.end());
   }
   while (value_count > 0 && s.next_line()) {
     std::string_view tok;
@@ -330,14 +333,13 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
         const double x = values[v++];
         if (c == kScale) {
           if (std::abs(x - 1.0) > 1e-6)
-            return Status::error(s.where() + ": frame " + std::to_string(frame) + ": joint '" + j.name + "' is scaled by " +
-                                 format_number(x) + " (scale channels other than 1 are not supported)");
+            return Status::error(s.where() + ": frame " + std::to_string(frame) + ": joint '" + j.name +
+                                 "' is scaled by " + format_number(x) +
+                                 " (scale channels other than 1 are not supported)");
           continue;
         }
-        if (c <= kZpos)
-          position[c] += x;
-        else
-          rotation = rotation * Eigen::Quaterniond(Eigen::AngleAxisd(x * M_PI / 180.0, axes[c - kXrot]));
+        if (c <= kZpos) position[c] += x;
+        else rotation = rotation * Eigen::Quaterniond(Eigen::AngleAxisd(x * M_PI / 180.0, axes[c - kXrot]));
       }
       Transform t;
       t.translation = (position * scale).cast<float>();
@@ -362,11 +364,10 @@ Status import_bvh(const std::string& text, const BvhImportOptions& options, Asse
     out.notes.push_back("scale channels skipped (1 on every frame): " + list);
   }
   if (trailing_line)
-    out.notes.push_back("text after the " + std::to_string(frames) + " frames ignored (from line " + std::to_string(trailing_line) + ")");
-  if (frames == 0)
-    out.notes.push_back("the file has no frames: only the skeleton is imported");
-  else
-    out.clips.push_back(std::move(clip));
+    out.notes.push_back("text after the " + std::to_string(frames) + " frames ignored (from line " +
+                        std::to_string(trailing_line) + ")");
+  if (frames == 0) out.notes.push_back("the file has no frames: only the skeleton is imported");
+  else out.clips.push_back(std::move(clip));
   return Status::success();
 }
 

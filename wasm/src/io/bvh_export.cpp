@@ -38,7 +38,8 @@ void unscaled_locals(const Skeleton& skeleton, const Transform* local, std::vect
   for (int j = 0; j < n; ++j) {
     const Transform& t = local[j];
     Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.block<3, 3>(0, 0) = t.rotation.cast<double>().normalized().toRotationMatrix() * t.scale.cast<double>().asDiagonal();
+    m.block<3, 3>(0, 0) =
+        t.rotation.cast<double>().normalized().toRotationMatrix() * t.scale.cast<double>().asDiagonal();
     m.block<3, 1>(0, 3) = t.translation.cast<double>();
     const int p = skeleton.parents[j];
     world[j] = p < 0 ? m : Eigen::Matrix4d(world[p] * m);
@@ -91,7 +92,10 @@ class BvhWriter {
  public:
   BvhWriter(const Skeleton& skeleton, const std::vector<UnscaledLocal>& rest,
             const std::vector<std::vector<UnscaledLocal>>& frames)
-      : sk_(skeleton), rest_(rest), frames_(frames), children_(skeleton.joint_count()),
+      : sk_(skeleton),
+        rest_(rest),
+        frames_(frames),
+        children_(skeleton.joint_count()),
         animated_(skeleton.joint_count(), false) {
     for (int j = 0; j < sk_.joint_count(); ++j)
       if (sk_.parents[j] >= 0) children_[sk_.parents[j]].push_back(j);

@@ -63,7 +63,8 @@ Status build_skeleton(const ufbx_scene& scene, FbxJoints& joints, Asset& asset) 
   std::vector<bool> wanted(n, false), in_skin(n, false);
   bool any_skin = false;
   for (size_t i = 0; i < scene.skin_clusters.count; ++i)
-    if (const ufbx_node* bone = scene.skin_clusters.data[i]->bone_node) wanted[bone->typed_id] = in_skin[bone->typed_id] = any_skin = true;
+    if (const ufbx_node* bone = scene.skin_clusters.data[i]->bone_node)
+      wanted[bone->typed_id] = in_skin[bone->typed_id] = any_skin = true;
   for (size_t i = 0; i < n; ++i)
     if (scene.nodes.data[i]->bone) wanted[i] = true;
   if (!any_skin)
@@ -105,10 +106,12 @@ Status build_skeleton(const ufbx_scene& scene, FbxJoints& joints, Asset& asset) 
   if (renamed) asset.notes.push_back(std::to_string(renamed) + " duplicate joint name(s) got a _<node index> suffix");
   std::string ancestors;
   for (int j = 0; j < sk.joint_count(); ++j)
-    if (!in_skin[joints.nodes[j]->typed_id] && !joints.nodes[j]->bone) ancestors += (ancestors.empty() ? "" : ", ") + sk.names[j];
+    if (!in_skin[joints.nodes[j]->typed_id] && !joints.nodes[j]->bone)
+      ancestors += (ancestors.empty() ? "" : ", ") + sk.names[j];
   if (any_skin && !ancestors.empty())
     asset.notes.push_back("non-bone ancestor node(s) became joints so world transforms stay exact: " + ancestors);
-  if (!any_skin && sk.joint_count() > 0) asset.notes.push_back("no skin: the skeleton is the bones, the animated nodes and their ancestors");
+  if (!any_skin && sk.joint_count() > 0)
+    asset.notes.push_back("no skin: the skeleton is the bones, the animated nodes and their ancestors");
   return Status::success();
 }
 
@@ -128,10 +131,14 @@ Status import_clips(const ufbx_scene& scene, const FbxJoints& joints,
     if (clip.name.empty()) clip.name = "take_" + std::to_string(s);
     clip.fps = static_cast<float>(fps);
     const double span = stack->time_end - stack->time_begin;
-    if (!std::isfinite(span) || span < 0) return Status::error("animation stack '" + clip.name + "': its time span is not valid");
+    if (!std::isfinite(span) || span < 0)
+      return Status::error("animation stack '" + clip.name + "': its time span is not valid");
     const double frames = std::floor(span * fps + 0.5) + 1;
-    Status st = limits::check("animation stack '" + clip.name + "': frames", uint64_t(std::min(frames, 1e18)), limits::kFrames);
-    if (st) st = limits::check("animation stack '" + clip.name + "': frames x joints", uint64_t(frames) * uint64_t(std::max(nj, 1)), limits::kClipTransforms);
+    Status st =
+        limits::check("animation stack '" + clip.name + "': frames", uint64_t(std::min(frames, 1e18)), limits::kFrames);
+    if (st)
+      st = limits::check("animation stack '" + clip.name + "': frames x joints",
+                         uint64_t(frames) * uint64_t(std::max(nj, 1)), limits::kClipTransforms);
     if (!st) return st;
     for (size_t m = 0; m < blend_channels.size(); ++m)
       if (!blend_channels[m].empty()) clip.morph_weights.push_back({int(m), int(blend_channels[m].size()), {}});
@@ -141,7 +148,8 @@ Status import_clips(const ufbx_scene& scene, const FbxJoints& joints,
       for (int j = 0; j < nj; ++j) clip.at(f, j) = transform(ufbx_evaluate_transform(stack->anim, joints.nodes[j], t));
       for (MorphWeights& w : clip.morph_weights)
         for (int k = 0; k < w.target_count; ++k)
-          w.weights[size_t(f) * w.target_count + k] = float(ufbx_evaluate_blend_weight(stack->anim, blend_channels[w.mesh][k], t));
+          w.weights[size_t(f) * w.target_count + k] =
+              float(ufbx_evaluate_blend_weight(stack->anim, blend_channels[w.mesh][k], t));
     }
     asset.clips.push_back(std::move(clip));
   }
@@ -153,14 +161,14 @@ void conversion_notes(const ufbx_scene& scene, float unit_scale, Asset& asset) {
   const ufbx_scene_settings& st = scene.settings;
   char line[256];
   if (unit_scale > 0.0f)
-    std::snprintf(line, sizeof line, "units: %g m per unit as given (the file says %g, UnitScaleFactor %g)", double(unit_scale),
-                  double(st.original_unit_meters), double(st.original_unit_meters) * 100.0);
+    std::snprintf(line, sizeof line, "units: %g m per unit as given (the file says %g, UnitScaleFactor %g)",
+                  double(unit_scale), double(st.original_unit_meters), double(st.original_unit_meters) * 100.0);
   else
     std::snprintf(line, sizeof line, "units: the file says %g m per unit (UnitScaleFactor %g): converted to metres",
                   double(st.original_unit_meters), double(st.original_unit_meters) * 100.0);
   asset.notes.push_back(line);
-  std::snprintf(line, sizeof line, "axes: the file's up is %s, front %s: converted to +Y up, right-handed", axis_name(st.axes.up),
-                axis_name(st.axes.front));
+  std::snprintf(line, sizeof line, "axes: the file's up is %s, front %s: converted to +Y up, right-handed",
+                axis_name(st.axes.up), axis_name(st.axes.front));
   asset.notes.push_back(line);
   for (size_t i = 0; i < scene.metadata.warnings.count; ++i) {
     const ufbx_warning& w = scene.metadata.warnings.data[i];
@@ -178,10 +186,11 @@ void conversion_notes(const ufbx_scene& scene, float unit_scale, Asset& asset) {
     height = rest_height(asset.skeleton);
   }
   if (unit_scale == 0.0f && (height > 3.0f || (height > 0 && height < 0.05f))) {
-    std::snprintf(line, sizeof line,
-                  "figure is %.3g m tall after the unit conversion: the file's UnitScaleFactor may be wrong (give a unit "
-                  "scale, metres per file unit, to override it)",
-                  double(height));
+    std::snprintf(
+        line, sizeof line,
+        "figure is %.3g m tall after the unit conversion: the file's UnitScaleFactor may be wrong (give a unit "
+        "scale, metres per file unit, to override it)",
+        double(height));
     asset.notes.push_back(line);
   }
 }
@@ -238,7 +247,8 @@ Status import_fbx(const std::vector<uint8_t>& bytes, const FbxImportOptions& opt
   if (scene->metadata.ascii && std::search(bytes.begin(), bytes.end(), kConnections, kConnections + 12) == bytes.end())
     return Status::error("FBX: the ASCII file has no Connections section (truncated?)");
   out.source_format = "fbx";
-  out.unit_scale = options.unit_scale > 0.0f ? options.unit_scale : static_cast<float>(scene->settings.original_unit_meters);
+  out.unit_scale =
+      options.unit_scale > 0.0f ? options.unit_scale : static_cast<float>(scene->settings.original_unit_meters);
   FbxJoints joints;
   Status s = build_skeleton(*scene, joints, out);
   if (!s) return s;

@@ -21,7 +21,9 @@ Vec3 vec3(const ufbx_vec3& v) { return Vec3(float(v.x), float(v.y), float(v.z));
 // The corners' vertices: file vertex, normal and UV index (-1: none) -> mesh vertex.
 using CornerKey = std::array<int64_t, 3>;
 
-int64_t attribute_index(bool kept, const ufbx_uint32_list& indices, size_t corner) { return kept ? int64_t(indices.data[corner]) : -1; }
+int64_t attribute_index(bool kept, const ufbx_uint32_list& indices, size_t corner) {
+  return kept ? int64_t(indices.data[corner]) : -1;
+}
 
 // The file is loaded with UFBX_INDEX_ERROR_HANDLING_NO_INDEX: an index past its values reads as
 // UFBX_NO_INDEX. True when every corner of the attribute has a value.
@@ -93,8 +95,8 @@ void bind_rigidly(const ufbx_node& node, const FbxJoints& joints, int joint_coun
 }
 
 // Each blend channel's full-weight shape as a morph target of the mesh's vertices.
-void blend_shapes(const ufbx_mesh& mesh, const Eigen::Matrix3f& linear, const std::vector<uint32_t>& file_vertex, Mesh& m,
-                  std::vector<const ufbx_blend_channel*>& channels, Notes& notes) {
+void blend_shapes(const ufbx_mesh& mesh, const Eigen::Matrix3f& linear, const std::vector<uint32_t>& file_vertex,
+                  Mesh& m, std::vector<const ufbx_blend_channel*>& channels, Notes& notes) {
   for (size_t d = 0; d < mesh.blend_deformers.count; ++d) {
     const ufbx_blend_deformer* deformer = mesh.blend_deformers.data[d];
     for (size_t c = 0; c < deformer->channels.count; ++c) {
@@ -143,7 +145,8 @@ Status import_mesh(const ufbx_node& node, const FbxJoints& joints, int joint_cou
       std::array<uint32_t, 3> v;
       for (int k = 0; k < 3; ++k) {
         const uint32_t corner = tri[3 * t + k];
-        const CornerKey key{mesh.vertex_indices.data[corner], attribute_index(normals, mesh.vertex_normal.indices, corner),
+        const CornerKey key{mesh.vertex_indices.data[corner],
+                            attribute_index(normals, mesh.vertex_normal.indices, corner),
                             attribute_index(uvs, mesh.vertex_uv.indices, corner)};
         auto [it, fresh] = vertex_of_corner.emplace(key, static_cast<uint32_t>(file_vertex.size()));
         if (fresh) {
@@ -151,8 +154,7 @@ Status import_mesh(const ufbx_node& node, const FbxJoints& joints, int joint_cou
           const ufbx_vec3 q = mesh.vertices.data[mesh.vertex_indices.data[corner]];
           const Eigen::Vector4d p(q.x, q.y, q.z, 1.0);
           m.positions.push_back((geometry_to_model * p).head<3>().cast<float>());
-          if (normals)
-            m.normals.push_back((normal_matrix * vec3(mesh.vertex_normal.values.data[key[1]])).normalized());
+          if (normals) m.normals.push_back((normal_matrix * vec3(mesh.vertex_normal.values.data[key[1]])).normalized());
           if (uvs) {
             const ufbx_vec2 uv = mesh.vertex_uv.values.data[key[2]];
             m.uvs.emplace_back(float(uv.x), float(1.0 - uv.y));  // FBX's origin is bottom-left, glTF's top-left

@@ -58,8 +58,8 @@ double read_component(const unsigned char* p, int type, bool normalized) {
 
 // Locates `count` elements of `element_size` bytes in buffer view `view_index` starting at
 // `offset`; fills the first byte and the stride, or says what is out of bounds.
-Status locate(const tinygltf::Model& model, int index, int view_index, size_t offset, size_t count,
-              size_t element_size, size_t component_size, const unsigned char*& first, size_t& stride) {
+Status locate(const tinygltf::Model& model, int index, int view_index, size_t offset, size_t count, size_t element_size,
+              size_t component_size, const unsigned char*& first, size_t& stride) {
   if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
     return fail(index, "bufferView " + std::to_string(view_index) + " does not exist");
   const tinygltf::BufferView& view = model.bufferViews[view_index];
@@ -79,7 +79,8 @@ Status locate(const tinygltf::Model& model, int index, int view_index, size_t of
     first = nullptr;
     return Status::success();
   }
-  const uint64_t need = uint64_t(offset) + uint64_t(count - 1) * stride + element_size;  // 64-bit: no overflow in wasm32
+  const uint64_t need =
+      uint64_t(offset) + uint64_t(count - 1) * stride + element_size;  // 64-bit: no overflow in wasm32
   if (need > view.byteLength)
     return fail(index, std::to_string(count) + " elements from byte " + std::to_string(offset) + " need " +
                            std::to_string(need) + " bytes but " + where + " has " + std::to_string(view.byteLength));
@@ -124,7 +125,8 @@ Status read_accessor(const tinygltf::Model& model, int index, int& components, s
   }
   if (a.sparse.isSparse) {
     const int n = a.sparse.count;
-    if (n < 0 || static_cast<size_t>(n) > a.count) return fail(index, "sparse count " + std::to_string(n) + " is invalid");
+    if (n < 0 || static_cast<size_t>(n) > a.count)
+      return fail(index, "sparse count " + std::to_string(n) + " is invalid");
     const int ict = a.sparse.indices.componentType;
     const int ics = tinygltf::GetComponentSizeInBytes(static_cast<uint32_t>(ict));
     if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
@@ -133,11 +135,11 @@ Status read_accessor(const tinygltf::Model& model, int index, int& components, s
     const unsigned char* ip = nullptr;
     const unsigned char* vp = nullptr;
     size_t istride = 0, vstride = 0;
-    Status s = locate(model, index, a.sparse.indices.bufferView, static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset)),
-                      n, ics, ics, ip, istride);
+    Status s = locate(model, index, a.sparse.indices.bufferView,
+                      static_cast<size_t>(std::max(0, a.sparse.indices.byteOffset)), n, ics, ics, ip, istride);
     if (!s) return Status::error(s.message + " (sparse indices)");
-    s = locate(model, index, a.sparse.values.bufferView, static_cast<size_t>(std::max(0, a.sparse.values.byteOffset)), n,
-               element_size, cs, vp, vstride);
+    s = locate(model, index, a.sparse.values.bufferView, static_cast<size_t>(std::max(0, a.sparse.values.byteOffset)),
+               n, element_size, cs, vp, vstride);
     if (!s) return Status::error(s.message + " (sparse values)");
     // Sparse index and value views are tightly packed by definition.
     for (int k = 0; k < n; ++k) {
@@ -147,7 +149,8 @@ Status read_accessor(const tinygltf::Model& model, int index, int& components, s
                                " is out of range of " + std::to_string(a.count) + " elements");
       const size_t t = static_cast<size_t>(target);
       for (int c = 0; c < nc; ++c)
-        out[t * nc + c] = read_component(vp + static_cast<size_t>(k) * element_size + c * cs, a.componentType, a.normalized);
+        out[t * nc + c] =
+            read_component(vp + static_cast<size_t>(k) * element_size + c * cs, a.componentType, a.normalized);
     }
   }
   for (size_t i = 0; i < out.size(); ++i)

@@ -160,8 +160,8 @@ Status add_mesh(const Asset& asset, const Mesh& m, const std::vector<Mat4>& mode
     std::vector<uint16_t> joints(static_cast<size_t>(nv) * 4);
     std::vector<float> weights(static_cast<size_t>(nv) * 4);
     for (int i = 0; i < nv; ++i) clean_influences(m.skin_joints[i], m.skin_weights[i], &joints[4 * i], &weights[4 * i]);
-    prim.attributes["JOINTS_0"] = b.integers(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 4,
-                                             TINYGLTF_TARGET_ARRAY_BUFFER);
+    prim.attributes["JOINTS_0"] =
+        b.integers(joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     prim.attributes["WEIGHTS_0"] = b.floats(weights, TINYGLTF_TYPE_VEC4, 4, false, TINYGLTF_TARGET_ARRAY_BUFFER);
     Status st = add_skin(asset.skeleton, &m, model_rest, b, skin);
     if (!st) return Status::error("mesh '" + m.name + "': " + st.message);

@@ -64,8 +64,7 @@ Status node_parents(const tinygltf::Model& model, std::vector<int>& parent) {
     for (int c : model.nodes[i].children) {
       if (c < 0 || c >= n)
         return Status::error("node " + std::to_string(i) + ": child " + std::to_string(c) + " does not exist");
-      if (parent[c] != -1 || c == i)
-        return Status::error("node " + std::to_string(c) + " has more than one parent");
+      if (parent[c] != -1 || c == i) return Status::error("node " + std::to_string(c) + " has more than one parent");
       parent[c] = i;
     }
   for (int i = 0; i < n; ++i) {  // a cycle never reaches a root within n steps

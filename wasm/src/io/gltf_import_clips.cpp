@@ -64,8 +64,7 @@ void evaluate(const Channel& c, double t, size_t& k, double* out) {
     const double* in_tangent = key(k + 1, 0);
     const double u2 = u * u, u3 = u2 * u;
     const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
-    for (int i = 0; i < w; ++i)
-      out[i] = h00 * a[i] + h10 * dt * out_tangent[i] + h01 * b[i] + h11 * dt * in_tangent[i];
+    for (int i = 0; i < w; ++i) out[i] = h00 * a[i] + h10 * dt * out_tangent[i] + h01 * b[i] + h11 * dt * in_tangent[i];
   } else if (c.path == Path::rotation) {
     const Eigen::Quaterniond qa(a[3], a[0], a[1], a[2]), qb(b[3], b[0], b[1], b[2]);
     const Eigen::Quaterniond q = qa.normalized().slerp(u, qb.normalized());  // shortest path
@@ -100,8 +99,7 @@ double frame_rate(const std::vector<Channel>& channels, double t0, double t1, st
     if (factor > 1)
       std::snprintf(text, sizeof text, "keys every %.4g s, sampled %g times finer at %.4g fps", 1 / rate, factor,
                     rate * factor);
-    else
-      std::snprintf(text, sizeof text, "%.4g fps from its uniform keys", rate);
+    else std::snprintf(text, sizeof text, "%.4g fps from its uniform keys", rate);
     how = text;
     return rate * factor;
   }
@@ -233,9 +231,11 @@ Status import_gltf_clips(const tinygltf::Model& model, const GltfNodes& nodes, c
   }
   if (!rates.empty()) asset.notes.push_back("clip sampling: " + rates);
   if (skipped_weights)
-    asset.notes.push_back(std::to_string(skipped_weights) + " morph weight channel(s) skipped (no imported mesh with morph targets at their node)");
+    asset.notes.push_back(std::to_string(skipped_weights) +
+                          " morph weight channel(s) skipped (no imported mesh with morph targets at their node)");
   if (skipped_nodes)
-    asset.notes.push_back(std::to_string(skipped_nodes) + " channel(s) animate nodes outside the skeleton and were skipped");
+    asset.notes.push_back(std::to_string(skipped_nodes) +
+                          " channel(s) animate nodes outside the skeleton and were skipped");
   return Status::success();
 }
 

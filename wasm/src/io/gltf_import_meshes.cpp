@@ -31,8 +31,7 @@ void triangulate(int mode, const std::vector<uint32_t>& idx, uint32_t base, std:
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     for (size_t i = 0; i + 2 < idx.size(); i += 3) push(idx[i], idx[i + 1], idx[i + 2]);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-    for (size_t i = 0; i + 2 < idx.size(); ++i)
-      push(idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]);
+    for (size_t i = 0; i + 2 < idx.size(); ++i) push(idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]);
   } else {
     for (size_t i = 1; i + 1 < idx.size(); ++i) push(idx[i], idx[i + 1], idx[0]);
   }
@@ -100,8 +99,7 @@ Status read_primitive(const tinygltf::Model& model, const tinygltf::Primitive& p
     ++notes.dangling_attributes;
     return false;
   };
-  for (const auto& [name, accessor] : p.attributes)
-    notes.unknown_attributes += !known_attribute(name);
+  for (const auto& [name, accessor] : p.attributes) notes.unknown_attributes += !known_attribute(name);
   notes.missing_materials += p.material >= static_cast<int>(model.materials.size());
   if (usable("NORMAL")) {
     if (!(s = read_accessor(model, attribute(p, "NORMAL"), 3, v, "NORMAL"))) return s;
@@ -179,7 +177,8 @@ std::vector<std::string> target_names(const tinygltf::Mesh& mesh, size_t count) 
   if (mesh.extras.IsObject() && mesh.extras.Has("targetNames")) {
     const tinygltf::Value& v = mesh.extras.Get("targetNames");
     if (v.IsArray() && v.ArrayLen() == count)
-      for (size_t i = 0; i < count; ++i) names.push_back(v.Get(int(i)).IsString() ? v.Get(int(i)).Get<std::string>() : "");
+      for (size_t i = 0; i < count; ++i)
+        names.push_back(v.Get(int(i)).IsString() ? v.Get(int(i)).Get<std::string>() : "");
   }
   names.resize(count);
   for (size_t i = 0; i < count; ++i)
@@ -274,13 +273,16 @@ Status import_gltf_meshes(const tinygltf::Model& model, const GltfNodes& nodes, 
     for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
       const tinygltf::Primitive& p = gm.primitives[pi];
       const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
         ++notes.skipped_primitives;
         continue;
       }
       Primitive prim;
       Status s = read_primitive(model, p, skin_to_joint, prim, notes);
-      if (!s) return Status::error("mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi) + ": " + s.message);
+      if (!s)
+        return Status::error("mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(pi) + ": " +
+                             s.message);
       prims.push_back(std::move(prim));
       modes.push_back(mode);
     }

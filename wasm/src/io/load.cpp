@@ -58,8 +58,10 @@ Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_nam
     ObjImportOptions o;
     o.unit_scale = options.unit_scale;
     s = import_obj(std::string(bytes.begin(), bytes.end()), o, out);
-  } else if (const std::string ext = lower_extension(file_name); ext == "usd" || ext == "usda" || ext == "usdc" || ext == "usdz") {
-    return Status::error(file_name + ": USD is written (--out OUT.usda), not read yet: bring the stage in as GLB, FBX or BVH");
+  } else if (const std::string ext = lower_extension(file_name);
+             ext == "usd" || ext == "usda" || ext == "usdc" || ext == "usdz") {
+    return Status::error(file_name +
+                         ": USD is written (--out OUT.usda), not read yet: bring the stage in as GLB, FBX or BVH");
   } else {
     return Status::error(file_name + ": unknown format (expected BVH, FBX, GLB, glTF or OBJ)");
   }

@@ -110,7 +110,8 @@ class ObjParser {
       if (!parse_finite(tok, v)) return error(std::string(what) + ": " + quoted(tok) + " is not a finite number");
       if (n < keep) out[n] = static_cast<Scalar>(v);
     }
-    if (n < min) return error(std::string(what) + " needs at least " + std::to_string(min) + " numbers, has " + std::to_string(n));
+    if (n < min)
+      return error(std::string(what) + " needs at least " + std::to_string(min) + " numbers, has " + std::to_string(n));
     return Status::success();
   }
 
@@ -122,7 +123,8 @@ class ObjParser {
     if (v < 0) {
       if (-v > static_cast<double>(count_so_far)) {
         if (std::string_view(what) != "vertex") return out = kBeforeFirst, Status::success();  // dropped later
-        return error("face: " + std::string(what) + " index " + std::string(part) + " reaches before the first " + what);
+        return error("face: " + std::string(what) + " index " + std::string(part) + " reaches before the first " +
+                     what);
       }
       out = static_cast<int>(static_cast<double>(count_so_far) + v);
     } else {
@@ -189,8 +191,9 @@ Status check_ranges(ObjFile& f, std::vector<std::string>& notes) {
     }
   for (const Missing& m : missing)
     if (m.count)
-      notes.push_back(std::to_string(m.count) + " face corners refer to " + m.what + " the file does not have (first: " +
-                      m.first + "): those references are dropped, the geometry is kept");
+      notes.push_back(std::to_string(m.count) + " face corners refer to " + m.what +
+                      " the file does not have (first: " + m.first +
+                      "): those references are dropped, the geometry is kept");
   return Status::success();
 }
 
@@ -203,12 +206,12 @@ bool per_vertex(const std::vector<T>& values, const std::vector<std::pair<int, i
   size_t conflicts = 0;
   for (const auto& [v, i] : vertex_and_index) {
     if (i < 0) return why = "some face corners have none", false;
-    if (chosen[v] < 0)
-      chosen[v] = i;
-    else if (chosen[v] != i && values[chosen[v]] != values[i])
-      ++conflicts;
+    if (chosen[v] < 0) chosen[v] = i;
+    else if (chosen[v] != i && values[chosen[v]] != values[i]) ++conflicts;
   }
-  if (conflicts) return why = std::to_string(conflicts) + " face corners disagree with another corner of their vertex (seams)", false;
+  if (conflicts)
+    return why = std::to_string(conflicts) + " face corners disagree with another corner of their vertex (seams)",
+           false;
   out.resize(nv);
   for (size_t v = 0; v < nv; ++v) out[v] = values[chosen[v]];
   return true;
@@ -283,11 +286,12 @@ std::string unit_note(const std::vector<Vec3>& positions, const ObjImportOptions
   float lo = INFINITY, hi = -INFINITY;
   for (const Vec3& p : positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
   const float height = hi - lo;
-  std::string note = "units: OBJ has none, the file's numbers are kept as metres (height " + format_number(height) + ")";
+  std::string note =
+      "units: OBJ has none, the file's numbers are kept as metres (height " + format_number(height) + ")";
   const LengthUnit unit = guess_length_unit(height);
   if (unit.metres_per_unit != 1.0f)
-    note += "; the height suggests " + describe(unit) + ": give a unit scale of " + format_number(unit.metres_per_unit, 6) +
-            " to convert";
+    note += "; the height suggests " + describe(unit) + ": give a unit scale of " +
+            format_number(unit.metres_per_unit, 6) + " to convert";
   return note;
 }
 

@@ -54,7 +54,8 @@ Status export_obj(const Asset& asset, std::string& out_text) {
       // OBJ's v grows upwards; 1 - v is exact in double and 17 digits carry it, so re-import
       // (which flips back in double) gives the same float.
       char buf[64];
-      std::snprintf(buf, sizeof buf, "vt %.9g %.17g\n", static_cast<double>(t.x()) + 0.0, 1.0 - static_cast<double>(t.y()));
+      std::snprintf(buf, sizeof buf, "vt %.9g %.17g\n", static_cast<double>(t.x()) + 0.0,
+                    1.0 - static_cast<double>(t.y()));
       out_text += buf;
     }
     for (const Vec3& n : m.normals) append(out_text, "vn", n.data(), 3);

@@ -37,7 +37,8 @@ PolygonKind triangulate_polygon(const std::vector<Vec3>& positions, const std::v
   Vec3d normal = Vec3d::Zero();
   for (size_t i = 0; i < n; ++i) {
     const Vec3d a = positions[polygon[i]].cast<double>(), b = positions[polygon[(i + 1) % n]].cast<double>();
-    normal += Vec3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()), (a.x() - b.x()) * (a.y() + b.y()));
+    normal +=
+        Vec3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()), (a.x() - b.x()) * (a.y() + b.y()));
   }
   if (!(normal.norm() > 0)) {
     fan(polygon, out);
@@ -79,7 +80,8 @@ PolygonKind triangulate_polygon(const std::vector<Vec3>& positions, const std::v
     }
     if (!clipped) break;  // self-intersecting: fan what is left
   }
-  for (size_t i = 1; i + 1 < left.size(); ++i) out.push_back({polygon[left[0]], polygon[left[i]], polygon[left[i + 1]]});
+  for (size_t i = 1; i + 1 < left.size(); ++i)
+    out.push_back({polygon[left[0]], polygon[left[i]], polygon[left[i + 1]]});
   return PolygonKind::kEarClipped;
 }
 

@@ -6,8 +6,8 @@
 namespace rigless {
 
 static const LengthUnit kUnits[] = {
-    {"metres", 1.0f},       {"decimetres", 0.1f},   {"CMU units", 0.056444f},
-    {"inches", 0.0254f},    {"centimetres", 0.01f}, {"millimetres", 0.001f},
+    {"metres", 1.0f},    {"decimetres", 0.1f},   {"CMU units", 0.056444f},
+    {"inches", 0.0254f}, {"centimetres", 0.01f}, {"millimetres", 0.001f},
 };
 static const double kTypicalHeight = 1.5;  // metres, see units.h
 

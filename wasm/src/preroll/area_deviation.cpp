@@ -16,7 +16,8 @@ void area_deviation(const Eigen::VectorXd& A0, const Eigen::VectorXd& A1, double
 
 double quantile(Eigen::VectorXd x, double q) {
   if (x.size() == 0) return 0.0;
-  const Eigen::Index k = std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::ceil(q * x.size())) - 1, 0, x.size() - 1);
+  const Eigen::Index k =
+      std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::ceil(q * x.size())) - 1, 0, x.size() - 1);
   std::nth_element(x.data(), x.data() + k, x.data() + x.size());
   return x[k];
 }

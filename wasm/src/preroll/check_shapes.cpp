@@ -10,8 +10,7 @@ Status check_triangle_mesh(const Vertices& V, const Faces& F, const std::string&
   if (V.rows() == 0 || F.rows() == 0) return Status::error(what + ": the mesh has no triangles");
   if (!V.allFinite()) {
     for (Eigen::Index v = 0; v < V.rows(); ++v)
-      if (!V.row(v).allFinite())
-        return Status::error(what + ": vertex " + std::to_string(v) + " is not finite");
+      if (!V.row(v).allFinite()) return Status::error(what + ": vertex " + std::to_string(v) + " is not finite");
   }
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
@@ -39,8 +38,8 @@ Status check_triangle_mesh(const Vertices& V, const Faces& F, const std::string&
   return Status::success();
 }
 
-Status check_same_topology(const Vertices& neutral, const Faces& neutral_F, const Vertices& other,
-                           const Faces& other_F, const std::string& other_what) {
+Status check_same_topology(const Vertices& neutral, const Faces& neutral_F, const Vertices& other, const Faces& other_F,
+                           const std::string& other_what) {
   if (other.rows() != neutral.rows())
     return Status::error(other_what + " has " + std::to_string(other.rows()) + " vertices but the neutral has " +
                          std::to_string(neutral.rows()) + ": shapes must share one topology");

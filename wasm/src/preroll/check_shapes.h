@@ -19,7 +19,7 @@ Status check_triangle_mesh(const Vertices& V, const Faces& F, const std::string&
 
 // Same vertex count and triangles as the neutral; other_F may be empty (it then shares
 // neutral_F). Names the first differing triangle.
-Status check_same_topology(const Vertices& neutral, const Faces& neutral_F, const Vertices& other,
-                           const Faces& other_F, const std::string& other_what);
+Status check_same_topology(const Vertices& neutral, const Faces& neutral_F, const Vertices& other, const Faces& other_F,
+                           const std::string& other_what);
 
 }  // namespace rigless::preroll

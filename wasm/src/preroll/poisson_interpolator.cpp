@@ -85,7 +85,8 @@ Status PoissonInterpolator::validate() const {
     if (keys[k].rows() != keys[0].rows())
       return Status::error("Poisson interpolation: key " + std::to_string(k) + " has " +
                            std::to_string(keys[k].rows()) + " vertices, key 0 has " + std::to_string(keys[0].rows()));
-    if (!keys[k].allFinite()) return Status::error("Poisson interpolation: key " + std::to_string(k) + " is not finite");
+    if (!keys[k].allFinite())
+      return Status::error("Poisson interpolation: key " + std::to_string(k) + " is not finite");
     if (!std::isfinite(key_times[k]) || (k > 0 && !(key_times[k] > key_times[k - 1])))
       return Status::error("Poisson interpolation: key times must be finite and strictly increasing (key " +
                            std::to_string(k) + ")");
@@ -140,7 +141,8 @@ Status PoissonInterpolator::prepare() {
     Eigen::Matrix3d g;
     for (int c = 0; c < 3; ++c) g.col(c) = n.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / two_area;
     corner_grad_[f] = 0.5 * two_area * g;
-    for (int c = 0; c < 3; ++c) if (reduced_[F(f, c)] >= 0) mass_[reduced_[F(f, c)]] += two_area / 6.0;
+    for (int c = 0; c < 3; ++c)
+      if (reduced_[F(f, c)] >= 0) mass_[reduced_[F(f, c)]] += two_area / 6.0;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         const int ra = reduced_[F(f, a)], rb = reduced_[F(f, b)];
@@ -194,7 +196,8 @@ Status PoissonInterpolator::prepare_keys() {
     for (Eigen::Index v = 0; v < nv; ++v)
       if (component_[v] >= 0) key_centroids_[k].row(component_[v]) += keys[k].row(v) / count[component_[v]];
     key_volumes_[k] = component_volumes(keys[k], F, component_, component_count_);
-    for (size_t i = 0; i < unused_.size(); ++i) key_unused_[k].row(static_cast<Eigen::Index>(i)) = keys[k].row(unused_[i]);
+    for (size_t i = 0; i < unused_.size(); ++i)
+      key_unused_[k].row(static_cast<Eigen::Index>(i)) = keys[k].row(unused_[i]);
   }
 
   // Rotation vectors: key 0 is the reference (no rotation); each later key's vector is the
@@ -208,13 +211,13 @@ Status PoissonInterpolator::prepare_keys() {
     for (Eigen::Index f = 0; f < nf; ++f) {
       const Eigen::Vector3d from = face_coordinates_[s].row(f).head<3>().transpose();
       const double step_sin = r[f].vec().norm();  // the path: angle in [0, 2 pi) about r's axis
-      const Eigen::Vector3d step = step_sin > 1e-300 ? Eigen::Vector3d(r[f].vec() / step_sin * segment_angles[s][f])
-                                                     : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d step =
+          step_sin > 1e-300 ? Eigen::Vector3d(r[f].vec() / step_sin * segment_angles[s][f]) : Eigen::Vector3d::Zero();
       const Eigen::Vector3d guess = from + step;
       const Eigen::Vector3d v = q[s + 1][f].vec() * (q[s + 1][f].w() < 0 ? -1.0 : 1.0);
       const double sin_half = v.norm();
       const double angle = 2.0 * std::atan2(sin_half, std::abs(q[s + 1][f].w()));  // in [0, pi]
-      const Eigen::Vector3d axis = sin_half > 1e-12 ? Eigen::Vector3d(v / sin_half)
+      const Eigen::Vector3d axis = sin_half > 1e-12       ? Eigen::Vector3d(v / sin_half)
                                    : guess.norm() > 1e-12 ? Eigen::Vector3d(guess.normalized())
                                                           : Eigen::Vector3d::UnitX();
       // axis * (angle + 2 pi n) for the whole n nearest the guess along the axis.
@@ -230,7 +233,8 @@ Status PoissonInterpolator::prepare_keys() {
   return Status::success();
 }
 
-std::vector<Eigen::Quaterniond> PoissonInterpolator::choose_paths(int segment, const std::vector<Eigen::Quaterniond>& q_from,
+std::vector<Eigen::Quaterniond> PoissonInterpolator::choose_paths(int segment,
+                                                                  const std::vector<Eigen::Quaterniond>& q_from,
                                                                   const std::vector<Eigen::Quaterniond>& q_to) {
   const size_t nf = static_cast<size_t>(F.rows());
   std::vector<Eigen::Quaterniond> r(nf);
@@ -265,8 +269,8 @@ std::vector<Eigen::Quaterniond> PoissonInterpolator::choose_paths(int segment, c
   return r;
 }
 
-void PoissonInterpolator::curve_rows(const HermiteWeights& w, const std::vector<KeyRows>& P, const std::vector<KeyRows>& M,
-                                     KeyRows& out) {
+void PoissonInterpolator::curve_rows(const HermiteWeights& w, const std::vector<KeyRows>& P,
+                                     const std::vector<KeyRows>& M, KeyRows& out) {
   const int k = w.segment;
   out = w.v0 * P[k] + w.m0 * M[k] + w.v1 * P[k + 1] + w.m1 * M[k + 1];
 }
@@ -334,7 +338,8 @@ void PoissonInterpolator::keep_volumes(const Eigen::VectorXd& goal, Eigen::Ref<R
     if (const int i = reduced_[v]; i >= 0) x0.row(i) += lambda[component_[v]] * y.row(i);
 }
 
-void PoissonInterpolator::curve_deformations(const HermiteWeights& w, bool rotate, std::vector<Eigen::Matrix3d>& D) const {
+void PoissonInterpolator::curve_deformations(const HermiteWeights& w, bool rotate,
+                                             std::vector<Eigen::Matrix3d>& D) const {
   const Eigen::Index nf = F.rows();
   const int k = w.segment;
   const KeyRows &P0 = face_coordinates_[k], &P1 = face_coordinates_[k + 1];
@@ -378,7 +383,8 @@ void PoissonInterpolator::integrate(const HermiteWeights& w, const std::vector<E
   const Eigen::Index nv = keys[0].rows(), nf = F.rows();
   // rhs: div of the deformations; normal (keep_volume): the volume gradient of the deformed faces,
   // sum over a vertex's faces of (D e1 x D e2) / 6.
-  const bool volume = keep_volume && std::find(component_closed_.begin(), component_closed_.end(), 1) != component_closed_.end();
+  const bool volume =
+      keep_volume && std::find(component_closed_.begin(), component_closed_.end(), 1) != component_closed_.end();
   RowsX3 rhs = RowsX3::Zero(solver_.rows(), 3), normal = RowsX3::Zero(volume ? solver_.rows() : 0, 3);
   const Vertices& X0 = keys[0];
   for (Eigen::Index f = 0; f < nf; ++f) {

@@ -35,17 +35,18 @@ Status PrerollJob::validate() const {
     if (!user_alignment.matrix().allFinite() || !(std::abs(M.determinant()) > 1e-12))
       return Status::error("the alignment matrix must be finite and invertible");
   }
-  if (!(near_pi_degrees > 0 && near_pi_degrees <= 180))
-    return Status::error("near_pi_degrees must be in (0, 180]");
+  if (!(near_pi_degrees > 0 && near_pi_degrees <= 180)) return Status::error("near_pi_degrees must be in (0, 180]");
   if (fit_iterations < 0 || fit_iterations > 1000) return Status::error("fit_iterations must be in 0..1000");
   if (shot_next.size()) {
     if (Status s = check_same_topology(neutral, F, shot_next, Faces(), "the shot's next frame"); !s) return s;
     if (!(shot_step > 0 && std::isfinite(shot_step)))
       return Status::error("the shot step (pre-roll fps / shot fps) must be a positive number");
-    if (match_frames < 2) return Status::error("match_frames must be at least 2 (got " + std::to_string(match_frames) + ")");
+    if (match_frames < 2)
+      return Status::error("match_frames must be at least 2 (got " + std::to_string(match_frames) + ")");
     if (timing.settle > 0)
-      return Status::error("settle brings the pre-roll to rest at the target, but with the shot's next frame it meets the shot "
-                           "moving: give one of them");
+      return Status::error(
+          "settle brings the pre-roll to rest at the target, but with the shot's next frame it meets the shot "
+          "moving: give one of them");
   }
   return Status::success();
 }
@@ -57,15 +58,15 @@ Status PrerollJob::prepare() {
   alignment = Eigen::Affine3d::Identity();
   if (align == AlignMode::rigid || align == AlignMode::similarity)
     procrustes_align(neutral, target, F, align == AlignMode::similarity, alignment);
-  else if (align == AlignMode::matrix)
-    alignment = user_alignment;
+  else if (align == AlignMode::matrix) alignment = user_alignment;
   Vertices aligned;
   transform_vertices(alignment, neutral, aligned);
 
   // 3. Keys in frame order.
   std::vector<const PrerollShape*> order;
   for (const PrerollShape& v : via) order.push_back(&v);
-  std::sort(order.begin(), order.end(), [](const PrerollShape* a, const PrerollShape* b) { return a->frame < b->frame; });
+  std::sort(order.begin(), order.end(),
+            [](const PrerollShape* a, const PrerollShape* b) { return a->frame < b->frame; });
   keys = {aligned};
   key_frames = {timing.hold};
   for (const PrerollShape* v : order) {
@@ -93,7 +94,8 @@ Status PrerollJob::prepare() {
   for (const Vertices& key : keys) {
     const double tolerance = 1e-9 * bounding_box_diagonal(key);
     for (size_t v = 0; v < weld_.size(); ++v)
-      if (weld_[v] != static_cast<int>(v) && (key.row(v) - key.row(weld_[v])).norm() > tolerance) weld_[v] = static_cast<int>(v);
+      if (weld_[v] != static_cast<int>(v) && (key.row(v) - key.row(weld_[v])).norm() > tolerance)
+        weld_[v] = static_cast<int>(v);
   }
   welded_F_.resize(F.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -146,8 +148,9 @@ Status PrerollJob::prepare() {
     const int n = timing.frames, before = key_frames[key_frames.size() - 2];
     match_window = std::min(match_frames, n - before);
     if (match_window < 2)
-      return Status::error("matching the shot's velocity needs at least 2 frames between frame " + std::to_string(before) +
-                           " (the last key before the target) and the target at frame " + std::to_string(n));
+      return Status::error("matching the shot's velocity needs at least 2 frames between frame " +
+                           std::to_string(before) + " (the last key before the target) and the target at frame " +
+                           std::to_string(n));
     const Vertices velocity = (shot_next - target) * shot_step;
     Vertices X;
     raw_frame(n - 1, PrerollMethod::poisson, X);
@@ -231,7 +234,8 @@ Status PrerollJob::make_proposal(const PoissonInterpolator& I, int segment, Prop
   out.segment = segment;
   out.area_p95_before = -1.0;
   for (int f = a + 1; f < b; ++f) {
-    const double u = timing.parameter(f), t = (u - given_times_[segment]) / (given_times_[segment + 1] - given_times_[segment]);
+    const double u = timing.parameter(f),
+                 t = (u - given_times_[segment]) / (given_times_[segment + 1] - given_times_[segment]);
     I.evaluate(u, X);
     face_areas(X, welded_F_, A);
     area_deviation(key_areas_[segment], key_areas_[segment + 1], t, A, dev);

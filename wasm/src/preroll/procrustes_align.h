@@ -13,8 +13,7 @@ namespace rigless::preroll {
 // allow_scale  also fit a uniform scale.
 // T  (output) the similarity minimising sum_v w_v |T * Vsrc_v - Vdst_v|^2 (orthogonal
 // Procrustes / Kabsch on the weighted covariance; det R = +1, never a reflection).
-void procrustes_align(const Vertices& Vsrc, const Vertices& Vdst, const Faces& F, bool allow_scale,
-                      Eigen::Affine3d& T);
+void procrustes_align(const Vertices& Vsrc, const Vertices& Vdst, const Faces& F, bool allow_scale, Eigen::Affine3d& T);
 
 // V  #V by 3; out  #V by 3 (output, must not be V): T applied to every row.
 void transform_vertices(const Eigen::Affine3d& T, const Vertices& V, Vertices& out);

@@ -88,7 +88,8 @@ std::vector<BodyPart> mannequin_body(const Skeleton& skeleton) {
 
   // Head, face, neck.
   const Vec3 head = at("Head"), head_top = at("Head_End");
-  shape(E, "Head", Vec3(0.0f, 0.5f * (head.y() + head_top.y()) - 0.005f, head.z() + 0.015f), Vec3(0.078f, 0.1f, 0.097f));
+  shape(E, "Head", Vec3(0.0f, 0.5f * (head.y() + head_top.y()) - 0.005f, head.z() + 0.015f),
+        Vec3(0.078f, 0.1f, 0.097f));
   shape(E, "Head", Vec3(0.0f, head.y() + 0.01f, head.z() + 0.045f), Vec3(0.055f, 0.045f, 0.06f));  // jaw
   shape(E, "Head", Vec3(0.0f, head.y() + 0.06f, head.z() + 0.11f), Vec3(0.013f, 0.022f, 0.02f));   // nose
   cone("Neck", at("Neck") - Vec3(0.0f, 0.03f, 0.0f), 0.06f, at("Neck1"), 0.052f);
@@ -101,8 +102,7 @@ std::vector<BodyPart> mannequin_body(const Skeleton& skeleton) {
   shape(E, "Spine", spine + Vec3(0.0f, 0.0f, 0.005f), Vec3(0.135f, 0.12f, 0.095f));
   shape(E, "LowerBack", lower + Vec3(0.0f, -0.01f, 0.005f), Vec3(0.14f, 0.08f, 0.095f));
   shape(E, "Hips", hips + Vec3(0.0f, -0.05f, -0.01f), Vec3(0.16f, 0.1f, 0.105f));
-  for (int side : {-1, 1})
-    shape(E, "Hips", hips + Vec3(0.07f * side, -0.09f, -0.055f), Vec3(0.08f, 0.085f, 0.07f));
+  for (int side : {-1, 1}) shape(E, "Hips", hips + Vec3(0.07f * side, -0.09f, -0.055f), Vec3(0.08f, 0.085f, 0.07f));
 
   for (int side : {-1, 1}) {
     const std::string L = side > 0 ? "Left" : "Right";

@@ -32,7 +32,9 @@ void collapse_edges(std::vector<Vec3>& V, std::vector<std::array<uint32_t, 3>>& 
   struct Edge {
     float length2;
     uint32_t u, v;
-    bool operator<(const Edge& o) const { return length2 != o.length2 ? length2 < o.length2 : u != o.u ? u < o.u : v < o.v; }
+    bool operator<(const Edge& o) const {
+      return length2 != o.length2 ? length2 < o.length2 : u != o.u ? u < o.u : v < o.v;
+    }
   };
   std::vector<Edge> edges;
   std::vector<bool> touched(V.size());

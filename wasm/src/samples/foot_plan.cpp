@@ -78,8 +78,8 @@ FootPose FootPlan::at(float time) const {
   FootPose pose;
   pose.ankle = hermite<Vec3>(a.ankle, va, b.ankle, vb, s);
   pose.ankle.y() += clearance * 16.0f * s * s * (1 - s) * (1 - s);
-  pose.pitch = hermite<float>(a.pitch, (a.pitch - a_before.pitch) * to_swing, b.pitch,
-                              (b_after.pitch - b.pitch) * to_swing, s);
+  pose.pitch =
+      hermite<float>(a.pitch, (a.pitch - a_before.pitch) * to_swing, b.pitch, (b_after.pitch - b.pitch) * to_swing, s);
   const float relax = std::min(1.0f, s / 0.6f);  // the toes straighten in the first part of swing
   pose.toe_bend = a.toe_bend * (1.0f - relax * relax * (3.0f - 2.0f * relax));
   return pose;

@@ -23,7 +23,8 @@ void skin_vertex(const std::vector<BodyPart>& parts, int joint_count, const Vec3
   float nearest = 1e9f;
   for (size_t i = 0; i < parts.size(); ++i) nearest = std::min(nearest, distance[i] = parts[i].distance(p));
   std::vector<float> per_joint(joint_count, 0.0f);
-  for (size_t i = 0; i < parts.size(); ++i) per_joint[parts[i].joint] += std::exp(-(distance[i] - nearest) / kSkinFalloff);
+  for (size_t i = 0; i < parts.size(); ++i)
+    per_joint[parts[i].joint] += std::exp(-(distance[i] - nearest) / kSkinFalloff);
   std::vector<int> order(joint_count);
   for (int j = 0; j < joint_count; ++j) order[j] = j;
   std::partial_sort(order.begin(), order.begin() + 4, order.end(),

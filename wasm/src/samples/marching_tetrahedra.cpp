@@ -6,15 +6,18 @@
 
 namespace rigless {
 
-void marching_tetrahedra(const std::function<float(const Vec3&)>& field, const GridSpec& grid,
-                         std::vector<Vec3>& V, std::vector<std::array<uint32_t, 3>>& F) {
+void marching_tetrahedra(const std::function<float(const Vec3&)>& field, const GridSpec& grid, std::vector<Vec3>& V,
+                         std::vector<std::array<uint32_t, 3>>& F) {
   V.clear();
   F.clear();
   const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
   if (nx < 2 || ny < 2 || nz < 2) return;
-  auto id = [&](int i, int j, int k) { return static_cast<int64_t>(i) + nx * (static_cast<int64_t>(j) + int64_t(ny) * k); };
+  auto id = [&](int i, int j, int k) {
+    return static_cast<int64_t>(i) + nx * (static_cast<int64_t>(j) + int64_t(ny) * k);
+  };
   auto point = [&](int64_t g) {
-    const int i = static_cast<int>(g % nx), j = static_cast<int>((g / nx) % ny), k = static_cast<int>(g / (int64_t(nx) * ny));
+    const int i = static_cast<int>(g % nx), j = static_cast<int>((g / nx) % ny),
+              k = static_cast<int>(g / (int64_t(nx) * ny));
     return Eigen::Vector3i(i, j, k);
   };
   std::vector<float> value(static_cast<size_t>(nx) * ny * nz);
@@ -32,7 +35,8 @@ void marching_tetrahedra(const std::function<float(const Vec3&)>& field, const G
         }
         for (int k = k0; k < k1; ++k)
           for (int j = j0; j < j1; ++j)
-            for (int i = i0; i < i1; ++i) value[id(i, j, k)] = far != 0.0f ? far : field(at(float(i), float(j), float(k)));
+            for (int i = i0; i < i1; ++i)
+              value[id(i, j, k)] = far != 0.0f ? far : field(at(float(i), float(j), float(k)));
       }
 
   // One vertex per crossed grid edge, shared by every tetrahedron that uses the edge.

@@ -24,7 +24,7 @@ struct GridSpec {
 // field: signed value per model-space point, negative inside.
 // V: #V x 3 vertex positions on the grid's edges (linear interpolation of the field);
 // F: #F triangles, counter-clockwise seen from outside (normals point to positive field).
-void marching_tetrahedra(const std::function<float(const Vec3&)>& field, const GridSpec& grid,
-                         std::vector<Vec3>& V, std::vector<std::array<uint32_t, 3>>& F);
+void marching_tetrahedra(const std::function<float(const Vec3&)>& field, const GridSpec& grid, std::vector<Vec3>& V,
+                         std::vector<std::array<uint32_t, 3>>& F);
 
 }  // namespace rigless

@@ -86,8 +86,14 @@ Clip walk_clip(const Skeleton& sk, const WalkParams& params) {
   for (int side = 0; side < 2; ++side) {
     const std::string L = side == 0 ? "Left" : "Right";
     Leg& g = legs[side];
-    g = {J(side == 0 ? "LHipJoint" : "RHipJoint"), J(L + "UpLeg"), J(L + "Leg"), J(L + "Foot"), J(L + "ToeBase"),
-         offset(J(L + "Leg")).norm(), offset(J(L + "Foot")).norm(), {}};
+    g = {J(side == 0 ? "LHipJoint" : "RHipJoint"),
+         J(L + "UpLeg"),
+         J(L + "Leg"),
+         J(L + "Foot"),
+         J(L + "ToeBase"),
+         offset(J(L + "Leg")).norm(),
+         offset(J(L + "Foot")).norm(),
+         {}};
     g.plan.foot = {offset(J(L + "Heel")), offset(J(L + "ToeBase")), offset(J(L + "Toe_End"))};
     g.plan.x = (side == 0 ? 1.0f : -1.0f) * 0.07f;
     g.plan.cycle = params.cycle;
@@ -140,7 +146,8 @@ Clip walk_clip(const Skeleton& sk, const WalkParams& params) {
     for (int side = 0; side < 2; ++side) {
       const std::string L = side == 0 ? "Left" : "Right";
       const float sign = side == 0 ? 1.0f : -1.0f;
-      const float forward = 0.5f - 0.5f * std::cos(2 * kPi * (phase - (side == 0 ? 0.05f : 0.55f)));  // 0 back, 1 forward
+      const float forward =
+          0.5f - 0.5f * std::cos(2 * kPi * (phase - (side == 0 ? 0.05f : 0.55f)));  // 0 back, 1 forward
       const float swing = -(-10.0f + 30.0f * forward) * kDeg;  // about X: negative = hand forward
       clip.at(f, J(L + "Arm")).rotation = about(Vec3::UnitX(), swing) * about(Vec3::UnitZ(), -sign * 38.0f * kDeg);
       const Vec3 elbow_axis = rest_forearm[side].cross(Vec3::UnitZ()).normalized();

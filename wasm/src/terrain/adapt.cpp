@@ -63,8 +63,8 @@ std::string ground_miss_warning(const std::vector<int>& missed, int frames) {
     runs += (runs.empty() ? "" : ", ") + std::to_string(missed[i]) + (e > i ? "-" + std::to_string(missed[e]) : "");
     i = e + 1;
   }
-  return "warning: the ground lies under the root on " + std::to_string(frames - static_cast<int>(missed.size())) + " of " +
-         std::to_string(frames) + " frames (none on frames " + runs + (i < missed.size() ? ", ..." : "") +
+  return "warning: the ground lies under the root on " + std::to_string(frames - static_cast<int>(missed.size())) +
+         " of " + std::to_string(frames) + " frames (none on frames " + runs + (i < missed.size() ? ", ..." : "") +
          "): there the result holds the last ground height; check the ground's position, up axis and units";
 }
 
@@ -73,15 +73,15 @@ std::string floor_note(const CaptureFloor& floor) {
                       : floor.level == FloorLevel::contacts ? "the lowest foot contact"
                                                             : "the given height";
   char buf[160];
-  std::snprintf(buf, sizeof buf, "capture floor: level from %s at %.3f m, tilt %.2f%% along x and %.2f%% along z", level,
-                floor.offset, floor.slope_x * 100.0f, floor.slope_z * 100.0f);
+  std::snprintf(buf, sizeof buf, "capture floor: level from %s at %.3f m, tilt %.2f%% along x and %.2f%% along z",
+                level, floor.offset, floor.slope_x * 100.0f, floor.slope_z * 100.0f);
   return buf;
 }
 
 }  // namespace
 
-Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& params, const std::vector<FootSpec>& feet,
-                    const std::vector<ContactTag>& tags, TerrainAnalysis& out) {
+Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& params,
+                    const std::vector<FootSpec>& feet, const std::vector<ContactTag>& tags, TerrainAnalysis& out) {
   out = TerrainAnalysis{};
   Status s = map_feet(sk, feet, out.feet);
   if (!s) return s;
@@ -163,8 +163,9 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
   if (!s) return s;
   out.feet.notes.push_back(floor_note(out.floor));
   if (std::fabs(out.floor.lowest_contact) > kFloorWarnDistance)
-    out.feet.notes.push_back("warning: the feet's lowest contacts sit " + centimetres(out.floor.lowest_contact) +
-                             " off the file's floor (y = 0); if the clip was exported with an offset root, set floorLevel to contacts");
+    out.feet.notes.push_back(
+        "warning: the feet's lowest contacts sit " + centimetres(out.floor.lowest_contact) +
+        " off the file's floor (y = 0); if the clip was exported with an offset root, set floorLevel to contacts");
   return Status::success();
 }
 
@@ -175,7 +176,8 @@ Status TerrainAdaptJob::validate() const {
     return Status::error("adapt: the input has no clip " + std::to_string(clip_index));
   const Clip& c = input->clips[clip_index];
   if (c.frame_count < 3) return Status::error("adapt: clip '" + c.name + "' has fewer than 3 frames");
-  if (const char* name = out_of_range(params)) return Status::error(std::string("adapt: parameter ") + name + " is out of range");
+  if (const char* name = out_of_range(params))
+    return Status::error(std::string("adapt: parameter ") + name + " is out of range");
   return Status::success();
 }
 
@@ -209,8 +211,9 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     for (auto& leg : out.ankle_target)
       for (Vec3& v : leg) v *= inv;
     mapped.notes = out.analysis.feet.notes;
-    mapped.notes.push_back("figure legs are " + std::to_string(mapped.legs[0].length) + " units long: adapted in metres at " +
-                           std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
+    mapped.notes.push_back("figure legs are " + std::to_string(mapped.legs[0].length) +
+                           " units long: adapted in metres at " + std::to_string(unit) +
+                           " m per unit (thresholds and quality figures in metres)");
     out.analysis.feet = mapped;
     out.analysis.floor.offset *= inv;
     out.analysis.floor.lowest_contact *= inv;
@@ -232,11 +235,13 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   const double t1 = now_ms();
   std::vector<Vec3> hip(motion.frames);
   for (int f = 0; f < motion.frames; ++f) hip[f] = motion.position(f, an.feet.hip);
-  const std::vector<int> missed = root_offsets(hip, an.floor, *ground, project_options(params), params.root_halflife, clip.fps, out.root_offset);
+  const std::vector<int> missed =
+      root_offsets(hip, an.floor, *ground, project_options(params), params.root_halflife, clip.fps, out.root_offset);
   const int analysed = motion.frames - an.first_frame;
   if (missed.size() * 10 > static_cast<size_t>(std::max(analysed, 1)))
     an.feet.notes.push_back(ground_miss_warning(missed, motion.frames));
-  for (std::string& w : ground_frame_warnings(guess_ground_frame(*ground, an.feet.legs.empty() ? 0.0f : an.feet.legs[0].length)))
+  for (std::string& w :
+       ground_frame_warnings(guess_ground_frame(*ground, an.feet.legs.empty() ? 0.0f : an.feet.legs[0].length)))
     an.feet.notes.push_back(std::move(w));
   LegTargets legs;
   leg_targets(sk, an, motion, out.root_offset, *ground, params, legs);

@@ -41,7 +41,8 @@ struct TerrainAdaptResult {
   std::vector<std::vector<int>> pivot;          // #L x #frames locked foot point of the leg, -1 = foot up
   TerrainMetrics metrics;
   float ms_analysis = 0, ms_targets = 0, ms_ik = 0;  // stage timings
-  int ik_unconverged_frames = 0;  // frames with an ankle still over ik_tolerance off its target after the two-bone finish
+  int ik_unconverged_frames =
+      0;  // frames with an ankle still over ik_tolerance off its target after the two-bone finish
 };
 
 // Stages 2 and 4 alone (for contact views and reports).

@@ -51,8 +51,8 @@ void swivel_knee(const Skeleton& sk, const ClipMotion& input, int f, const Leg& 
 }
 
 // The input leg of one leg as the ankle-target stage reads it (after the root projection).
-LegMotion leg_motion(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion, const std::vector<float>& root_offset,
-                     int l, int k0, std::vector<std::vector<uint8_t>>& slow) {
+LegMotion leg_motion(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion,
+                     const std::vector<float>& root_offset, int l, int k0, std::vector<std::vector<uint8_t>>& slow) {
   const Leg& leg = an.feet.legs[l];
   const int n = motion.frames, P = static_cast<int>(leg.points.size());
   LegMotion lm;
@@ -117,8 +117,8 @@ HipReach hip_reach(const TerrainAnalysis& an, const ClipMotion& motion, const st
 }
 
 // One FABRIK effector per leg whose foot hangs from the knee; effector_leg[i] is its leg.
-FabrikSolver leg_solver(const Skeleton& sk, const FootMap& fm, const TerrainParams& params, std::vector<JointLimits>& limits,
-                        std::vector<int>& effector_leg) {
+FabrikSolver leg_solver(const Skeleton& sk, const FootMap& fm, const TerrainParams& params,
+                        std::vector<JointLimits>& limits, std::vector<int>& effector_leg) {
   FabrikSolver ik;
   ik.skeleton = &sk;
   ik.limits = &limits;
@@ -147,8 +147,8 @@ ProjectOptions project_options(const TerrainParams& p) {
   return o;
 }
 
-Status walk_in_place_cycle(const Skeleton& sk, const std::vector<FootSpec>& feet, const TerrainParams& params, Clip& clip,
-                           Vec3& velocity) {
+Status walk_in_place_cycle(const Skeleton& sk, const std::vector<FootSpec>& feet, const TerrainParams& params,
+                           Clip& clip, Vec3& velocity) {
   const int n = clip.frame_count;
   velocity = Vec3(0, 0, params.forward_speed);
   if (params.forward_speed == 0.0f && params.auto_forward) {
@@ -170,8 +170,9 @@ Status walk_in_place_cycle(const Skeleton& sk, const std::vector<FootSpec>& feet
   return Status::success();
 }
 
-void leg_targets(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion, const std::vector<float>& root_offset,
-                 const Ground& ground, const TerrainParams& params, LegTargets& out) {
+void leg_targets(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion,
+                 const std::vector<float>& root_offset, const Ground& ground, const TerrainParams& params,
+                 LegTargets& out) {
   const int L = static_cast<int>(an.feet.legs.size());
   out.targets.assign(L, AnkleTargets{});
   out.ankle_input.assign(L, {});
@@ -258,7 +259,8 @@ Status solve_legs(const Skeleton& sk, const FootMap& fm, const ClipMotion& motio
     for (int l = 0; l < L; ++l) {
       const Leg& leg = fm.legs[l];
       const AnkleTargets& t = legs.targets[l];
-      if (!r.converged && !leg.detached) reach_two_bone(sk, leg, r.local[leg.ankle].translation, t.position[f], r.local, model);
+      if (!r.converged && !leg.detached)
+        reach_two_bone(sk, leg, r.local[leg.ankle].translation, t.position[f], r.local, model);
       if (leg.detached) place_detached_leg(sk, leg, t.position[f], t.rotation[f], r.local, model);
       else swivel_knee(sk, motion, f, leg, t.rotation[f], r.local, model);
     }
@@ -292,13 +294,14 @@ void bend_toes(const Skeleton& sk, const TerrainAnalysis& an, const LegTargets& 
     if (toe < 0) continue;
     std::vector<uint8_t> planted(n);
     for (int f = 0; f < n; ++f) planted[f] = legs.targets[l].pivot[f] >= 0;
-    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, legs.slow[k + toe], an.clearance[k + toe], ground, an.floor, tb,
-             clip);
+    bend_toe(sk, fm.legs[l], toe, an.down[k + toe], planted, legs.slow[k + toe], an.clearance[k + toe], ground,
+             an.floor, tb, clip);
   }
 }
 
-TerrainMetrics measure_adaptation(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& input, const Clip& adapted,
-                                  const Ground& ground, const TerrainParams& params, const std::vector<float>& root_offset) {
+TerrainMetrics measure_adaptation(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& input,
+                                  const Clip& adapted, const Ground& ground, const TerrainParams& params,
+                                  const std::vector<float>& root_offset) {
   ClipMotion output;
   evaluate_motion(sk, adapted, output);
   MetricsInput mi;

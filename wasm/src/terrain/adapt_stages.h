@@ -16,8 +16,8 @@ ProjectOptions project_options(const TerrainParams& params);
 // An in-place cycle walks forward so its feet plant instead of sliding back: at
 // params.forward_speed, or (auto_forward) at the speed its supporting foot slides back. Adds
 // the travel to the root of `clip` and returns the velocity (zero when nothing was added).
-Status walk_in_place_cycle(const Skeleton& sk, const std::vector<FootSpec>& feet, const TerrainParams& params, Clip& clip,
-                           Vec3& out_velocity);
+Status walk_in_place_cycle(const Skeleton& sk, const std::vector<FootSpec>& feet, const TerrainParams& params,
+                           Clip& clip, Vec3& out_velocity);
 
 struct LegTargets {
   std::vector<AnkleTargets> targets;               // #L
@@ -26,8 +26,9 @@ struct LegTargets {
 };
 
 // Ankle targets per leg by step phase (ankle_targets.h) from the input after the root projection.
-void leg_targets(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion, const std::vector<float>& root_offset,
-                 const Ground& ground, const TerrainParams& params, LegTargets& out);
+void leg_targets(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& motion,
+                 const std::vector<float>& root_offset, const Ground& ground, const TerrainParams& params,
+                 LegTargets& out);
 
 struct HipTargets {
   std::vector<Vec3> offset;          // #frames hip move on top of the root projection (reach + balance)
@@ -53,7 +54,8 @@ void bend_toes(const Skeleton& sk, const TerrainAnalysis& an, const LegTargets& 
                const TerrainParams& params, Clip& clip);
 
 // The quality figures of the adapted clip against its input.
-TerrainMetrics measure_adaptation(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& input, const Clip& adapted,
-                                  const Ground& ground, const TerrainParams& params, const std::vector<float>& root_offset);
+TerrainMetrics measure_adaptation(const Skeleton& sk, const TerrainAnalysis& an, const ClipMotion& input,
+                                  const Clip& adapted, const Ground& ground, const TerrainParams& params,
+                                  const std::vector<float>& root_offset);
 
 }  // namespace rigless

@@ -26,7 +26,8 @@ Vec3 settled_spot(const LegMotion& leg, const Lock& l, const Quat& slope, const 
   float wsum = 0.0f;
   for (int g = l.first; g <= l.last; ++g) {
     const float w = lock_weight(l, g, blend);
-    sum += w * (leg.ankle_position[g] + shift + (slope * leg.ankle_rotation[g]).normalized() * leg.point_offset[l.point][g]);
+    sum += w * (leg.ankle_position[g] + shift +
+                (slope * leg.ankle_rotation[g]).normalized() * leg.point_offset[l.point][g]);
     wsum += w;
   }
   return sum / wsum;
@@ -35,9 +36,9 @@ Vec3 settled_spot(const LegMotion& leg, const Lock& l, const Quat& slope, const 
 // Locks each point where it touches down (the ground under the foot fitted onto the locks placed
 // before it, plus the point's clearance) and fits the foot along the ground onto its locks on
 // every frame of the phase.
-void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor, const AnkleTargetOptions& options,
-                 const ContactFit& fit, const ContactPhase& ph, const Quat& slope, const Vec3& shift,
-                 std::vector<Lock>& locks, ContactPoses& poses) {
+void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor,
+                 const AnkleTargetOptions& options, const ContactFit& fit, const ContactPhase& ph, const Quat& slope,
+                 const Vec3& shift, std::vector<Lock>& locks, ContactPoses& poses) {
   const int B = std::max(1, options.blend_in);
   size_t placed = 0;
   ContactFit::HeldTurn held_turn;
@@ -49,7 +50,8 @@ void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor&
       Quat q = q0;
       ContactFit::HeldTurn turn = held_turn;
       const bool held_by_others = fit.fit(f, q, placed, a, c, &turn);
-      const Vec3 p = held_by_others ? Vec3(a + q * leg.point_offset[l.point][f]) : settled_spot(leg, l, slope, shift, B);
+      const Vec3 p =
+          held_by_others ? Vec3(a + q * leg.point_offset[l.point][f]) : settled_spot(leg, l, slope, shift, B);
       l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
     }
     Vec3 a = leg.ankle_position[f], c;
@@ -63,8 +65,8 @@ void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor&
 // One contact phase: the carried displacement, the locks, the ground's slope and a shift off a
 // step edge, then the placement along the ground and the settle onto the foot plane.
 void contact_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor,
-                   const AnkleTargetOptions& options, const ContactPhase* before, ContactPhase& ph,
-                   ContactPoses& poses, std::vector<int>& pivot) {
+                   const AnkleTargetOptions& options, const ContactPhase* before, ContactPhase& ph, ContactPoses& poses,
+                   std::vector<int>& pivot) {
   const int B = std::max(1, options.blend_in);
   if (before) ph.carried = carried_displacement(leg, *before, ph, poses.position);
   std::vector<Lock> locks = phase_locks(leg, ph);

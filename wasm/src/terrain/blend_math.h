@@ -24,7 +24,8 @@ inline float ground_y(const Ground& g, const Vec3& p, const ProjectOptions& o, f
 // Length along the ground of the path track[first] .. track[last].
 inline float ground_travel(const std::vector<Vec3>& track, int first, int last) {
   float t = 0.0f;
-  for (int f = std::max(first, 0); f < last; ++f) t += std::hypot(track[f + 1].x() - track[f].x(), track[f + 1].z() - track[f].z());
+  for (int f = std::max(first, 0); f < last; ++f)
+    t += std::hypot(track[f + 1].x() - track[f].x(), track[f + 1].z() - track[f].z());
   return t;
 }
 

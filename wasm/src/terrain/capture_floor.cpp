@@ -12,8 +12,7 @@ int first_analysed_frame(const ClipMotion& m, int root) {
   auto jump = [&](int f) {
     float d = 0.0f;
     const Vec3 r0 = m.position(f, root), r1 = m.position(f + 1, root);
-    for (int j = 0; j < m.joints; ++j)
-      d = std::max(d, ((m.position(f + 1, j) - r1) - (m.position(f, j) - r0)).norm());
+    for (int j = 0; j < m.joints; ++j) d = std::max(d, ((m.position(f + 1, j) - r1) - (m.position(f, j) - r0)).norm());
     return d;
   };
   std::vector<float> jumps;
@@ -25,7 +24,8 @@ int first_analysed_frame(const ClipMotion& m, int root) {
 }
 
 Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first, float fps, float speed_threshold,
-                         FloorLevel floor_level, float height, CaptureFloor& out_floor, std::vector<float>& out_clearance) {
+                         FloorLevel floor_level, float height, CaptureFloor& out_floor,
+                         std::vector<float>& out_clearance) {
   const int P = static_cast<int>(tracks.size());
   if (P == 0) return Status::error("capture floor: no foot points");
   struct Sample {

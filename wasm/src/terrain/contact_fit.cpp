@@ -131,8 +131,8 @@ void ContactFit::turn_about_vertical(int f, size_t count, const ToeState& t, con
   const bool free = std::hypot(dot, cross) < 1e-6f * wsum;
   if (free && !held) return;
   const float fade = held ? 1.0f - smoothstep(float(f - held->frame) / float(blend_ + 1)) : 0.0f;
-  const Quat yaw = free ? Quat::Identity().slerp(fade, held->turn)
-                        : Quat(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
+  const Quat yaw =
+      free ? Quat::Identity().slerp(fade, held->turn) : Quat(Eigen::AngleAxisf(std::atan2(cross, dot), Vec3::UnitY()));
   if (held && !free) *held = {yaw, f};
   const Vec3 d = yaw * (a - pc);
   a = Vec3(centre.x() + d.x(), a.y(), centre.z() + d.z());

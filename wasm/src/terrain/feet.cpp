@@ -122,7 +122,8 @@ Status map_feet(const Skeleton& sk, const std::vector<FootSpec>& given, FootMap&
       const bool low = rest_model[j](1, 3) < lo + 0.2f * (hi - lo);
       if (!(ankle_name(s) || (front_foot_name(s) && low))) continue;
       const int p = sk.parents[j];
-      if (p >= 0 && (ankle_name(plain(sk.names[p])) || front_foot_name(plain(sk.names[p])))) continue;  // Foot02 under Foot01
+      if (p >= 0 && (ankle_name(plain(sk.names[p])) || front_foot_name(plain(sk.names[p]))))
+        continue;  // Foot02 under Foot01
       if (p < 0 || sk.parents[p] < 0) continue;  // no knee and upper leg above it
       int heel = -1, ball = -1, toe = -1;
       const std::vector<int> kids = sk.children(j);
@@ -181,8 +182,8 @@ Status map_feet(const Skeleton& sk, const std::vector<FootSpec>& given, FootMap&
     for (const FootPoint& p : l.points) d += (p.derived ? "[" + p.name + "] " : p.name + " ");
     out.notes.push_back(d + "(leg " + std::to_string(l.length) + " m)");
     if (l.detached)
-      out.notes.push_back("foot '" + sk.names[l.ankle] + "' is a controller of its own: leg " + sk.names[l.upper] + " > " +
-                          sk.names[l.knee] + " follows it");
+      out.notes.push_back("foot '" + sk.names[l.ankle] + "' is a controller of its own: leg " + sk.names[l.upper] +
+                          " > " + sk.names[l.knee] + " follows it");
     if (l.points.front().derived)
       out.notes.push_back("foot '" + sk.names[l.ankle] + "' has no heel joint: heel point derived under the ankle");
   }

@@ -37,7 +37,8 @@ void FootSettle::update_toe_share(int f) {
   float settled = 1.0f;
   for (const Lock& l : locks_)
     if (l.point != leg_.bent_toe && f >= l.first && f <= l.last)
-      ++others_, settled = std::min(settled, l.first <= first_ ? 1.0f : smoothstep(float(f - l.first + 1) / float(blend_ + 1)));
+      ++others_, settled = std::min(settled,
+                                    l.first <= first_ ? 1.0f : smoothstep(float(f - l.first + 1) / float(blend_ + 1)));
   release_ = leg_.bent_toe >= 0 && others_ == 1;
   toe_share_ = others_ == 0 ? 1.0f : release_ ? 0.0f : std::min(toe_share_, 1.0f - settled);
 }
@@ -126,7 +127,8 @@ void FootSettle::relock(int f, const Vec3& a, const Quat& q, const Vec3& side) {
   for (Lock& l : locks_)
     if (l.first == f || (l.point == leg_.bent_toe && f > l.first && f <= l.last && w2 >= 1.0f)) {
       const Vec3 p = point_at(l, f, a, q) +
-                     (l.first == f ? Vec3::Zero() : Vec3(q * (leg_.point_offset[l.point][l.first] - leg_.point_offset[l.point][f])));
+                     (l.first == f ? Vec3::Zero()
+                                   : Vec3(q * (leg_.point_offset[l.point][l.first] - leg_.point_offset[l.point][f])));
       l.at = Vec3(p.x(), ground_y(ground_, p, project_, floor_.height(p)) + leg_.clearance[l.point], p.z());
     }
 }

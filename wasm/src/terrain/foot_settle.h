@@ -14,7 +14,13 @@ class FootSettle {
   // `first_analysed`: a lock down on or before it was settled before the clip starts.
   FootSettle(const LegMotion& leg, std::vector<Lock>& locks, const ContactFit& fit, int blend, int first_analysed,
              const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project)
-      : leg_(leg), locks_(locks), fit_(fit), blend_(blend), first_(first_analysed), ground_(ground), floor_(floor),
+      : leg_(leg),
+        locks_(locks),
+        fit_(fit),
+        blend_(blend),
+        first_(first_analysed),
+        ground_(ground),
+        floor_(floor),
         project_(project) {}
 
   // Settles the ankle pose (a, q) of frame f; frames go in order through one contact phase.

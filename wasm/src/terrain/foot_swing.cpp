@@ -47,8 +47,14 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
     const int n_out = has_prev ? frames_for(d_prev, options.blend_out) : 0;
     const int n_in = has_next ? frames_for(d_next, options.blend_in) : 0;
     for (int f = gap_first; f <= gap_last; ++f) {
-      const float w_out = !has_prev ? 0.0f : f < m0 ? 1.0f : n_out > 0 ? 1.0f - smoothstep(float(f - m0 + 1) / (n_out + 1)) : 0.0f;
-      const float w_in = !has_next ? 0.0f : f > m1 ? 1.0f : n_in > 0 ? smoothstep(1.0f - float(m1 - f + 1) / (n_in + 1)) : 0.0f;
+      const float w_out = !has_prev   ? 0.0f
+                          : f < m0    ? 1.0f
+                          : n_out > 0 ? 1.0f - smoothstep(float(f - m0 + 1) / (n_out + 1))
+                                      : 0.0f;
+      const float w_in = !has_next  ? 0.0f
+                         : f > m1   ? 1.0f
+                         : n_in > 0 ? smoothstep(1.0f - float(m1 - f + 1) / (n_in + 1))
+                                    : 0.0f;
       const float keep = (1.0f - w_in) * w_out;
       out.position[f] = leg.ankle_position[f] + common + keep * d_prev + w_in * d_next;
       // Height changes across the whole swing, so a foot climbs (or descends) a step while it
@@ -63,8 +69,8 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
   }
 }
 
-void keep_clear(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor, const AnkleTargetOptions& options,
-                AnkleTargets& out) {
+void keep_clear(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor,
+                const AnkleTargetOptions& options, AnkleTargets& out) {
   const int n = static_cast<int>(leg.ankle_position.size());
   const int P = static_cast<int>(leg.point_offset.size());
   auto point_at = [&](int k, int f, const Vec3& a, const Quat& q) -> Vec3 { return a + q * leg.point_offset[k][f]; };

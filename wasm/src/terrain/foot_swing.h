@@ -15,7 +15,7 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
 
 // A planted foot whose lifted points would go below their floor turns up onto its locked point;
 // then the ankle is lifted where a point is still below it (out.pivot says which frames are planted).
-void keep_clear(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor, const AnkleTargetOptions& options,
-                AnkleTargets& out);
+void keep_clear(const LegMotion& leg, const Ground& ground, const CaptureFloor& floor,
+                const AnkleTargetOptions& options, AnkleTargets& out);
 
 }  // namespace rigless

@@ -11,12 +11,12 @@ namespace rigless {
 struct HipReach {
   std::vector<std::vector<Vec3>> sockets;   // #L x #frames upper-leg joints (model, after the root projection)
   std::vector<std::vector<Vec3>> targets;   // #L x #frames ankle targets
-  std::vector<std::vector<float>> bent;     // #L x #frames socket-ankle distance a leg may reach before the hips drop
-  std::vector<float> radius;                // #L leg length (straight)
-  std::vector<float> max_radius;            // #L leg length at full stretch
-  float halflife = 0.1f;                    // s: smoothing across; time constant of the drop
+  std::vector<std::vector<float>> bent;  // #L x #frames socket-ankle distance a leg may reach before the hips drop
+  std::vector<float> radius;  // #L leg length (straight)
+  std::vector<float> max_radius;  // #L leg length at full stretch
+  float halflife = 0.1f;  // s: smoothing across; time constant of the drop
   float fps = 30.0f;
-  float max_accel = 1e30f;                  // m/frame^2 the drop may accelerate by (it stiffens to stay within)
+  float max_accel = 1e30f;  // m/frame^2 the drop may accelerate by (it stiffens to stay within)
 };
 
 // #frames translation of the hips. Across: per frame the least move of the sockets into the

@@ -14,7 +14,8 @@ float quantile(std::vector<float> v, float q) {
 }
 
 float knee_flexion_degrees(const ClipMotion& c, int f, const Leg& leg) {
-  const Vec3 thigh = c.position(f, leg.knee) - c.position(f, leg.upper), shin = c.position(f, leg.ankle) - c.position(f, leg.knee);
+  const Vec3 thigh = c.position(f, leg.knee) - c.position(f, leg.upper),
+             shin = c.position(f, leg.ankle) - c.position(f, leg.knee);
   const float cosine = thigh.dot(shin) / std::max(1e-12f, thigh.norm() * shin.norm());
   return std::acos(std::clamp(cosine, -1.0f, 1.0f)) * 57.2957795f;
 }
@@ -67,7 +68,8 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
         m.max_sink = std::max(m.max_sink, std::max(0.0f, c - h_out) - std::max(0.0f, c - h_in));
         if (in.down[k][f]) m.max_contact_error = std::max(m.max_contact_error, std::fabs(h_out - c));
       }
-      for (const auto& [s, e] : slow_stretches(track_speed(ta, a.fps, in.first, true), in.first, kSlowSpeed, kSlowLongerThan))
+      for (const auto& [s, e] :
+           slow_stretches(track_speed(ta, a.fps, in.first, true), in.first, kSlowSpeed, kSlowLongerThan))
         for (int g = s; g <= e; ++g) {
           const Vec3 d = tb[g] - tb[s];
           m.max_drift = std::max(m.max_drift, std::hypot(d.x(), d.z()));
@@ -91,7 +93,8 @@ TerrainMetrics terrain_metrics(const MetricsInput& in) {
       };
       const float thigh = (b.position(f, leg.knee) - b.position(f, leg.upper)).norm() /
                           (a.position(f, leg.knee) - a.position(f, leg.upper)).norm();
-      const float shin = (shin_end(b) - b.position(f, leg.knee)).norm() / (shin_end(a) - a.position(f, leg.knee)).norm();
+      const float shin =
+          (shin_end(b) - b.position(f, leg.knee)).norm() / (shin_end(a) - a.position(f, leg.knee)).norm();
       for (float s : {thigh, shin}) {
         m.bone_scale_min = std::min(m.bone_scale_min, s);
         m.bone_scale_max = std::max(m.bone_scale_max, s);

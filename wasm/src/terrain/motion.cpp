@@ -40,7 +40,8 @@ std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int fi
   return out;
 }
 
-std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below, int longer_than) {
+std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below,
+                                                int longer_than) {
   std::vector<std::pair<int, int>> out;
   const int n = static_cast<int>(speed.size());
   for (int f = std::max(0, first); f < n;) {

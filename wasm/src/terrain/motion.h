@@ -20,7 +20,9 @@ struct ClipMotion {
   const Mat4& at(int frame, int joint) const { return model[static_cast<size_t>(frame) * joints + joint]; }
   Vec3 position(int frame, int joint) const { return at(frame, joint).block<3, 1>(0, 3); }
   Quat rotation(int frame, int joint) const { return rotation_of(at(frame, joint)); }
-  Vec3 point(int frame, const FootPoint& p) const { return (at(frame, p.joint) * p.offset_local.homogeneous()).head<3>(); }
+  Vec3 point(int frame, const FootPoint& p) const {
+    return (at(frame, p.joint) * p.offset_local.homogeneous()).head<3>();
+  }
 };
 
 void evaluate_motion(const Skeleton& skeleton, const Clip& clip, ClipMotion& out);
@@ -33,7 +35,8 @@ std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int fi
 
 // Inclusive frame runs from `first` on in which speed stays under `below` for more than
 // `longer_than` frames: issue 4 counts each as a contact of the point (0.15 m/s, 5 frames).
-std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below, int longer_than);
+std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below,
+                                                int longer_than);
 
 // Issue 4's contact rule for drift: a point slower than this horizontally for more than this many frames.
 constexpr float kSlowSpeed = 0.15f;

@@ -5,7 +5,8 @@
 namespace rigless {
 
 std::vector<int> root_offsets(const std::vector<Vec3>& hip, const CaptureFloor& floor, const Ground& ground,
-                  const ProjectOptions& project, float halflife, float fps, std::vector<float>& out_offset) {
+                              const ProjectOptions& project, float halflife, float fps,
+                              std::vector<float>& out_offset) {
   std::vector<float> raw(hip.size(), 0.0f);
   float held = 0.0f;
   int first_hit = -1;

@@ -16,6 +16,6 @@ namespace rigless {
 // ground the last found height is held (the first found one before it). Returns the frames on
 // which the ray found no ground.
 std::vector<int> root_offsets(const std::vector<Vec3>& hip, const CaptureFloor& floor, const Ground& ground,
-                  const ProjectOptions& project, float halflife, float fps, std::vector<float>& out_offset);
+                              const ProjectOptions& project, float halflife, float fps, std::vector<float>& out_offset);
 
 }  // namespace rigless

@@ -16,7 +16,8 @@ namespace rigless {
 // frames just before and after it (a toe that sweeps forward as it lifts off must not go into
 // the riser ahead), each with a margin around it.
 Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int first, int last, const Quat& slope,
-                      const Vec3& carry, const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project) {
+                      const Vec3& carry, const Ground& ground, const CaptureFloor& floor,
+                      const ProjectOptions& project) {
   const int P = static_cast<int>(leg.point_offset.size());
   if (P < 2) return Vec3::Zero();
   auto at = [&](int k, int f) {
@@ -78,7 +79,8 @@ Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int 
     for (const Up& u : up)
       for (const Vec3& m : around) {  // the margin too: a toe sweeping past a riser's top edge
         const Vec3 y = u.p + shift + m;
-        if (ground_y(ground, y, project, floor.height(y)) > level(y) + hi + std::max(0.0f, u.above) + 0.01f) return false;
+        if (ground_y(ground, y, project, floor.height(y)) > level(y) + hi + std::max(0.0f, u.above) + 0.01f)
+          return false;
       }
     return true;
   };

@@ -12,6 +12,7 @@ namespace rigless {
 // the foot already stands so or no move helps. `slope` turns the input foot onto the ground's
 // slope, `carry` is the displacement the phase already carries.
 Vec3 step_clear_shift(const LegMotion& leg, const std::vector<Lock>& locks, int first, int last, const Quat& slope,
-                      const Vec3& carry, const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project);
+                      const Vec3& carry, const Ground& ground, const CaptureFloor& floor,
+                      const ProjectOptions& project);
 
 }  // namespace rigless

@@ -67,7 +67,12 @@ float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vect
     hi[f] = std::max(0.0f, to_rest) + o.limit;
     const float a = std::clamp(toe_bend_angle(ball_at[f], tip_at[f], target), lo[f], hi[f]);
     if (down[f]) need[f] = a;
-    else floor_bend[f] = foot_down[f] ? a : std::min(0.0f, a);  // a swinging toe bends down no further; on a planted foot it is raised to its clearance
+    else
+      floor_bend[f] =
+          foot_down[f]
+              ? a
+              : std::min(0.0f,
+                         a);  // a swinging toe bends down no further; on a planted foot it is raised to its clearance
   }
   // Held: over a run of frames in which the tip is down, or slow in the input (issue 4 counts
   // those as contacts) while the foot is planted, the tip stays on one spot, where it first rests

@@ -39,8 +39,7 @@ struct ToeBendOptions {
 // held on its spot over each run of contact or slow frames on the planted foot (the toe turns
 // about the vertical too, within the limit). Returns the largest |bend| (rad).
 float bend_toe(const Skeleton& skeleton, const Leg& leg, int toe_slot, const std::vector<uint8_t>& down,
-               const std::vector<uint8_t>& foot_down, const std::vector<uint8_t>& slow,
-               float clearance, const Ground& ground, const CaptureFloor& floor, const ToeBendOptions& options,
-               Clip& clip);
+               const std::vector<uint8_t>& foot_down, const std::vector<uint8_t>& slow, float clearance,
+               const Ground& ground, const CaptureFloor& floor, const ToeBendOptions& options, Clip& clip);
 
 }  // namespace rigless
