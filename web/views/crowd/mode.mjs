@@ -33,7 +33,7 @@ const INPUTS = ['crowd', 'terrain', 'params', 'clip', 'content'];
 const terrainParamsOf = (s) => Object.fromEntries(Object.entries(s.params).filter(([k]) => k.startsWith('terrain.')));
 
 /**
- * core, view (the WalkScene), store, notice: the page's; gui: the panel's lil-gui; overlay: the
+ * core, view (the Viewer, app/viewer.mjs), store, notice: the page's; gui: the panel's lil-gui; overlay: the
  * element the progress bar goes in; source(): { character, content, meshGround } of the walk view.
  * Returns { sync(state, changed), show(), setVisible(bool), cameraFraming(), numbers, joint(i, f, j) }.
  */

@@ -13,7 +13,7 @@ const RANGES = { translate: 100, scale: [0.01, 100] }; // preroll-state.mjs's bo
 const round = (x, step) => Math.round(x / step) * step;
 const clamp = (x, lo, hi) => Math.min(hi, Math.max(lo, x));
 
-/** scene: the WalkScene (camera, renderer, orbit controls); store: the app store. Returns { update(state), setMode(mode), controls }. */
+/** scene: the Viewer (app/viewer.mjs: camera, renderer, orbit controls); store: the app store. Returns { update(state), setMode(mode), controls }. */
 export function createAlignGizmo(scene, store) {
   const handle = new THREE.Object3D();
   handle.name = 'pre-roll alignment handle';

@@ -51,7 +51,7 @@ function prerollOptions(s, shapes, via = [], velocity = null) {
 }
 
 /**
- * core: the loaded Core; scene: a WalkScene (its THREE scene and camera are shared with the walk view);
+ * core: the loaded Core; scene: the Viewer (app/viewer.mjs; its THREE scene and camera are shared with the walk view);
  * overlay: the element the legend and the key strip go in.
  * Returns { sync(state) → { ok, error }, show(state), clip(), cameraFraming(), setVisible(bool),
  *   attach(gui, store, notice), numbers, proposal(state), loadShape(which, bytes, name, url), fetchShapes(state),

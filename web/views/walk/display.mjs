@@ -5,7 +5,7 @@
 import { setGhost } from './ghost.mjs';
 import { FootMarks } from './markers.mjs';
 
-/** view: the WalkScene. Returns { set(original, adapted, report, clip), apply(params, { active, showAdapted }), setFrame(frame), numbers }. */
+/** view: the Viewer (app/viewer.mjs). Returns { set(original, adapted, report, clip), apply(params, { active, showAdapted }), setFrame(frame), numbers }. */
 export function createWalkDisplay(view) {
   const marks = { original: new FootMarks(view.scene, { faint: true }), adapted: new FootMarks(view.scene) };
   let original = null, adapted = null;

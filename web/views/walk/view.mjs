@@ -14,10 +14,10 @@ import { GroundView, attachBrush } from './terrain.mjs';
 import { MAX_STROKES, MAX_TAGS } from './terrain-state.mjs';
 
 /**
- * core, view (the WalkScene), store, notice: the page's; shown(): called when a new adapted result
- * is on screen (the page applies its parameters and poses it).
- * Returns { contentShown(content, file), sync(state, changed), apply(params, active), pose(frame),
- *   contactChange(frame, by), loadGround(), meshGround(), pending, probe }.
+ * core, view (the Viewer, app/viewer.mjs), store, notice: the page's; shown(): called when a new
+ * adapted result is on screen (the page applies its parameters and poses it).
+ * Returns { contentShown(content, file), sync(state, changed), show(state), setVisible(bool),
+ *   cameraFraming(), contactChange(frame, by), loadGround(), meshGround(), pending, probe }.
  */
 export function createWalkView({ core, view, store, notice, shown }) {
   const setTerrain = (patch, origin) => store.set({ terrain: { ...store.get().terrain, ...patch } }, origin);
@@ -257,17 +257,21 @@ export function createWalkView({ core, view, store, notice, shown }) {
       if ((changed.has('terrain') || changed.has('params') || changed.has('clip')) && inputsKey(s) !== adaptKey) scheduleReadapt();
       if (changed.has('terrain') && adapted) tracks.update(adapted.report, adapted.character.info.clips[0]?.frames ?? 1, s.terrain.tags);
     },
-    /** Shows params' choice of clips and overlays; active: the walk view is the mode shown. */
-    apply(params, active) {
-      display.apply(params, { active, showAdapted: store.get().terrain.show === 'adapted' });
-      if (groundView.mesh) groundView.mesh.visible = active;
+    /** Shows the state's choice of clips and overlays; visible: the walk view is the mode shown. */
+    setVisible(visible) {
+      display.apply(store.get().params, { active: visible, showAdapted: store.get().terrain.show === 'adapted' });
+      if (groundView.mesh) groundView.mesh.visible = visible;
     },
-    /** Poses the adapted clip, the tracks' marker and the contact discs at a (fractional) frame. */
-    pose(frame) {
-      adapted?.character.setPose(0, frame);
-      tracks.setFrame(frame);
-      display.setFrame(frame);
+    /** Poses the input clip, the adapted clip, the tracks' marker and the contact discs at state s's (fractional) frame. */
+    show(s) {
+      view.character.setPose(s.clip, s.frame);
+      adapted?.character.setPose(0, s.frame);
+      tracks.setFrame(s.frame);
+      display.setFrame(s.frame);
+      view.needsRender = true;
     },
+    /** The camera on the shown character: the viewer's framing of it. */
+    cameraFraming: () => view.characterFraming(),
     /** The next (by > 0) or previous contact change of the adapted result from frame, or null. */
     contactChange(frame, by) {
       return adapted ? nextChange(contactChanges(adapted.report, adapted.character.info.clips[0]?.frames ?? 0), frame, by) : null;

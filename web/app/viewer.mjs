@@ -1,4 +1,5 @@
-// The walk view: renderer, lights, ground grid, orbit camera, and the character being shown.
+// What every view draws through: the renderer, lights, ground grid, orbit camera, resize, the
+// render loop, and the character being shown (the page's content, which every view reads).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
@@ -31,7 +32,7 @@ function groundGrid(size, color, axisColor) {
   return grid;
 }
 
-export class WalkScene {
+export class Viewer {
   /** container: the element the canvas fills. Throws if WebGL is unavailable (caller reports it). */
   constructor(container) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -84,15 +85,15 @@ export class WalkScene {
     this.needsRender = true;
   }
 
-  /** Places the camera so the character's current bounds fill the view. */
-  frameCharacter() {
+  /** The camera ({ position, target }) that fits the character's current bounds in the view, or null. */
+  characterFraming() {
     const box = this.character?.bounds();
-    if (!box || box.isEmpty()) return;
+    if (!box || box.isEmpty()) return null;
     const size = box.getSize(new THREE.Vector3());
     const center = box.getCenter(new THREE.Vector3());
     const radius = Math.max(size.length() / 2, 1e-3);
     const distance = radius / Math.sin(THREE.MathUtils.degToRad(FOV / 2)) * 1.05;
-    this.setCamera({ target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() });
+    return { target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() };
   }
 
   /** { position: [x,y,z], target: [x,y,z] } in world units. */
@@ -116,6 +117,30 @@ export class WalkScene {
     this.camera.position.add(delta);
     this.controls.target.add(delta);
     this.needsRender = true;
+  }
+
+  /**
+   * Runs the loop: each animation frame calls update(dt) (seconds since the last, at most 0.1),
+   * turns the orbit damping, and draws when something changed. Until settle() returns true (the
+   * page's first result is on screen) it draws every frame and asks again after each.
+   */
+  run(update, settle) {
+    let previous = performance.now();
+    let settled = false;
+    const tick = (now) => {
+      // rAF times can precede the performance.now() taken before the first frame; a hidden tab
+      // must not jump far ahead.
+      const dt = Math.min(0.1, Math.max(0, (now - previous) / 1000));
+      previous = now;
+      update(dt);
+      if (this.controls.enableDamping) this.controls.update();
+      if (this.needsRender || !settled) {
+        this.render();
+        settled ||= settle();
+      }
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
   }
 
   /**
