@@ -4,10 +4,17 @@
 // vertex index, NaN, a truncated buffer or clip) is refused naming the line or element and why.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
-import { hasData, readData } from './data.mjs';
+import { existsSync } from 'node:fs';
+import { dataPath, hasData, readData } from './data.mjs';
 
 const text = (bytes) => new TextDecoder().decode(bytes);
 const bytesOf = (s) => new TextEncoder().encode(s);
+// Each suite needs its one file; where ../shared/data lacks it the suite is skipped (data.mjs says so).
+const has = (rel) => hasData && existsSync(dataPath(rel));
+const textOf = (rel) => (has(rel) ? text(readData(rel)) : '');
+const WALK = 'mocap/cmu_02_01_walk.bvh';
+const RIGGED = 'gltf/RiggedSimple.gltf';
+const CUBE = 'fbx/ufbx_maya_blend_shape_cube_7700_ascii.fbx';
 
 let core;
 beforeAll(async () => {
@@ -27,8 +34,8 @@ const maxDiff = (a, b) => {
   return d;
 };
 
-describe.skipIf(!hasData)('BVH: the CMU walk with defects', () => {
-  const walk = text(readData('mocap/cmu_02_01_walk.bvh'));
+describe.skipIf(!has(WALK))('BVH: the CMU walk with defects', () => {
+  const walk = textOf(WALK);
   const lf = walk.replace(/\r\n/g, '\n');
   let intact;
   beforeAll(() => {
@@ -76,8 +83,8 @@ describe.skipIf(!hasData)('BVH: the CMU walk with defects', () => {
   });
 });
 
-describe.skipIf(!hasData)('glTF: RiggedSimple with defects', () => {
-  const json = JSON.parse(text(readData('gltf/RiggedSimple.gltf')));
+describe.skipIf(!has(RIGGED))('glTF: RiggedSimple with defects', () => {
+  const json = has(RIGGED) ? JSON.parse(textOf(RIGGED)) : {};
   const mutated = (edit) => {
     const j = structuredClone(json);
     edit(j);
@@ -125,9 +132,9 @@ describe.skipIf(!hasData)('glTF: RiggedSimple with defects', () => {
   });
 });
 
-describe.skipIf(!hasData)('FBX: the Maya blend-shape cube (ASCII 7700) with bad indices', () => {
-  const file = 'fbx/ufbx_maya_blend_shape_cube_7700_ascii.fbx';
-  const fbx = text(readData(file));
+describe.skipIf(!has(CUBE))('FBX: the Maya blend-shape cube (ASCII 7700) with bad indices', () => {
+  const file = CUBE;
+  const fbx = textOf(file);
   let intact;
   beforeAll(() => {
     intact = load(bytesOf(fbx), 'cube.fbx');
