@@ -20,6 +20,8 @@ const open = (hash = '') => openPage(browser, inject('baseUrl') + hash);
 /** The page with the worker's script refused: it adapts on its own thread. */
 const openWithoutWorker = (hash = '') => openPage(browser, inject('baseUrl') + hash, { before: (pg) => pg.route(/adapt-worker[^/]*\.js/, (route) => route.abort()) });
 const notices = (page, level) => page.locator(`#notice li.${level}`).allInnerTexts();
+/** Every notice of that level shown so far, faded infos included. */
+const noticesSeen = (page, level) => page.evaluate((level) => __rigless.notices.filter((n) => n.level === level).map((n) => n.text), level);
 const probe = (page) => page.evaluate(() => ({ adapts: __rigless.adapts, adaptedIn: __rigless.adaptedIn, metrics: __rigless.metrics, rootY: __rigless.rootY(40), vertices: __rigless.groundVertices }));
 async function adaptedAfter(page, adapts) {
   await expect.poll(() => page.evaluate(() => __rigless.adapts), { timeout: 30_000 }).toBeGreaterThan(adapts);
@@ -68,8 +70,9 @@ describe('walk view worker', () => {
 
     // The same file on the page's thread (no worker): the same result.
     const fallback = await openWithoutWorker(slopeLink);
-    expect(fallback.logs.join('\n')).toContain('adapting on the page instead of a worker');
-    expect((await notices(fallback.page, 'info')).join('\n')).toContain('cannot adapt in a Web Worker');
+    // The log line and the notice follow the worker's failed load, which a loaded machine may deliver late.
+    await expect.poll(() => fallback.logs.join('\n'), { timeout: 30_000 }).toContain('adapting on the page instead of a worker');
+    await expect.poll(async () => (await noticesSeen(fallback.page, 'info')).join('\n'), { timeout: 30_000 }).toContain('cannot adapt in a Web Worker');
     const n = await fallback.page.evaluate(() => __rigless.adapts);
     const readOnPage = await filesRead(fallback.page);
     await fallback.page.setInputFiles('#file-input', { name: 'walk.bvh', mimeType: 'text/plain', buffer: walkBvh });
@@ -145,7 +148,7 @@ describe('walk view worker', () => {
     await page.setInputFiles('#ground-input', { name: 'raised-zup.obj', mimeType: 'text/plain', buffer: Buffer.from(RAISED_ZUP_OBJ) });
     const raised = await adaptedAfter(page, flat.adapts);
     expect(raised.rootY - flat.rootY).toBeCloseTo(0.3, 2);
-    expect((await notices(page, 'info')).join('\n')).toContain('The ground file raised-zup.obj was turned from Z-up to Y-up: its area mostly faces ±Z.');
+    expect((await noticesSeen(page, 'info')).join('\n')).toContain('The ground file raised-zup.obj was turned from Z-up to Y-up: its area mostly faces ±Z.');
     expect(await notices(page, 'error')).toEqual([]);
     await page.close();
   });
@@ -235,7 +238,7 @@ describe('walk view worker', () => {
     const bvh = `HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT Chest\n  {\n    OFFSET 0 0.3 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 0.2 0\n    }\n  }\n}\nMOTION\nFrames: 30\nFrame Time: 0.033333\n${frames}\n`;
     const { page } = await open();
     await page.setInputFiles('#file-input', { name: 'nofeet.bvh', mimeType: 'text/plain', buffer: Buffer.from(bvh) });
-    await expect.poll(async () => (await notices(page, 'info')).join('\n'), { timeout: 30_000 }).toMatch(/found 0 foot.*shown as it is/);
+    await expect.poll(async () => (await noticesSeen(page, 'info')).join('\n'), { timeout: 30_000 }).toMatch(/found 0 foot.*shown as it is/);
     await expect.poll(() => page.evaluate(() => __rigless.pending)).toBe(false);
     expect(await page.locator('#content-label').innerText()).toContain('nofeet.bvh');
     expect(await probe(page)).toMatchObject({ adaptedIn: null, metrics: null });

@@ -131,5 +131,5 @@ async function start() {
     return true;
   });
 
-  exposeTestHooks({ store, view: viewer, core, walk, preroll, crowd, undo });
+  exposeTestHooks({ store, view: viewer, core, notice, walk, preroll, crowd, undo });
 }

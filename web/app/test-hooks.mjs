@@ -2,8 +2,8 @@
 // scene) and window.__rigless (the results in numbers, kept to what the tests read). The page
 // itself never reads them.
 
-/** store, view, core: the page's; walk, preroll, crowd: its views; undo: createUndo's. */
-export function exposeTestHooks({ store, view, core, walk, preroll, crowd, undo }) {
+/** store, view, core, notice: the page's; walk, preroll, crowd: its views; undo: createUndo's. */
+export function exposeTestHooks({ store, view, core, notice, walk, preroll, crowd, undo }) {
   window.rigless = { store, view };
   const hooks = {
     get pending() { return walk.pending; },
@@ -11,6 +11,8 @@ export function exposeTestHooks({ store, view, core, walk, preroll, crowd, undo 
     get filesRead() { return core.filesRead; },
     /** The undo history's depth: { undo, redo } steps. */
     get history() { return undo.history.size; },
+    /** Every notice shown so far, { level, text }: infos fade from the page after a few seconds. */
+    get notices() { return notice.seen.slice(); },
     /** The shown pre-roll frame's deviation numbers (see web/views/preroll/view.mjs), or null. */
     get preroll() { return preroll.numbers; },
     /** The crowd run (web/views/crowd/mode.mjs: progress, agents, instances), or null. */

@@ -80,18 +80,11 @@ void skin(const ufbx_skin_deformer& deformer, const FbxJoints& joints, const Eig
 }
 
 // Unskinned node: rigidly bound to the nearest joint at or above it, with that joint's rest.
-void bind_rigidly(const ufbx_node& node, const FbxJoints& joints, int joint_count, Mesh& m, Notes& notes) {
+void bind_to_joint_above(const ufbx_node& node, const FbxJoints& joints, int joint_count, Mesh& m, Notes& notes) {
   int joint = -1;
   for (const ufbx_node* n = &node; n && joint < 0; n = n->parent) joint = joints.joint_of_node[n->typed_id];
-  if (joint < 0) {
-    ++notes.baked;
-    return;
-  }
-  ++notes.rigid;
-  m.skin_joints.assign(m.positions.size(), {static_cast<uint16_t>(joint), 0, 0, 0});
-  m.skin_weights.assign(m.positions.size(), {1, 0, 0, 0});
-  m.inverse_bind.assign(joint_count, Mat4::Identity());
-  m.inverse_bind[joint] = fbx_matrix(joints.nodes[joint]->node_to_world).inverse();
+  const Mat4 rest = joint < 0 ? Mat4::Identity() : fbx_matrix(joints.nodes[joint]->node_to_world);
+  bind_rigidly(joint, rest, joint_count, m, notes);
 }
 
 // Each blend channel's full-weight shape as a morph target of the mesh's vertices.
@@ -173,7 +166,7 @@ Status import_mesh(const ufbx_node& node, const FbxJoints& joints, int joint_cou
     notes.extra_skins += mesh.skin_deformers.count > 1;
     skin(*mesh.skin_deformers.data[0], joints, geometry_to_model, file_vertex, joint_count, m, notes);
   } else {
-    bind_rigidly(node, joints, joint_count, m, notes);
+    bind_to_joint_above(node, joints, joint_count, m, notes);
   }
   blend_shapes(mesh, linear, file_vertex, m, channels, notes);
   return Status::success();

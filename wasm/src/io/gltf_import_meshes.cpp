@@ -230,18 +230,10 @@ void bake(const GltfNodes& nodes, int node, int joint_count, Mesh& m, Notes& not
     for (Vec3& d : t.position_deltas) d = linear * d;
   int joint = -1;
   for (int k = node; k >= 0 && joint < 0; k = nodes.parent[k]) joint = nodes.joint_of_node[k];
-  if (joint < 0) {
-    ++notes.baked;
-    return;
-  }
-  ++notes.rigid;
-  m.skin_joints.assign(m.positions.size(), {static_cast<uint16_t>(joint), 0, 0, 0});
-  m.skin_weights.assign(m.positions.size(), {1, 0, 0, 0});
-  m.inverse_bind.assign(joint_count, Mat4::Identity());
-  std::vector<Mat4> model_rest(joint_count);
-  for (size_t i = 0; i < nodes.joint_of_node.size(); ++i)
-    if (nodes.joint_of_node[i] >= 0) model_rest[nodes.joint_of_node[i]] = nodes.world[i];
-  m.inverse_bind[joint] = model_rest[joint].inverse();
+  Mat4 rest = Mat4::Identity();  // the joint's node's world matrix at rest
+  for (size_t i = 0; joint >= 0 && i < nodes.joint_of_node.size(); ++i)
+    if (nodes.joint_of_node[i] == joint) rest = nodes.world[i];
+  bind_rigidly(joint, rest, joint_count, m, notes);
 }
 
 }  // namespace

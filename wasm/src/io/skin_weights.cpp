@@ -20,4 +20,16 @@ bool strongest_four(std::vector<std::pair<float, int>>& influences, std::array<u
   return true;
 }
 
+void bind_rigidly(int joint, const Mat4& joint_rest_model, int joint_count, Mesh& m, MeshImportNotes& notes) {
+  if (joint < 0) {
+    ++notes.baked;
+    return;
+  }
+  ++notes.rigid;
+  m.skin_joints.assign(m.positions.size(), {static_cast<uint16_t>(joint), 0, 0, 0});
+  m.skin_weights.assign(m.positions.size(), {1, 0, 0, 0});
+  m.inverse_bind.assign(joint_count, Mat4::Identity());
+  m.inverse_bind[joint] = joint_rest_model.inverse();
+}
+
 }  // namespace rigless
