@@ -1,4 +1,4 @@
-// The auto-rig pre-roll route (issue 6, seed section 5.2) over the core: Skeleton Rest from a
+// The auto-rig pre-roll route (seed section 5.2) over the core: Skeleton Rest from a
 // rest-pose mesh, Skeleton Pose from a posed mesh of the same topology, the pose tools
 // (Interpolate, Replace, Fix), bone-heat weights, linear / dual-quaternion Mesh Deform, GLB.
 // Poses are Float32Array #J*10 local transforms (translation xyz, quaternion xyzw, scale xyz),

@@ -117,7 +117,7 @@ export function makeTube(core, options = {}) {
 }
 
 /**
- * The mannequin case of issue 5: the built-in mannequin at rest and with its left arm raised
+ * The generated mannequin case: the built-in mannequin at rest and with its left arm raised
  * overhead by its own skin; options { degrees = 130 } (shoulder turn up from the A-pose's 45°
  * below horizontal) → { ok, positions, triangles, target }.
  */

@@ -1,4 +1,4 @@
-// Reproducible CLI runs (issue 7): every report holds the tool version, each input's path, size
+// Reproducible CLI runs: every report holds the tool version, each input's path, size
 // and SHA-256, every parameter (defaults written out) and the full argument list, so that
 // `rigless <command> --replay REPORT.json` re-runs from the report alone and checks that it wrote
 // the same bytes. Node only (the CLI): hashing by node:crypto.

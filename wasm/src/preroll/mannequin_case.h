@@ -1,4 +1,4 @@
-// The second generated case of issue 5: the built-in mannequin at rest (A-pose) and the same
+// A generated pre-roll case: the built-in mannequin at rest (A-pose) and the same
 // mesh with its left arm raised overhead by its own skin.
 #pragma once
 #include "../core/status.h"

@@ -1,4 +1,4 @@
-// A whole pre-roll evaluated frame by frame, with the sequence-level quality numbers of issue 5.
+// A whole pre-roll evaluated frame by frame, with its sequence-level quality numbers.
 #pragma once
 #include <vector>
 

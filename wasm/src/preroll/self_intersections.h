@@ -1,5 +1,5 @@
 // Triangles of one mesh that cross each other: an in-between frame whose body passes through
-// itself breaks the cloth and hair simulations a pre-roll exists for (issue 5).
+// itself breaks the cloth and hair simulations a pre-roll exists for.
 #pragma once
 #include <cstdint>
 #include <vector>

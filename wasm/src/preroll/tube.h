@@ -1,4 +1,4 @@
-// The generated test case of issue 5: a closed tube (capped cylinder) along +Y, and its bent
+// A generated pre-roll case: a closed tube (capped cylinder) along +Y, and its bent
 // and twisted poses. Used by the tests, the benchmark and as the page's built-in pre-roll sample.
 #pragma once
 #include "types.h"

@@ -1,4 +1,4 @@
-// The page's crowd mode (issue 7): up to 1,000 copies of the shown clip spread by a seeded layout
+// The page's crowd mode: up to 1,000 copies of the shown clip spread by a seeded layout
 // (state.crowd), each adapted onto the walk view's ground (state.terrain) in a pool of Web Workers,
 // drawn as GPU-skinned characters with level of detail (draw.mjs). A run shows its progress and can
 // be cancelled; the agents done so far stay. A ground edit re-adapts only the agents whose paths

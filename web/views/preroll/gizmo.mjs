@@ -1,4 +1,4 @@
-// The manual alignment's gizmo (issue 5): three.js TransformControls on a handle that stands for
+// The manual alignment's gizmo: three.js TransformControls on a handle that stands for
 // state.preroll.align, x' = T + R s x — the handle's position is T (so a rotation turns the neutral
 // about it), its rotation R (Euler order 'ZYX' in three.js is R = Rz Ry Rx, the state's X then Y then
 // Z), its scale the uniform s. A drag writes the same state as the numeric controls (at most once per

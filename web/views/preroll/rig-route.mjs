@@ -1,4 +1,4 @@
-// The rig route of the pre-roll view (issue 6, seed section 5.2): Skeleton Rest on the neutral,
+// The rig route of the pre-roll view (seed section 5.2): Skeleton Rest on the neutral,
 // Skeleton Pose on the target, preroll.keys key poses by Pose Interpolate (wasm/js/autorig.mjs
 // rigPreroll), the state's pose fixes on those keys (Pose Fix), Mesh Deform per frame, and the same
 // figures as the Poisson route (measures.mjs).

@@ -1,4 +1,4 @@
-// The shot after the pre-roll (issue 5): its frames as shapes of the target's topology, shown on the
+// The shot after the pre-roll: its frames as shapes of the target's topology, shown on the
 // timeline after the pre-roll, its first step the velocity the pre-roll meets. preroll.shot picks it:
 //   'sample' the sample's own shot: the mannequin's walk (its first frame is the mannequin sample's
 //            target); the tube is a generated pair with no motion to continue into, so it has none;

@@ -1,4 +1,4 @@
-// The page's pre-roll view (issues 5 and 6): a built-in pair of shapes (shapes.mjs) interpolated over
+// The page's pre-roll view: a built-in pair of shapes (shapes.mjs) interpolated over
 // preroll.frames frames by one of three routes — Poisson shape interpolation or linear blending
 // (wasm/js/preroll.mjs, with the state's alignment and intermediate shapes) or the rig route
 // (rig-route.mjs, with the state's pose fixes, its skeleton drawn over the mesh) — one frame shown at
