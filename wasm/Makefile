@@ -14,7 +14,9 @@ INCLUDE := $(BUILD)/include
 UFBX_DIR := $(BUILD)/third_party/ufbx
 DEFS := -DTINYGLTF_NO_STB_IMAGE -DTINYGLTF_NO_STB_IMAGE_WRITE -DTINYGLTF_NO_EXTERNAL_IMAGE \
         -DTINYGLTF_NOEXCEPTION -DJSON_NOEXCEPTION -DEIGEN_MPL2_ONLY
-CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -isystem /usr/include/eigen3 -isystem $(INCLUDE) -isystem $(UFBX_DIR) $(DEFS)
+# Generated headers are ours: -I, not -isystem, so that -MMD lists them and an edit recompiles.
+GENERATED := $(BUILD)/generated
+CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -I$(GENERATED) -isystem /usr/include/eigen3 -isystem $(INCLUDE) -isystem $(UFBX_DIR) $(DEFS)
 # ufbx without the parts the importer does not call (subdivision, NURBS tessellation, geometry caches).
 UFBX_CFLAGS := -std=c99 -DUFBX_NO_SUBDIVISION -DUFBX_NO_TESSELLATION -DUFBX_NO_GEOMETRY_CACHE
 
@@ -59,9 +61,9 @@ $(UFBX_DIR)/ufbx.c: $(UFBX_DIR)/ufbx.h
 # The C++ side of the parameter table, generated from wasm/js/params/terrain.mjs (the one
 # definition). The script rewrites the header only when its text changes, so an edit that leaves
 # it as it was (or a newer mtime alone) recompiles nothing.
-PARAM_TABLES := $(INCLUDE)/rigless/terrain_params_table.h
+PARAM_TABLES := $(GENERATED)/rigless/terrain_params_table.h
 $(PARAM_TABLES): ../scripts/gen_params.mjs js/params/terrain.mjs
-	@node ../scripts/gen_params.mjs $(INCLUDE)
+	@node ../scripts/gen_params.mjs $(GENERATED)
 
 $(INCLUDE)/.stamp: $(UFBX_DIR)/ufbx.h
 	mkdir -p $(INCLUDE)
