@@ -9,6 +9,7 @@
 
 #include "ground/presets.h"
 #include "terrain/ankle_targets.h"
+#include "terrain/capture_floor.h"
 #include "terrain/contact_fit.h"
 #include "terrain/contact_locks.h"
 #include "terrain/foot_plane.h"
@@ -179,6 +180,45 @@ static void test_no_slide_on_flat() {
   near(heel.z(), 0.5f * (start + end), 0.01f, "a sliding point down alone is held at the middle of its slide");
 }
 
+// Two feet stepping along a path over a capture floor that rises 1.5 % along it (as CMU's does),
+// 120 fps: each foot stands 30 frames, then swings 30 frames 1.4 m ahead.
+static std::vector<std::vector<Vec3>> stepping_feet(const Vec3& start, const Vec3& along) {
+  const Vec3 side = Vec3::UnitY().cross(along);
+  std::vector<std::vector<Vec3>> tracks(2);
+  for (int k = 0; k < 2; ++k)
+    for (int f = 0; f < 240; ++f) {
+      const int step = (f + 30 * k) / 60, in_step = (f + 30 * k) % 60;
+      const float s = 1.4f * step + (in_step < 30 ? 0.0f : 1.4f * (in_step - 30) / 30.0f) - 0.7f * k;
+      const float lift = in_step < 30 ? 0.0f : 0.1f * std::sin(3.14159265f * (in_step - 30) / 30.0f);
+      const Vec3 p = start + along * s + side * (k ? 0.1f : -0.1f);
+      tracks[k].push_back(p + Vec3(0, 0.015f * s + 0.04f + lift, 0));
+    }
+  return tracks;
+}
+
+// The fitted floor belongs to the clip, not to where the clip stands: the same steps moved 25 m
+// away (a crowd agent) keep their floor under them and their clearances (the floor once pivoted
+// on the model origin there, 0.58 m off, and the agent's feet drifted 0.38 m).
+static void test_capture_floor_moves_with_clip() {
+  const Vec3 along = Vec3(-1, 0, 0.05f).normalized();
+  CaptureFloor near_floor, far_floor;
+  std::vector<float> near_clear, far_clear;
+  const auto near_tracks = stepping_feet(Vec3(0, 0, 0), along);
+  const auto far_tracks = stepping_feet(Vec3(-11, 0, 24.6f), along);
+  check(fit_capture_floor(near_tracks, 0, 120, 0.15f, FloorLevel::file, 0, near_floor, near_clear).ok,
+        "capture floor fits near the origin");
+  check(fit_capture_floor(far_tracks, 0, 120, 0.15f, FloorLevel::file, 0, far_floor, far_clear).ok,
+        "capture floor fits 25 m away");
+  near(far_floor.slope_x, near_floor.slope_x, 1e-4f, "moved steps: same rise along x");
+  near(far_floor.slope_z, near_floor.slope_z, 1e-4f, "moved steps: same rise along z");
+  for (int k = 0; k < 2; ++k) {
+    near(far_clear[k], near_clear[k], 1e-4f, "moved steps: same clearance of foot " + std::to_string(k));
+    for (int f : {0, 100, 239})
+      near(far_floor.height(far_tracks[k][f]), near_floor.height(near_tracks[k][f]), 1e-3f,
+           "moved steps: the floor under foot " + std::to_string(k) + " on frame " + std::to_string(f));
+  }
+}
+
 int main() {
   test_phases_and_locks();
   test_carried_displacement();
@@ -186,6 +226,7 @@ int main() {
   test_step_clear();
   test_contact_fit();
   test_no_slide_on_flat();
+  test_capture_floor_moves_with_clip();
   if (failures) {
     std::printf("terrain_stages_test: %d of %d checks failed\n", failures, checks);
     return 1;

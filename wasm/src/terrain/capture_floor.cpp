@@ -48,6 +48,12 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
     std::nth_element(heights.begin(), heights.begin() + heights.size() / 10, heights.end());
     level[k] = heights[heights.size() / 10];
   }
+  // The pivot: the middle of the candidates, so the fit and the levels do not depend on where
+  // the clip stands (and the ridge below weighs the same there).
+  double px = 0.0, pz = 0.0;
+  for (const Sample& s : candidates) px += s.p.x(), pz += s.p.z();
+  const float pivot_x = static_cast<float>(px / candidates.size()), pivot_z = static_cast<float>(pz / candidates.size());
+  for (Sample& s : candidates) s.p -= Vec3(pivot_x, 0.0f, pivot_z);
   // Unknowns [slope_x, slope_z, level_0 .. level_P-1]; a light ridge on the slopes keeps the fit
   // defined when all contacts lie along one line (a straight walk constrains side tilt weakly).
   const float band = 0.03f;
@@ -80,7 +86,7 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
   }
   const float lowest = *std::min_element(level.begin(), level.end());
   const float offset = floor_level == FloorLevel::file ? 0.0f : floor_level == FloorLevel::contacts ? lowest : height;
-  out_floor = CaptureFloor{sx, sz, offset, floor_level, lowest};
+  out_floor = CaptureFloor{sx, sz, offset, pivot_x, pivot_z, floor_level, lowest};
   out_clearance.resize(P);
   for (int k = 0; k < P; ++k) out_clearance[k] = level[k] - offset;
   return Status::success();
