@@ -219,6 +219,43 @@ static void test_capture_floor_moves_with_clip() {
   }
 }
 
+// A lattice ground (bumps preset, height field) answers a vertical cast from its cell as the tree
+// does: the same hits, points and normals, on random points and on the lattice's own lines.
+static void test_lattice_casts_match_tree() {
+  GroundPreset bumps;
+  bumps.kind = "bumps", bumps.extent = 6, bumps.amplitude = 0.05f, bumps.wavelength = 1, bumps.spacing = 0.1f;
+  GroundPreset turned = bumps;
+  turned.heading = 0.3f, turned.origin = Vec3(2, 0.1f, -3);
+  Ground hf;
+  std::vector<float> heights(41 * 31);
+  for (size_t i = 0; i < heights.size(); ++i) heights[i] = 0.2f * std::sin(0.37f * i);
+  check(static_cast<bool>(make_height_field_ground(heights, 41, 31, -2, -1.5f, 0.1f, 0.1f, hf)), "height field made");
+  GroundPreset stairs;
+  stairs.kind = "stairs";
+  check(!preset_ground(stairs).lattice.valid, "stairs are not a lattice");
+  const std::vector<std::pair<std::string, Ground>> grounds = {
+      {"bumps", preset_ground(bumps)}, {"turned bumps", preset_ground(turned)}, {"height field", hf}};
+  uint32_t seed = 11;
+  auto rand01 = [&]() { return ((seed = seed * 1664525u + 1013904223u) >> 8) / 16777216.0f; };
+  for (const auto& [name, g] : grounds) {
+    check(g.lattice.valid, name + ": found as a lattice");
+    Ground tree_only = g;
+    tree_only.lattice.valid = false;
+    int hits = 0, same = 0, n = 0;
+    for (int i = 0; i < 3000; ++i, ++n) {
+      // Random points, and points on lattice lines (0.1 m steps) where two cells meet.
+      Vec3 p(-6.5f + 13 * rand01(), 0.5f * rand01(), -6.5f + 13 * rand01());
+      if (i % 3 == 0) p.x() = std::round(p.x() * 10) / 10;
+      const GroundHit a = project_to_ground(g, p, ProjectOptions{});
+      const GroundHit b = project_to_ground(tree_only, p, ProjectOptions{});
+      hits += a.hit;
+      same += a.hit == b.hit && (!a.hit || ((a.point - b.point).norm() < 1e-6f && (a.normal - b.normal).norm() < 1e-5f));
+    }
+    check(hits > 0, name + ": some casts hit");
+    check(same == n, name + ": lattice casts as the tree's (" + std::to_string(same) + " of " + std::to_string(n) + ")");
+  }
+}
+
 int main() {
   test_phases_and_locks();
   test_carried_displacement();
@@ -227,6 +264,7 @@ int main() {
   test_contact_fit();
   test_no_slide_on_flat();
   test_capture_floor_moves_with_clip();
+  test_lattice_casts_match_tree();
   if (failures) {
     std::printf("terrain_stages_test: %d of %d checks failed\n", failures, checks);
     return 1;

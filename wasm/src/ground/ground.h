@@ -11,15 +11,30 @@
 
 namespace rigless {
 
+// A ground that is one regular lattice of vertices in x, z (a height field, the bumps preset),
+// two triangles per cell in one of the two layouts those write: a vertical ray then finds its
+// cell directly instead of walking the tree.
+struct GroundLattice {
+  bool valid = false;
+  int nx = 0, nz = 0;          // vertices along a row, rows; vertex iz * nx + ix
+  bool height_field = false;   // cell triangles {a, c, b}, {b, c, d} (else {a, b, c}, {b, d, c})
+  float x0 = 0, z0 = 0;        // vertex 0 (x, z)
+  float inv[4] = {0, 0, 0, 0}; // (x, z) - (x0, z0) -> (ix, iz): row-major 2x2
+};
+
 struct Ground {
   std::vector<Vec3> positions;                     // #V world space (metres, +Y up)
   std::vector<std::array<uint32_t, 3>> triangles;  // #F
   AabbTree tree;
+  GroundLattice lattice;
 };
 
 // Merges the triangles of all meshes (their positions taken as world space) into one ground.
 // Fails naming the input when there is no triangle or a non-finite vertex.
 Status make_ground(const std::vector<Mesh>& meshes, const std::string& what, Ground& out);
+
+// Builds the ground's tree and finds its lattice; again after its positions change.
+void index_ground(Ground& ground);
 
 // heights  #nx*#nz row-major (index iz * nx + ix) heights at x0 + ix*dx, z0 + iz*dz; nx, nz >= 2.
 Status make_height_field_ground(const std::vector<float>& heights, int nx, int nz, float x0, float z0, float dx,

@@ -54,7 +54,7 @@ std::vector<std::string> ground_frame_warnings(const GroundFrameGuess& g) {
 
 void convert_ground_frame(Ground& ground, bool z_up, float metres_per_unit) {
   for (Vec3& p : ground.positions) p = (z_up ? Vec3(p.x(), p.z(), -p.y()) : p) * metres_per_unit;
-  build_aabb_tree(ground.positions, ground.triangles, ground.tree);
+  index_ground(ground);
 }
 
 std::string describe_ground_conversion(bool z_up, float metres_per_unit) {

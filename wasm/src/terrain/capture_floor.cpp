@@ -65,12 +65,13 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
     for (const Sample& s : candidates) {
       const float r = s.p.y() - (sx * s.p.x() + sz * s.p.z() + level[s.point]);
       if (r > band) continue;
-      Eigen::VectorXd row = Eigen::VectorXd::Zero(2 + P);
-      row[0] = s.p.x();
-      row[1] = s.p.z();
-      row[2 + s.point] = 1.0;
-      A += row * row.transpose();
-      b += row * s.p.y();
+      // A += row row^T and b += row y for row = [x, z, 0 .. 1 (this point) .. 0]: its three
+      // non-zero entries only (the zeros add nothing).
+      const double x = s.p.x(), z = s.p.z(), y = s.p.y();
+      const int k = 2 + s.point;
+      A(0, 0) += x * x, A(0, 1) += x * z, A(1, 0) += z * x, A(1, 1) += z * z;
+      A(0, k) += x, A(k, 0) += x, A(1, k) += z, A(k, 1) += z, A(k, k) += 1.0;
+      b[0] += x * y, b[1] += z * y, b[k] += y;
       ++used;
     }
     const double ridge = 1e-3 * std::max(used, 1);
