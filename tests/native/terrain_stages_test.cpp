@@ -233,6 +233,9 @@ static void test_lattice_casts_match_tree() {
   GroundPreset stairs;
   stairs.kind = "stairs";
   check(!preset_ground(stairs).lattice.valid, "stairs are not a lattice");
+  GroundPreset large = bumps;  // the crowd benchmark's: 561 x 561 vertices, steps rounded near 28 m
+  large.extent = 28;
+  check(preset_ground(large).lattice.valid, "the crowd's 627k-triangle bumps are a lattice");
   const std::vector<std::pair<std::string, Ground>> grounds = {
       {"bumps", preset_ground(bumps)}, {"turned bumps", preset_ground(turned)}, {"height field", hf}};
   uint32_t seed = 11;

@@ -29,9 +29,11 @@ void find_lattice(Ground& g) {
         layout = F[i] == t0 && F[i + 1] == t1;
       }
     if (!layout) continue;
-    // Lattice steps along ix and iz in (x, z), and the inverse map.
-    const float ax = V[1].x() - V[0].x(), az = V[1].z() - V[0].z();
-    const float bx = V[nx].x() - V[0].x(), bz = V[nx].z() - V[0].z();
+    // Lattice steps along ix and iz in (x, z) from the far corners (a step from neighbours
+    // carries their rounding, hundreds of times over a large grid), and the inverse map.
+    const Vec3 &first = V[0], &row_end = V[nx - 1], &col_end = V[static_cast<size_t>(nz - 1) * nx];
+    const float ax = (row_end.x() - first.x()) / (nx - 1), az = (row_end.z() - first.z()) / (nx - 1);
+    const float bx = (col_end.x() - first.x()) / (nz - 1), bz = (col_end.z() - first.z()) / (nz - 1);
     const float det = ax * bz - bx * az;
     if (!(std::fabs(det) > 1e-12f)) return;
     GroundLattice l;
@@ -82,11 +84,27 @@ RayHit lattice_cast(const Ground& g, const Vec3& origin, const Vec3& dir, float 
   return best;
 }
 
+GroundAreas measure_areas(const std::vector<Vec3>& p, const std::vector<std::array<uint32_t, 3>>& F) {
+  constexpr float kFacing = 0.8660254f;  // cos 30°
+  GroundAreas a;
+  for (const Vec3& v : p) a.lo = a.lo.cwiseMin(v), a.hi = a.hi.cwiseMax(v);
+  for (const auto& f : F) {
+    const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0) || !std::isfinite(area)) continue;
+    a.total += area;
+    if (std::abs(n.y()) >= kFacing * n.norm()) a.facing_y += area;
+    if (std::abs(n.z()) >= kFacing * n.norm()) a.facing_z += area;
+  }
+  return a;
+}
+
 }  // namespace
 
 void index_ground(Ground& ground) {
   build_aabb_tree(ground.positions, ground.triangles, ground.tree);
   find_lattice(ground);
+  ground.areas = measure_areas(ground.positions, ground.triangles);
 }
 
 Status make_ground(const std::vector<Mesh>& meshes, const std::string& what, Ground& out) {
