@@ -66,9 +66,30 @@ static void test_phases_and_locks() {
     for (size_t i = 1; i < locks.size(); ++i)
       check(locks[i - 1].first <= locks[i].first, "locks ordered by touch-down");
   }
-  const Lock l{0, 10, 20, Vec3::Zero()};
+  const Lock l{0, 10, 20, Vec3::Zero(), {}};
   check(lock_weight(l, 15, 4) > lock_weight(l, 10, 4), "a lock weighs more mid-run than at touch-down");
   near(lock_weight(l, 15, 4), 1.0f + 1e-3f, 1e-6f, "a settled lock weighs 1");
+}
+
+// A lock holds its point where the input holds it (slow) and glides with the input where the
+// input moves it on, along the ground; another point held with it holds it too.
+static void test_glides() {
+  LegMotion leg = walking_foot({"1111111111", "0000011111"}, 0.01f);
+  leg.point_slow = {std::vector<uint8_t>{1, 1, 1, 1, 0, 0, 0, 0, 0, 0}, std::vector<uint8_t>(10, 0)};
+  std::vector<Lock> locks = phase_locks(leg, contact_phases(leg)[0]);
+  const float c = std::cos(0.2f), s = std::sin(0.2f);
+  add_glides(leg, Vec3(0, c, -s), locks);  // ground rising along +z
+  const Lock& heel = locks[0];
+  near(heel.glide_at(3).norm(), 0.0f, 0.0f, "slow frames: the lock holds");
+  near(heel.glide_at(4).z(), 0.01f, 1e-6f, "a fast step glides as far as the input moves");
+  near(heel.glide_at(4).y(), 0.01f * s / c, 1e-6f, "the glide runs along the ground");
+  near(heel.glide_at(9).z(), 0.06f, 1e-6f, "fast frames glide on");
+  leg.point_slow[1].assign(10, 1);
+  locks = phase_locks(leg, contact_phases(leg)[0]);
+  add_glides(leg, Vec3::UnitY(), locks);
+  near(locks[0].glide_at(5).z(), 0.02f, 1e-6f, "glides while no other held point is down");
+  near(locks[0].glide_at(9).z(), 0.02f, 1e-6f, "a held point down with it holds it");
+  near(locks[0].on(9).z(), locks[0].at.z() + 0.02f, 1e-6f, "on() is the spot plus the glide");
 }
 
 static void test_carried_displacement() {
@@ -181,6 +202,7 @@ static void test_no_slide_on_flat() {
 
 int main() {
   test_phases_and_locks();
+  test_glides();
   test_carried_displacement();
   test_foot_plane();
   test_step_clear();

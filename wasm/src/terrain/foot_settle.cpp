@@ -52,7 +52,7 @@ FootSettle::FitPoints FootSettle::gather(int f, const Vec3& a, const Quat& q) co
     if (toe_out(l)) continue;
     if (f >= l.first && f <= l.last) {
       fp.points.push_back(point_at(l, f, a, q));
-      fp.heights.push_back(l.at.y());
+      fp.heights.push_back(l.on(f).y());
       fp.weights.push_back(l.point == leg_.bent_toe ? toe_share_ : 1.0f);
     } else if (f < l.first && f >= l.first - blend_) {
       fp.ramps.push_back({&l, smoothstep(float(f - (l.first - blend_ - 1)) / float(blend_ + 1))});
@@ -110,7 +110,7 @@ void FootSettle::hand_back_to_tip(int f, Vec3& a, const Quat& q) {
   for (const Lock& l : locks_)
     if (release_ && in_fit(l, f)) last_alone_ = &l;
   if (others_ == 0 && last_alone_ && f > last_alone_->last && f <= last_alone_->last + blend_) {
-    const float held_y = a.y() + last_alone_->at.y() - point_at(*last_alone_, f, a, q).y();
+    const float held_y = a.y() + last_alone_->on(last_alone_->last).y() - point_at(*last_alone_, f, a, q).y();
     a.y() += (1.0f - smoothstep(float(f - last_alone_->last) / float(blend_ + 1))) * (held_y - a.y());
   }
 }
@@ -129,7 +129,8 @@ void FootSettle::relock(int f, const Vec3& a, const Quat& q, const Vec3& side) {
       const Vec3 p = point_at(l, f, a, q) +
                      (l.first == f ? Vec3::Zero()
                                    : Vec3(q * (leg_.point_offset[l.point][l.first] - leg_.point_offset[l.point][f])));
-      l.at = Vec3(p.x(), ground_y(ground_, p, project_, floor_.height(p)) + leg_.clearance[l.point], p.z());
+      l.at = Vec3(p.x(), ground_y(ground_, p, project_, floor_.height(p)) + leg_.clearance[l.point], p.z()) -
+             l.glide_at(f);
     }
 }
 
