@@ -43,7 +43,9 @@ void add_glides(const LegMotion& leg, const Vec3& normal, std::vector<Lock>& loc
   auto held = [&](int k, int f) { return leg.point_slow[k][f - 1] && leg.point_slow[k][f]; };
   for (Lock& l : locks) {
     l.glide.assign(l.last - l.first + 1, Vec3::Zero());
-    auto point = [&](int f) { return Vec3(leg.ankle_position[f] + leg.ankle_rotation[f] * leg.point_offset[l.point][f]); };
+    auto point = [&](int f) {
+      return Vec3(leg.ankle_position[f] + leg.ankle_rotation[f] * leg.point_offset[l.point][f]);
+    };
     for (int f = l.first + 1; f <= l.last; ++f) {
       // Held by the input, or by another point held on it: the foot is rigid, so the point
       // moving on would slide the held one.

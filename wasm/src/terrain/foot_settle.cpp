@@ -70,6 +70,23 @@ float FootSettle::roll_back(const Quat& q) const {
   return -std::asin(std::clamp(Vec3(q * side_ref_).y(), -1.0f, 1.0f));
 }
 
+// How far a point about to touch down must go beyond where the input puts it: its lock height
+// less the height the input gives it at its touch-down over the point down now (on that point's
+// lock). The input brings its own foot down flat on its floor, so on the clip's own floor this is
+// about zero and the foot comes down as the input's does; on a slope it is the slope's share.
+// Without a point down: all of it, from where the foot would hold it.
+float FootSettle::ramp_correction(const Lock& l, const Lock* down, float free) const {
+  if (!down) return l.at.y() - free;
+  const int t = l.first;
+  const Vec3 spot = down->on(std::min(t, down->last));
+  Vec3 normal;
+  ground_y(ground_, spot, project_, floor_.height(spot), &normal);
+  const Quat slope = Quat::FromTwoVectors(floor_.normal(), normal);  // as the contact takes the ground's slope
+  const Vec3 rise =
+      (slope * leg_.ankle_rotation[t]) * (leg_.point_offset[l.point][t] - leg_.point_offset[down->point][t]);
+  return l.at.y() - (spot.y() + rise.y());
+}
+
 // Two passes of the plane fit, each followed by the rigid fit along the ground; returns the
 // (pitch, roll) applied.
 Vec3 FootSettle::tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& along, const Vec3& side, FitPoints& fp) {
@@ -83,10 +100,13 @@ Vec3 FootSettle::tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& a
       const Vec3 x = foot_plane_fit(fp.points, fp.heights, fp.weights, c, along, side, roll_back(q));
       turn_foot(x, c, along, side, a1, q1);
       a1.y() += x.z();
+      const Lock* down = nullptr;
+      for (const Lock& l : locks_)
+        if (in_fit(l, f)) down = &l;
       for (const auto& [l, w] : fp.ramps) {
         const float free = point_at(*l, f, a1, q1).y();
         all.push_back(point_at(*l, f, a, q));
-        target.push_back(free + w * (l->at.y() - free));
+        target.push_back(free + w * ramp_correction(*l, down, free));
         w_all.push_back(1.0f);
       }
     }
