@@ -70,20 +70,24 @@ float FootSettle::roll_back(const Quat& q) const {
   return -std::asin(std::clamp(Vec3(q * side_ref_).y(), -1.0f, 1.0f));
 }
 
-// How far a point about to touch down must go beyond where the input puts it: its lock height
-// less the height the input gives it at its touch-down over the point down now (on that point's
-// lock). The input brings its own foot down flat on its floor, so on the clip's own floor this is
-// about zero and the foot comes down as the input's does; on a slope it is the slope's share.
-// Without a point down: all of it, from where the foot would hold it.
-float FootSettle::ramp_correction(const Lock& l, const Lock* down, float free) const {
-  if (!down) return l.at.y() - free;
+// How far a point about to touch down must go beyond where the input puts it. Where it and the
+// point down now both stand on the capture floor: its lock height less the height the input
+// gives it at its touch-down over the point down (on that point's lock). The input brings its
+// own foot down flat on its floor, so on the clip's own floor this is about zero and the foot
+// comes down as the input's does. Elsewhere (a step, a slope, a bump, or no point down): all
+// the way to its lock from where the foot would hold it.
+float FootSettle::ramp_correction(const Lock& l, const Lock* down, float free, int f, const Quat& q_free) const {
+  auto on_floor = [&](const Lock& k, const Vec3& p) {
+    return std::fabs(p.y() - leg_.clearance[k.point] - floor_.height(p)) < 1e-3f;
+  };
+  if (!down || !on_floor(l, l.at) || !on_floor(*down, down->on(std::min(l.first, down->last))))
+    return l.at.y() - free;
   const int t = l.first;
   const Vec3 spot = down->on(std::min(t, down->last));
-  Vec3 normal;
-  ground_y(ground_, spot, project_, floor_.height(spot), &normal);
-  const Quat slope = Quat::FromTwoVectors(floor_.normal(), normal);  // as the contact takes the ground's slope
+  // The input foot at the touch-down turned as the contact turns it now (the ground's slope).
+  const Quat turn = q_free * leg_.ankle_rotation[f].inverse();
   const Vec3 rise =
-      (slope * leg_.ankle_rotation[t]) * (leg_.point_offset[l.point][t] - leg_.point_offset[down->point][t]);
+      (turn * leg_.ankle_rotation[t]) * (leg_.point_offset[l.point][t] - leg_.point_offset[down->point][t]);
   return l.at.y() - (spot.y() + rise.y());
 }
 
@@ -106,7 +110,7 @@ Vec3 FootSettle::tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& a
       for (const auto& [l, w] : fp.ramps) {
         const float free = point_at(*l, f, a1, q1).y();
         all.push_back(point_at(*l, f, a, q));
-        target.push_back(free + w * ramp_correction(*l, down, free));
+        target.push_back(free + w * ramp_correction(*l, down, free, f, q1));
         w_all.push_back(1.0f);
       }
     }
