@@ -11,7 +11,7 @@ export const summary = 'pre-roll from a neutral shape into a target by Poisson s
 export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames N --out OUT [options]
    or: rigless preroll --replay REPORT.json [--out OUT] [--report R2.json] [--force]
 
-  --from NEUTRAL     the neutral (rest) shape: OBJ, GLB or glTF
+  --from NEUTRAL     the neutral (rest) shape: OBJ, GLB, glTF, FBX or USD (a point cache: its first frame)
   --to TARGET        the shot's first frame, same topology
   --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
   --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
