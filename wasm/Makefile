@@ -18,27 +18,22 @@ UFBX_DIR := $(BUILD)/third_party/ufbx
 TINYUSDZ_DIR := $(BUILD)/third_party/tinyusdz/src
 TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype-typedarray.cc ascii-parser-basetype.cc \
   ascii-parser-entry.cc ascii-parser-props.cc ascii-parser-timesamples-array.cc \
-  ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc audio-loader.cc base122.cc \
-  chunk-reader.cc color-space.cc composition-graph.cc composition-reconstruct.cc composition.cc \
-  core/instance-key.cc core/prim-enums.cc crate-dump.cc crate-format.cc \
-  crate-path-utils/path_sort.cc crate-path-utils/tree_encode.cc crate-pprint.cc \
-  crate-reader-arrays.cc crate-reader-paths.cc crate-reader-timesamples.cc crate-reader-values.cc \
-  crate-reader.cc crate-writer.cc enum-handlers.cc hash-util.cc image-loader.cc image-util.cc \
-  image-writer.cc integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc \
-  lz4/lz4.c mjcPhysics.cc mtlx-dom.cc mtlx-simple-parser.cc mtlx-xml-parser.cc mtlx-xml-tokenizer.cc \
-  parser-timing.cc path-util.cc performance.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc \
-  pprint-light.cc pprint-media.cc pprint-meta.cc pprint-physics.cc pprint-shader.cc pprint-skel.cc \
-  pprinter.cc prim-composition.cc prim-pprint-parallel.cc prim-reconstruct-ar.cc \
-  prim-reconstruct-media.cc prim-reconstruct-physics.cc prim-reconstruct-shader.cc \
-  prim-reconstruct.cc prim-types.cc primvar.cc sconv-ar.cc sconv-geom.cc sconv-layer.cc \
-  sconv-light.cc sconv-media.cc sconv-physics.cc sconv-shader.cc sconv-skel.cc sha256.cc \
-  stage-converter.cc stage.cc str-util.cc task-queue.cc timesamples-inst-array-basic.cc \
+  ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc chunk-reader.cc \
+  core/instance-key.cc core/prim-enums.cc crate-format.cc crate-path-utils/path_sort.cc \
+  crate-path-utils/tree_encode.cc crate-pprint.cc crate-reader-arrays.cc crate-reader-paths.cc \
+  crate-reader-timesamples.cc crate-reader-values.cc crate-reader.cc enum-handlers.cc hash-util.cc \
+  integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc lz4/lz4.c mjcPhysics.cc \
+  path-util.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc pprint-light.cc pprint-media.cc \
+  pprint-meta.cc pprint-physics.cc pprint-shader.cc pprint-skel.cc pprinter.cc \
+  prim-reconstruct-ar.cc prim-reconstruct-media.cc prim-reconstruct-physics.cc \
+  prim-reconstruct-shader.cc prim-reconstruct.cc prim-types.cc primvar.cc sconv-ar.cc sconv-geom.cc \
+  sconv-layer.cc sconv-light.cc sconv-media.cc sconv-physics.cc sconv-shader.cc sconv-skel.cc \
+  stage-converter.cc stage.cc str-util.cc timesamples-inst-array-basic.cc \
   timesamples-inst-array-role.cc timesamples-inst-array.cc timesamples-inst-scalar-role.cc \
   timesamples-inst-scalar.cc timesamples-pprint.cc timesamples.cc tiny-format.cc tiny-string.cc \
-  tinyusdz.cc typed-array.cc usd-dump.cc usd-validation.cc usdGeom.cc usdLux.cc usdMtlx.cc usdObj.cc \
-  usdPhysics.cc usdShade.cc usdSkel.cc usda-reader.cc usda-writer.cc usdc-reader-prim.cc \
-  usdc-reader-property.cc usdc-reader-reconstruct.cc usdc-reader.cc usdc-writer.cc uuid-gen.cc \
-  value-eval-util.cc value-pprint.cc value-types.cc xform.cc
+  tinyusdz.cc typed-array.cc usdGeom.cc usdLux.cc usdPhysics.cc usdShade.cc usdSkel.cc \
+  usda-reader.cc usdc-reader-prim.cc usdc-reader-property.cc usdc-reader-reconstruct.cc \
+  usdc-reader.cc value-eval-util.cc value-pprint.cc value-types.cc xform.cc
 TINYUSDZ_FLAGS := -std=c++17 -fno-exceptions -w -DNDEBUG -DTINYUSDZ_PRODUCTION_BUILD \
                   -DTINYUSDZ_DISABLE_MODULE_USDA_WRITER -DTINYUSDZ_DISABLE_MODULE_USDC_WRITER -I$(TINYUSDZ_DIR)
 tinyusdz_objs = $(patsubst %,$(BUILD)/$(1)/tinyusdz/%.o,$(TINYUSDZ_SRCS))

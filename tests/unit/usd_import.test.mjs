@@ -272,3 +272,21 @@ describe('the CLI takes USD', () => {
     src.dispose();
   });
 });
+
+describe('adapt and preroll take USD', () => {
+  it('rigless adapt reads our walk stage; preroll reads a point cache, --shot its second frame', () => {
+    const walk = join(tmp, 'walk.usda');
+    if (!existsSync(walk)) writeFileSync(walk, usdaOfAsset(core.sample('walk').asset, 0).bytes);
+    const adapted = join(tmp, 'walk_stairs.glb');
+    const a = rigless('adapt', walk, '--terrain', 'stairs', '--out', adapted);
+    expect(a.status, a.stderr).toBe(0);
+    expect(load(read(adapted), 'walk_stairs.glb').info.clips[0].frames).toBe(load(read(walk), 'walk.usda').info.clips[0].frames);
+    const cache = join(tmp, 'cache.usdc'), out = join(tmp, 'preroll_cache.usda');
+    const p = rigless('preroll', '--from', join(tmp, 'cache.usda'), '--to', cache, '--shot', cache, '--frames', '4', '--out', out);
+    expect(p.status, p.stderr).toBe(0);
+    const back = load(read(out), 'preroll_cache.usda');
+    const m = back.mesh(0);
+    const last = m.positions.map((v, i) => v + m.morphTargets[3].deltas[i]);
+    expect(worstOf(last, facts.cache.points[0].flat()), 'the pre-roll ends on the shot\'s first frame').toBeLessThan(1e-5);
+  });
+});
