@@ -12,18 +12,19 @@ BUILD := build
 INCLUDE := $(BUILD)/include
 # ufbx (FBX reader, C): fetched by scripts/fetch_ufbx.mjs into the build tree, compiled as C.
 UFBX_DIR := $(BUILD)/third_party/ufbx
-# TinyUSDZ (USD reader, C++, Apache-2.0): fetched by scripts/fetch_tinyusdz.mjs into the build
-# tree; its core library's sources (CMake's TINYUSDZ_SOURCES without Tydra, JSON and writers' use),
-# warnings off, as C++17 without exceptions like ours.
+# TinyUSDZ 0.9.4 (USD reader, C++, Apache-2.0): fetched by scripts/fetch_tinyusdz.mjs into the
+# build tree. The reader's part of its library (CMake's TINYUSDZ_SOURCES less images, audio,
+# MaterialX, composition, writers, validation, and two files that repeat others' symbols),
+# warnings off, C++17 without exceptions like ours.
 TINYUSDZ_DIR := $(BUILD)/third_party/tinyusdz/src
-TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype-typedarray.cc ascii-parser-basetype.cc \
+TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype.cc \
   ascii-parser-entry.cc ascii-parser-props.cc ascii-parser-timesamples-array.cc \
   ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc chunk-reader.cc \
-  core/instance-key.cc core/prim-enums.cc crate-format.cc crate-path-utils/path_sort.cc \
+  core/instance-key.cc crate-format.cc crate-path-utils/path_sort.cc \
   crate-path-utils/tree_encode.cc crate-pprint.cc crate-reader-arrays.cc crate-reader-paths.cc \
   crate-reader-timesamples.cc crate-reader-values.cc crate-reader.cc enum-handlers.cc hash-util.cc \
   integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc lz4/lz4.c mjcPhysics.cc \
-  path-util.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc pprint-light.cc pprint-media.cc \
+  parser-timing.cc path-util.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc pprint-light.cc pprint-media.cc \
   pprint-meta.cc pprint-physics.cc pprint-shader.cc pprint-skel.cc pprinter.cc \
   prim-reconstruct-ar.cc prim-reconstruct-media.cc prim-reconstruct-physics.cc \
   prim-reconstruct-shader.cc prim-reconstruct.cc prim-types.cc primvar.cc sconv-ar.cc sconv-geom.cc \

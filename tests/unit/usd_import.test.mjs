@@ -37,6 +37,14 @@ const worstOf = (a, b) => {
   return worst;
 };
 
+// TRS (t xyz, q xyzw, s xyz) -> 3x4 matrix entries: q and -q give the same.
+function trsMatrix(p, at) {
+  const [tx, ty, tz, x, y, z, w, sx, sy, sz] = Array.from(p.subarray(at, at + 10));
+  return [(1 - 2 * (y * y + z * z)) * sx, 2 * (x * y + z * w) * sx, 2 * (x * z - y * w) * sx,
+    2 * (x * y - z * w) * sy, (1 - 2 * (x * x + z * z)) * sy, 2 * (y * z + x * w) * sy,
+    2 * (x * z + y * w) * sz, 2 * (y * z - x * w) * sz, (1 - 2 * (x * x + y * y)) * sz, tx, ty, tz];
+}
+
 function load(bytes, name) {
   const r = core.loadAsset(bytes, name);
   expect(r.ok, r.error).toBe(true);
@@ -48,7 +56,8 @@ function compareAssets(source, back, label) {
   const [a, b] = [source.info, back.info];
   expect(b.jointNames, label).toEqual(a.jointNames);
   expect(b.parents, label).toEqual(a.parents);
-  expect(worstOf(back.restLocal(), source.restLocal()), `${label}: rest`).toBeLessThan(1e-5);
+  const [ra, rb] = [source.restLocal(), back.restLocal()];
+  for (let j = 0; j < a.jointNames.length; j++) expect(worstOf(trsMatrix(rb, 10 * j), trsMatrix(ra, 10 * j)), `${label}: rest ${j}`).toBeLessThan(1e-5);
   expect(b.clips.map((c) => [c.frames, c.fps]), label).toEqual(a.clips.map((c) => [c.frames, c.fps]));
   a.clips.forEach((_, k) => {
     // Quaternions q and -q are one rotation: compare the model matrices, which FK makes from them.
@@ -104,16 +113,16 @@ describe('our own USD exports read back', () => {
   });
 
   it('a pre-roll point cache: every frame\'s points, as the first sample plus morph targets', () => {
-    const tube = makeTube({ rings: 6, segments: 8 });
+    const tube = makeTube(core, { rings: 6, segments: 8 });
     const V = tube.positions.length / 3, frames = 5;
     const positions = new Float32Array(frames * V * 3);
     for (let f = 0; f < frames; f++)
       for (let v = 0; v < V; v++) for (let k = 0; k < 3; k++) positions[(f * V + v) * 3 + k] = tube.positions[3 * v + k] * (1 + 0.1 * f) + (k === 1 ? 0.05 * f : 0);
     const path = join(tmp, 'cache_ours.usda');
-    writeFileSync(path, usdaOfPointCache({ name: 'tube', positions, triangles: tube.indices, frames, fps: 24, start: 1001 }).bytes);
+    writeFileSync(path, usdaOfPointCache({ name: 'tube', positions, triangles: tube.triangles, frames, fps: 24, start: 1001 }).bytes);
     const back = load(read(path), path);
     const m = back.mesh(0);
-    expect(Array.from(m.indices)).toEqual(Array.from(tube.indices));
+    expect(Array.from(m.indices)).toEqual(Array.from(tube.triangles));
     expect(back.info.clips.map((c) => [c.name, c.frames, c.fps])).toEqual([['tube', frames, 24]]);
     let worst = worstOf(m.positions, positions.subarray(0, 3 * V));
     expect(worst).toBe(0); // the first sample as written

@@ -27,13 +27,13 @@ void sample_times(const tinyusdz::TypedAttribute<tinyusdz::Animatable<std::vecto
   for (const auto& s : a->get_timesamples().get_samples()) times.insert(s.t);
 }
 
-// The values of an array channel at time t; false when it is not authored.
+// The values of an array channel at time t (see sample_at); false when it is not authored.
 template <typename T>
 bool values_at(const tinyusdz::TypedAttribute<tinyusdz::Animatable<std::vector<T>>>& attr, double t,
                std::vector<T>& out) {
   const auto a = attr.get_value();
   if (!a) return false;
-  return a->get(t, &out, value::TimeSampleInterpolationType::Linear);
+  return sample_at(*a, t, out);
 }
 
 std::string target_of(const nonstd::optional<tinyusdz::Relationship>& rel) {

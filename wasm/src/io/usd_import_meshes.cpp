@@ -318,7 +318,7 @@ Status MeshReader::point_cache(const UsdPrim& at, const tinyusdz::Animatable<std
   std::vector<value::point3f> p;
   for (int f = 1; f < F; ++f) {
     const double t = first + f;
-    if (!points.get(t, &p, value::TimeSampleInterpolationType::Linear))
+    if (!sample_at(points, t, p))
       return Status::error("USD: " + where + ": points at time code " + format_time(t) + " are not readable");
     if (p.size() != out.positions.size())
       return Status::error("USD: " + where + ": points at time code " + format_time(t) + " number " +

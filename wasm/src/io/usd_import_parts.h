@@ -9,10 +9,11 @@
 #include "../core/asset.h"
 #include "mesh_import_notes.h"
 
-namespace tinyusdz {
-class Prim;
-class Stage;
-}  // namespace tinyusdz
+// TinyUSDZ (third party): its warnings are not ours.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#include <stage.hh>
+#pragma GCC diagnostic pop
 
 namespace rigless {
 
@@ -49,6 +50,16 @@ struct UsdBlendShapeTokens {
   int mesh = -1;
   std::vector<std::string> tokens;
 };
+
+// An animatable value at time t: the sample at t as it is when there is one (TinyUSDZ 0.9.4's
+// linear lookup at a sample's own time can return the sample before it for rotations), else
+// interpolated linearly; the default value when it is not time-sampled.
+template <typename T>
+bool sample_at(const tinyusdz::Animatable<T>& a, double t, T& out) {
+  if (a.is_timesamples() && a.get_timesamples().has_sample_at(t))
+    return a.get(t, &out, tinyusdz::value::TimeSampleInterpolationType::Held);
+  return a.get(t, &out, tinyusdz::value::TimeSampleInterpolationType::Linear);
+}
 
 // Row-vector USD matrix (translation in the last row) -> column-vector Mat4d.
 Mat4d usd_matrix(const double m[4][4]);
