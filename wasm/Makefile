@@ -14,7 +14,8 @@ INCLUDE := $(BUILD)/include
 UFBX_DIR := $(BUILD)/third_party/ufbx
 # TinyUSDZ 0.9.4 (USD reader, C++, Apache-2.0): fetched by scripts/fetch_tinyusdz.mjs into the
 # build tree. The reader's part of its library (CMake's TINYUSDZ_SOURCES less images, audio,
-# MaterialX, composition, writers, validation, and two files that repeat others' symbols),
+# MaterialX, composition, the USDA writer, validation, and two files that repeat others' symbols;
+# usdc-writer.cc is kept: built with the writers off it is the stub that tinyusdz.cc calls),
 # warnings off, C++17 without exceptions like ours.
 TINYUSDZ_DIR := $(BUILD)/third_party/tinyusdz/src
 TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype.cc \
@@ -34,7 +35,7 @@ TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype.cc \
   timesamples-inst-scalar.cc timesamples-pprint.cc timesamples.cc tiny-format.cc tiny-string.cc \
   tinyusdz.cc typed-array.cc usdGeom.cc usdLux.cc usdPhysics.cc usdShade.cc usdSkel.cc \
   usda-reader.cc usdc-reader-prim.cc usdc-reader-property.cc usdc-reader-reconstruct.cc \
-  usdc-reader.cc value-eval-util.cc value-pprint.cc value-types.cc xform.cc
+  usdc-reader.cc usdc-writer.cc value-eval-util.cc value-pprint.cc value-types.cc xform.cc
 TINYUSDZ_FLAGS := -std=c++17 -fno-exceptions -w -DNDEBUG -DTINYUSDZ_PRODUCTION_BUILD \
                   -DTINYUSDZ_DISABLE_MODULE_USDA_WRITER -DTINYUSDZ_DISABLE_MODULE_USDC_WRITER -I$(TINYUSDZ_DIR)
 tinyusdz_objs = $(patsubst %,$(BUILD)/$(1)/tinyusdz/%.o,$(TINYUSDZ_SRCS))
