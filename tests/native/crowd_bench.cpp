@@ -109,10 +109,11 @@ int main(int argc, char** argv) {
   const int worst = static_cast<int>(std::max_element(drift.begin(), drift.end()) - drift.begin());
   std::printf(
       "{\"agents\": %zu, \"failed\": %d, \"agent_frames\": %ld, \"threads\": %d, \"wall_s\": %.3f, "
-      "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_drift_agent\": %d, \"max_sink\": %.5f, "
+      "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_drift_agent\": %d, "
+      "\"max_sink\": %.5f, "
       "\"agents_sinking\": %d}\n",
       agents.size(), failed.load(), frames.load(), threads, wall, seconds(use.ru_utime) + seconds(use.ru_stime),
-      frames / wall / threads, drift[worst], drift_agent[worst],
-      *std::max_element(sink.begin(), sink.end()), std::accumulate(sinking.begin(), sinking.end(), 0));
+      frames / wall / threads, drift[worst], drift_agent[worst], *std::max_element(sink.begin(), sink.end()),
+      std::accumulate(sinking.begin(), sinking.end(), 0));
   return failed ? 1 : 0;
 }

@@ -273,10 +273,12 @@ static void test_lattice_casts_match_tree() {
       const GroundHit a = project_to_ground(g, p, ProjectOptions{});
       const GroundHit b = project_to_ground(tree_only, p, ProjectOptions{});
       hits += a.hit;
-      same += a.hit == b.hit && (!a.hit || ((a.point - b.point).norm() < 1e-6f && (a.normal - b.normal).norm() < 1e-5f));
+      same +=
+          a.hit == b.hit && (!a.hit || ((a.point - b.point).norm() < 1e-6f && (a.normal - b.normal).norm() < 1e-5f));
     }
     check(hits > 0, name + ": some casts hit");
-    check(same == n, name + ": lattice casts as the tree's (" + std::to_string(same) + " of " + std::to_string(n) + ")");
+    check(same == n,
+          name + ": lattice casts as the tree's (" + std::to_string(same) + " of " + std::to_string(n) + ")");
   }
 }
 

@@ -99,8 +99,8 @@ void contact_phase(const LegMotion& leg, const Ground& ground, const CaptureFloo
   place_phase(leg, ground, floor, options, fit, ph, slope, shift, locks, poses);
   if (leg.point_offset.size() < 2) {
     for (int f = s; f <= ph.last; ++f)
-      poses.position[f].y() = locks[0].on(std::min(f, locks[0].last)).y() -
-                              (poses.rotation[f] * leg.point_offset[locks[0].point][f]).y();
+      poses.position[f].y() =
+          locks[0].on(std::min(f, locks[0].last)).y() - (poses.rotation[f] * leg.point_offset[locks[0].point][f]).y();
     return;
   }
   FootSettle settle(leg, locks, fit, B, options.first, ground, floor, options.project);

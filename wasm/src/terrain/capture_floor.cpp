@@ -52,7 +52,8 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
   // the clip stands (and the ridge below weighs the same there).
   double px = 0.0, pz = 0.0;
   for (const Sample& s : candidates) px += s.p.x(), pz += s.p.z();
-  const float pivot_x = static_cast<float>(px / candidates.size()), pivot_z = static_cast<float>(pz / candidates.size());
+  const float pivot_x = static_cast<float>(px / candidates.size()),
+              pivot_z = static_cast<float>(pz / candidates.size());
   for (Sample& s : candidates) s.p -= Vec3(pivot_x, 0.0f, pivot_z);
   // Unknowns [slope_x, slope_z, level_0 .. level_P-1]; a light ridge on the slopes keeps the fit
   // defined when all contacts lie along one line (a straight walk constrains side tilt weakly).

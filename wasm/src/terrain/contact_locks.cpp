@@ -50,8 +50,7 @@ void add_glides(const LegMotion& leg, const Vec3& normal, std::vector<Lock>& loc
       // Held by the input, or by another point held on it: the foot is rigid, so the point
       // moving on would slide the held one.
       bool stays = held(l.point, f);
-      for (const Lock& o : locks)
-        stays = stays || (&o != &l && f > o.first && f <= o.last && held(o.point, f));
+      for (const Lock& o : locks) stays = stays || (&o != &l && f > o.first && f <= o.last && held(o.point, f));
       Vec3 d = Vec3::Zero();
       if (!stays) {
         d = point(f) - point(f - 1);

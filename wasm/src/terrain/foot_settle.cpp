@@ -80,8 +80,7 @@ float FootSettle::ramp_correction(const Lock& l, const Lock* down, float free, i
   auto on_floor = [&](const Lock& k, const Vec3& p) {
     return std::fabs(p.y() - leg_.clearance[k.point] - floor_.height(p)) < 1e-3f;
   };
-  if (!down || !on_floor(l, l.at) || !on_floor(*down, down->on(std::min(l.first, down->last))))
-    return l.at.y() - free;
+  if (!down || !on_floor(l, l.at) || !on_floor(*down, down->on(std::min(l.first, down->last)))) return l.at.y() - free;
   const int t = l.first;
   const Vec3 spot = down->on(std::min(t, down->last));
   // The input foot at the touch-down turned as the contact turns it now (the ground's slope).
