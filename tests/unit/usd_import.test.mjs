@@ -14,6 +14,7 @@ import { makeTube } from '../../wasm/js/preroll.mjs';
 import { usdaOfAsset, usdaOfPointCache } from '../../wasm/js/usd.mjs';
 import { usdPython } from '../../scripts/usd_oracle.mjs';
 import { dataPath, hasData, readData } from './data.mjs';
+import { skinnedPoints } from './geometry.mjs';
 
 const cli = new URL('../../wasm/js/cli.mjs', import.meta.url).pathname;
 const writeStages = new URL('./usd/write_stages.py', import.meta.url).pathname;
@@ -218,24 +219,8 @@ describe('stages authored by usd-core', () => {
   }
 });
 
-// Linear blend skinning of mesh 0 with the core's model matrices at a frame of clip 0.
-function skinned(asset, frame) {
-  const m = asset.mesh(0);
-  const model = asset.modelMatrices(0, frame);
-  const out = [];
-  for (let v = 0; v < m.positions.length / 3; v++) {
-    const p = [...m.positions.subarray(3 * v, 3 * v + 3), 1];
-    const q = [0, 0, 0];
-    for (let k = 0; k < 4; k++) {
-      const w = m.skinWeights[4 * v + k], j = m.skinJoints[4 * v + k];
-      if (!w) continue;
-      const local = [0, 1, 2, 3].map((r) => [0, 1, 2, 3].reduce((s, c) => s + m.inverseBind[16 * j + 4 * c + r] * p[c], 0));
-      for (let r = 0; r < 3; r++) q[r] += w * [0, 1, 2, 3].reduce((s, c) => s + model[16 * j + 4 * c + r] * local[c], 0);
-    }
-    out.push(...q);
-  }
-  return out;
-}
+// Linear blend skinning of mesh 0 at a frame of clip 0, flat #V*3.
+const skinned = (asset, frame) => skinnedPoints(asset, 0, 0, frame).flat();
 
 describe('bad stages', () => {
   it('corrupt and truncated stages are refused with one line', () => {
