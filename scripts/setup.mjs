@@ -1,7 +1,8 @@
 #!/usr/bin/env node
 // Installs what `npm start` / `npm test` need and is missing, and nothing else:
 // Debian packages (Emscripten, Eigen, tinygltf, nlohmann-json; Chromium for browser tests)
-// the npm packages of the lock file, and ufbx's sources (scripts/fetch_ufbx.mjs). Idempotent and
+// the npm packages of the lock file, ufbx's sources (scripts/fetch_ufbx.mjs) and TinyUSDZ's
+// (scripts/fetch_tinyusdz.mjs). Idempotent and
 // quiet when all is present.
 //   node scripts/setup.mjs [--no-browser] [--fuzz] [--test-oracles]
 // --test-oracles (npm test): also the tests' independent readers (usd-core, scripts/usd_oracle.mjs).
@@ -10,6 +11,7 @@ import { createHash } from 'node:crypto';
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { ensureTinyusdz } from './fetch_tinyusdz.mjs';
 import { ensureUfbx } from './fetch_ufbx.mjs';
 import { ensureUsdOracle } from './usd_oracle.mjs';
 
@@ -66,6 +68,10 @@ ensureDebianPackages();
 ensureNpmPackages();
 await ensureUfbx().catch((e) => {
   say(`could not get ufbx (the FBX reader): ${e.message}`);
+  process.exit(1);
+});
+await ensureTinyusdz().catch((e) => {
+  say(`could not get TinyUSDZ (the USD reader): ${e.message}`);
   process.exit(1);
 });
 if (process.argv.includes('--test-oracles')) {

@@ -12,11 +12,38 @@ BUILD := build
 INCLUDE := $(BUILD)/include
 # ufbx (FBX reader, C): fetched by scripts/fetch_ufbx.mjs into the build tree, compiled as C.
 UFBX_DIR := $(BUILD)/third_party/ufbx
+# TinyUSDZ 0.9.4 (USD reader, C++, Apache-2.0): fetched by scripts/fetch_tinyusdz.mjs into the
+# build tree. The reader's part of its library (CMake's TINYUSDZ_SOURCES less images, audio,
+# MaterialX, composition, the USDA writer, validation, and two files that repeat others' symbols;
+# usdc-writer.cc is kept: built with the writers off it is the stub that tinyusdz.cc calls),
+# warnings off, C++17 without exceptions like ours.
+TINYUSDZ_DIR := $(BUILD)/third_party/tinyusdz/src
+TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype.cc \
+  ascii-parser-entry.cc ascii-parser-props.cc ascii-parser-timesamples-array.cc \
+  ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc chunk-reader.cc \
+  core/instance-key.cc crate-format.cc crate-path-utils/path_sort.cc \
+  crate-path-utils/tree_encode.cc crate-pprint.cc crate-reader-arrays.cc crate-reader-paths.cc \
+  crate-reader-timesamples.cc crate-reader-values.cc crate-reader.cc enum-handlers.cc hash-util.cc \
+  integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc lz4/lz4.c mjcPhysics.cc \
+  parser-timing.cc path-util.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc pprint-light.cc pprint-media.cc \
+  pprint-meta.cc pprint-physics.cc pprint-shader.cc pprint-skel.cc pprinter.cc \
+  prim-reconstruct-ar.cc prim-reconstruct-media.cc prim-reconstruct-physics.cc \
+  prim-reconstruct-shader.cc prim-reconstruct.cc prim-types.cc primvar.cc sconv-ar.cc sconv-geom.cc \
+  sconv-layer.cc sconv-light.cc sconv-media.cc sconv-physics.cc sconv-shader.cc sconv-skel.cc \
+  stage-converter.cc stage.cc str-util.cc timesamples-inst-array-basic.cc \
+  timesamples-inst-array-role.cc timesamples-inst-array.cc timesamples-inst-scalar-role.cc \
+  timesamples-inst-scalar.cc timesamples-pprint.cc timesamples.cc tiny-format.cc tiny-string.cc \
+  tinyusdz.cc typed-array.cc usdGeom.cc usdLux.cc usdPhysics.cc usdShade.cc usdSkel.cc \
+  usda-reader.cc usdc-reader-prim.cc usdc-reader-property.cc usdc-reader-reconstruct.cc \
+  usdc-reader.cc usdc-writer.cc value-eval-util.cc value-pprint.cc value-types.cc xform.cc
+TINYUSDZ_FLAGS := -std=c++17 -fno-exceptions -w -DNDEBUG -DTINYUSDZ_PRODUCTION_BUILD \
+                  -DTINYUSDZ_DISABLE_MODULE_USDA_WRITER -DTINYUSDZ_DISABLE_MODULE_USDC_WRITER -I$(TINYUSDZ_DIR)
+tinyusdz_objs = $(patsubst %,$(BUILD)/$(1)/tinyusdz/%.o,$(TINYUSDZ_SRCS))
 DEFS := -DTINYGLTF_NO_STB_IMAGE -DTINYGLTF_NO_STB_IMAGE_WRITE -DTINYGLTF_NO_EXTERNAL_IMAGE \
         -DTINYGLTF_NOEXCEPTION -DJSON_NOEXCEPTION -DEIGEN_MPL2_ONLY
 # Generated headers are ours: -I, not -isystem, so that -MMD lists them and an edit recompiles.
 GENERATED := $(BUILD)/generated
-CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -I$(GENERATED) -isystem /usr/include/eigen3 -isystem $(INCLUDE) -isystem $(UFBX_DIR) $(DEFS)
+CXXFLAGS_COMMON := -std=c++17 -Wall -Wextra -Wno-unused-parameter -I$(GENERATED) -isystem /usr/include/eigen3 -isystem $(INCLUDE) -isystem $(UFBX_DIR) -isystem $(TINYUSDZ_DIR) $(DEFS)
 # ufbx without the parts the importer does not call (subdivision, NURBS tessellation, geometry caches).
 UFBX_CFLAGS := -std=c99 -DUFBX_NO_SUBDIVISION -DUFBX_NO_TESSELLATION -DUFBX_NO_GEOMETRY_CACHE
 
@@ -57,6 +84,11 @@ asan: $(ASAN_TOOLS)
 $(UFBX_DIR)/ufbx.h:
 	node ../scripts/fetch_ufbx.mjs
 $(UFBX_DIR)/ufbx.c: $(UFBX_DIR)/ufbx.h
+$(TINYUSDZ_DIR)/tinyusdz.hh:
+	node ../scripts/fetch_tinyusdz.mjs
+$(addprefix $(TINYUSDZ_DIR)/,$(TINYUSDZ_SRCS)): $(TINYUSDZ_DIR)/tinyusdz.hh
+# Our USD importer includes TinyUSDZ's headers: fetched first (order only, so nothing else rebuilds).
+$(foreach b,wasm native asan fuzz,$(BUILD)/$(b)/src/io/usd_import%.o): | $(TINYUSDZ_DIR)/tinyusdz.hh
 
 # The C++ side of the parameter table, generated from wasm/js/params/terrain.mjs (the one
 # definition). The script rewrites the header only when its text changes, so an edit that leaves
@@ -79,7 +111,11 @@ $(BUILD)/wasm/ufbx.o: $(UFBX_DIR)/ufbx.c
 	@mkdir -p $(dir $@)
 	$(EMCC) $(UFBX_CFLAGS) -O3 -c $< -o $@
 
-$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) $(BINDING_SRCS)) $(BUILD)/wasm/ufbx.o
+$(BUILD)/wasm/tinyusdz/%.o: $(TINYUSDZ_DIR)/%
+	@mkdir -p $(dir $@)
+	$(EMXX) $(TINYUSDZ_FLAGS) -Os -c $< -o $@
+
+$(WASM_OUT): $(patsubst %.cpp,$(BUILD)/wasm/%.o,$(SRCS) $(BINDING_SRCS)) $(BUILD)/wasm/ufbx.o $(call tinyusdz_objs,wasm)
 	@mkdir -p $(dir $@)
 	$(EMXX) $^ $(WASM_LINK) -o $@
 
@@ -94,7 +130,11 @@ $(BUILD)/native/ufbx.o: $(UFBX_DIR)/ufbx.c
 	@mkdir -p $(dir $@)
 	$(NATIVE_CC) $(UFBX_CFLAGS) -O2 -c $< -o $@
 
-$(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS)) $(BUILD)/native/ufbx.o
+$(BUILD)/native/tinyusdz/%.o: $(TINYUSDZ_DIR)/%
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(TINYUSDZ_FLAGS) -O1 -c $< -o $@
+
+$(BUILD)/native/librigless.a: $(patsubst %.cpp,$(BUILD)/native/%.o,$(SRCS)) $(BUILD)/native/ufbx.o $(call tinyusdz_objs,native)
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/native/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/native/librigless.a
@@ -109,7 +149,11 @@ $(BUILD)/asan/ufbx.o: $(UFBX_DIR)/ufbx.c
 	@mkdir -p $(dir $@)
 	$(NATIVE_CC) $(UFBX_CFLAGS) -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -c $< -o $@
 
-$(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS)) $(BUILD)/asan/ufbx.o
+$(BUILD)/asan/tinyusdz/%.o: $(TINYUSDZ_DIR)/%
+	@mkdir -p $(dir $@)
+	$(NATIVE_CXX) $(TINYUSDZ_FLAGS) -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -c $< -o $@
+
+$(BUILD)/asan/librigless.a: $(patsubst %.cpp,$(BUILD)/asan/%.o,$(SRCS)) $(BUILD)/asan/ufbx.o $(call tinyusdz_objs,asan)
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/asan/bin/%: $(NATIVE_DIR)/%.cpp $(BUILD)/asan/librigless.a
@@ -135,7 +179,11 @@ $(BUILD)/fuzz/ufbx.o: $(UFBX_DIR)/ufbx.c
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(UFBX_CFLAGS) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=all -c $< -o $@
 
-$(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS)) $(BUILD)/fuzz/ufbx.o
+$(BUILD)/fuzz/tinyusdz/%.o: $(TINYUSDZ_DIR)/%
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) $(TINYUSDZ_FLAGS) -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,fuzzer-no-link -c $< -o $@
+
+$(BUILD)/fuzz/librigless_io.a: $(patsubst %.cpp,$(BUILD)/fuzz/%.o,$(FUZZ_SRCS)) $(BUILD)/fuzz/ufbx.o $(call tinyusdz_objs,fuzz)
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/fuzz/bin/%: $(FUZZ_DIR)/%.cpp $(FUZZ_DIR)/fuzz_load.h $(BUILD)/fuzz/librigless_io.a
@@ -145,4 +193,4 @@ $(BUILD)/fuzz/bin/%: $(FUZZ_DIR)/%.cpp $(FUZZ_DIR)/fuzz_load.h $(BUILD)/fuzz/lib
 clean:
 	rm -rf $(BUILD) js/generated
 
--include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD) -path $(BUILD)/third_party -prune -o -name '*.d' -print 2>/dev/null)

@@ -3,15 +3,17 @@
 // each stage), and the page's own thread (a browser without module workers) computes the same numbers.
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { loadCore } from '../../wasm/js/core.mjs';
+import { usdaOfAsset } from '../../wasm/js/usd.mjs';
 import { hasData, readData } from '../unit/data.mjs';
 import { launch, openPage, settled } from './browser.mjs';
 
-let browser, walkBvh;
+let browser, walkBvh, walkUsda;
 beforeAll(async () => {
   browser = await launch();
   const core = await loadCore();
   const walk = core.sample('walk').asset;
   walkBvh = Buffer.from(walk.export('bvh', 0).bytes);
+  walkUsda = Buffer.from(usdaOfAsset(walk, 0).bytes);
   walk.dispose();
 });
 afterAll(async () => browser?.close());
@@ -108,6 +110,19 @@ describe('walk view worker', () => {
     expect(await filesRead(page)).toBe(read + 1);
     expect(r.metrics.maxDrift).toBeLessThan(0.01);
     expect((await watched(page)).stages).toEqual(['waiting', 'loading', 'ground', 'adapting', 'copying the result']);
+    await page.close();
+  });
+
+  it('a USD stage of the built-in walk from the file input is adapted in the worker like the walk itself', async () => {
+    const { page } = await open();
+    const sample = await adaptedAfter(page, 0);
+    await page.setInputFiles('#file-input', { name: 'walk.usda', mimeType: 'text/plain', buffer: walkUsda });
+    const r = await adaptedAfter(page, sample.adapts);
+    expect(await page.locator('#content-label').innerText()).toContain('walk.usda');
+    expect(r.adaptedIn).toBe('worker');
+    expect(await notices(page, 'error')).toEqual([]);
+    expect(r.metrics.maxDrift).toBeLessThan(0.01);
+    expect(r.rootY).toBeCloseTo(sample.rootY, 3); // the stage holds the same skeleton and clip
     await page.close();
   });
 

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   std::atomic<int> next{0}, failed{0};
   std::atomic<long> frames{0};
   std::vector<float> drift(threads, 0.0f), sink(threads, 0.0f);
+  std::vector<int> drift_agent(threads, -1);  // the agent with the thread's worst drift
   std::vector<int> sinking(threads, 0);  // agents with a foot point over 1 cm below its own dip
   auto work = [&](int t) {
     for (int i; (i = next++) < static_cast<int>(agents.size());) {
@@ -93,7 +94,7 @@ int main(int argc, char** argv) {
         continue;
       }
       frames += placed.clips[0].frame_count;
-      drift[t] = std::max(drift[t], r.metrics.max_drift);
+      if (r.metrics.max_drift > drift[t]) drift[t] = r.metrics.max_drift, drift_agent[t] = i;
       sink[t] = std::max(sink[t], r.metrics.max_sink);
       sinking[t] += r.metrics.max_sink > 0.01f;
     }
@@ -105,12 +106,14 @@ int main(int argc, char** argv) {
   rusage use{};
   getrusage(RUSAGE_SELF, &use);
   const auto seconds = [](const timeval& t) { return t.tv_sec + t.tv_usec / 1e6; };
+  const int worst = static_cast<int>(std::max_element(drift.begin(), drift.end()) - drift.begin());
   std::printf(
       "{\"agents\": %zu, \"failed\": %d, \"agent_frames\": %ld, \"threads\": %d, \"wall_s\": %.3f, "
-      "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_sink\": %.5f, "
+      "\"cpu_s\": %.3f, \"agent_frames_per_s_per_core\": %.1f, \"max_drift\": %.5f, \"max_drift_agent\": %d, "
+      "\"max_sink\": %.5f, "
       "\"agents_sinking\": %d}\n",
       agents.size(), failed.load(), frames.load(), threads, wall, seconds(use.ru_utime) + seconds(use.ru_stime),
-      frames / wall / threads, *std::max_element(drift.begin(), drift.end()),
-      *std::max_element(sink.begin(), sink.end()), std::accumulate(sinking.begin(), sinking.end(), 0));
+      frames / wall / threads, drift[worst], drift_agent[worst], *std::max_element(sink.begin(), sink.end()),
+      std::accumulate(sinking.begin(), sinking.end(), 0));
   return failed ? 1 : 0;
 }

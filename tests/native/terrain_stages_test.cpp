@@ -9,6 +9,7 @@
 
 #include "ground/presets.h"
 #include "terrain/ankle_targets.h"
+#include "terrain/capture_floor.h"
 #include "terrain/contact_fit.h"
 #include "terrain/contact_locks.h"
 #include "terrain/foot_plane.h"
@@ -66,9 +67,30 @@ static void test_phases_and_locks() {
     for (size_t i = 1; i < locks.size(); ++i)
       check(locks[i - 1].first <= locks[i].first, "locks ordered by touch-down");
   }
-  const Lock l{0, 10, 20, Vec3::Zero()};
+  const Lock l{0, 10, 20, Vec3::Zero(), {}};
   check(lock_weight(l, 15, 4) > lock_weight(l, 10, 4), "a lock weighs more mid-run than at touch-down");
   near(lock_weight(l, 15, 4), 1.0f + 1e-3f, 1e-6f, "a settled lock weighs 1");
+}
+
+// A lock holds its point where the input holds it (slow) and glides with the input where the
+// input moves it on, along the ground; another point held with it holds it too.
+static void test_glides() {
+  LegMotion leg = walking_foot({"1111111111", "0000011111"}, 0.01f);
+  leg.point_slow = {std::vector<uint8_t>{1, 1, 1, 1, 0, 0, 0, 0, 0, 0}, std::vector<uint8_t>(10, 0)};
+  std::vector<Lock> locks = phase_locks(leg, contact_phases(leg)[0]);
+  const float c = std::cos(0.2f), s = std::sin(0.2f);
+  add_glides(leg, Vec3(0, c, -s), locks);  // ground rising along +z
+  const Lock& heel = locks[0];
+  near(heel.glide_at(3).norm(), 0.0f, 0.0f, "slow frames: the lock holds");
+  near(heel.glide_at(4).z(), 0.01f, 1e-6f, "a fast step glides as far as the input moves");
+  near(heel.glide_at(4).y(), 0.01f * s / c, 1e-6f, "the glide runs along the ground");
+  near(heel.glide_at(9).z(), 0.06f, 1e-6f, "fast frames glide on");
+  leg.point_slow[1].assign(10, 1);
+  locks = phase_locks(leg, contact_phases(leg)[0]);
+  add_glides(leg, Vec3::UnitY(), locks);
+  near(locks[0].glide_at(5).z(), 0.02f, 1e-6f, "glides while no other held point is down");
+  near(locks[0].glide_at(9).z(), 0.02f, 1e-6f, "a held point down with it holds it");
+  near(locks[0].on(9).z(), locks[0].at.z() + 0.02f, 1e-6f, "on() is the spot plus the glide");
 }
 
 static void test_carried_displacement() {
@@ -179,13 +201,97 @@ static void test_no_slide_on_flat() {
   near(heel.z(), 0.5f * (start + end), 0.01f, "a sliding point down alone is held at the middle of its slide");
 }
 
+// Two feet stepping along a path over a capture floor that rises 1.5 % along it (as CMU's does),
+// 120 fps: each foot stands 30 frames, then swings 30 frames 1.4 m ahead.
+static std::vector<std::vector<Vec3>> stepping_feet(const Vec3& start, const Vec3& along) {
+  const Vec3 side = Vec3::UnitY().cross(along);
+  std::vector<std::vector<Vec3>> tracks(2);
+  for (int k = 0; k < 2; ++k)
+    for (int f = 0; f < 240; ++f) {
+      const int step = (f + 30 * k) / 60, in_step = (f + 30 * k) % 60;
+      const float s = 1.4f * step + (in_step < 30 ? 0.0f : 1.4f * (in_step - 30) / 30.0f) - 0.7f * k;
+      const float lift = in_step < 30 ? 0.0f : 0.1f * std::sin(3.14159265f * (in_step - 30) / 30.0f);
+      const Vec3 p = start + along * s + side * (k ? 0.1f : -0.1f);
+      tracks[k].push_back(p + Vec3(0, 0.015f * s + 0.04f + lift, 0));
+    }
+  return tracks;
+}
+
+// The fitted floor belongs to the clip, not to where the clip stands: the same steps moved 25 m
+// away (a crowd agent) keep their floor under them and their clearances (the floor once pivoted
+// on the model origin there, 0.58 m off, and the agent's feet drifted 0.38 m).
+static void test_capture_floor_moves_with_clip() {
+  const Vec3 along = Vec3(-1, 0, 0.05f).normalized();
+  CaptureFloor near_floor, far_floor;
+  std::vector<float> near_clear, far_clear;
+  const auto near_tracks = stepping_feet(Vec3(0, 0, 0), along);
+  const auto far_tracks = stepping_feet(Vec3(-11, 0, 24.6f), along);
+  check(fit_capture_floor(near_tracks, 0, 120, 0.15f, FloorLevel::file, 0, near_floor, near_clear).ok,
+        "capture floor fits near the origin");
+  check(fit_capture_floor(far_tracks, 0, 120, 0.15f, FloorLevel::file, 0, far_floor, far_clear).ok,
+        "capture floor fits 25 m away");
+  near(far_floor.slope_x, near_floor.slope_x, 1e-4f, "moved steps: same rise along x");
+  near(far_floor.slope_z, near_floor.slope_z, 1e-4f, "moved steps: same rise along z");
+  for (int k = 0; k < 2; ++k) {
+    near(far_clear[k], near_clear[k], 1e-4f, "moved steps: same clearance of foot " + std::to_string(k));
+    for (int f : {0, 100, 239})
+      near(far_floor.height(far_tracks[k][f]), near_floor.height(near_tracks[k][f]), 1e-3f,
+           "moved steps: the floor under foot " + std::to_string(k) + " on frame " + std::to_string(f));
+  }
+}
+
+// A lattice ground (bumps preset, height field) answers a vertical cast from its cell as the tree
+// does: the same hits, points and normals, on random points and on the lattice's own lines.
+static void test_lattice_casts_match_tree() {
+  GroundPreset bumps;
+  bumps.kind = "bumps", bumps.extent = 6, bumps.amplitude = 0.05f, bumps.wavelength = 1, bumps.spacing = 0.1f;
+  GroundPreset turned = bumps;
+  turned.heading = 0.3f, turned.origin = Vec3(2, 0.1f, -3);
+  Ground hf;
+  std::vector<float> heights(41 * 31);
+  for (size_t i = 0; i < heights.size(); ++i) heights[i] = 0.2f * std::sin(0.37f * i);
+  check(static_cast<bool>(make_height_field_ground(heights, 41, 31, -2, -1.5f, 0.1f, 0.1f, hf)), "height field made");
+  GroundPreset stairs;
+  stairs.kind = "stairs";
+  check(!preset_ground(stairs).lattice.valid, "stairs are not a lattice");
+  GroundPreset large = bumps;  // the crowd benchmark's: 561 x 561 vertices, steps rounded near 28 m
+  large.extent = 28;
+  check(preset_ground(large).lattice.valid, "the crowd's 627k-triangle bumps are a lattice");
+  const std::vector<std::pair<std::string, Ground>> grounds = {
+      {"bumps", preset_ground(bumps)}, {"turned bumps", preset_ground(turned)}, {"height field", hf}};
+  uint32_t seed = 11;
+  auto rand01 = [&]() { return ((seed = seed * 1664525u + 1013904223u) >> 8) / 16777216.0f; };
+  for (const auto& [name, g] : grounds) {
+    check(g.lattice.valid, name + ": found as a lattice");
+    Ground tree_only = g;
+    tree_only.lattice.valid = false;
+    int hits = 0, same = 0, n = 0;
+    for (int i = 0; i < 3000; ++i, ++n) {
+      // Random points, and points on lattice lines (0.1 m steps) where two cells meet.
+      Vec3 p(-6.5f + 13 * rand01(), 0.5f * rand01(), -6.5f + 13 * rand01());
+      if (i % 3 == 0) p.x() = std::round(p.x() * 10) / 10;
+      const GroundHit a = project_to_ground(g, p, ProjectOptions{});
+      const GroundHit b = project_to_ground(tree_only, p, ProjectOptions{});
+      hits += a.hit;
+      same +=
+          a.hit == b.hit && (!a.hit || ((a.point - b.point).norm() < 1e-6f && (a.normal - b.normal).norm() < 1e-5f));
+    }
+    check(hits > 0, name + ": some casts hit");
+    check(same == n,
+          name + ": lattice casts as the tree's (" + std::to_string(same) + " of " + std::to_string(n) + ")");
+  }
+}
+
 int main() {
   test_phases_and_locks();
+  test_glides();
   test_carried_displacement();
   test_foot_plane();
   test_step_clear();
   test_contact_fit();
   test_no_slide_on_flat();
+  test_capture_floor_moves_with_clip();
+  test_lattice_casts_match_tree();
   if (failures) {
     std::printf("terrain_stages_test: %d of %d checks failed\n", failures, checks);
     return 1;

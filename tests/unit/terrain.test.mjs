@@ -206,7 +206,7 @@ describe('stage 2 capture floor and T-pose, stage 4 contacts (CMU)', () => {
       const j = names.indexOf(p.joint);
       const height = (f) => {
         const [x, y, z] = pos.slice(3 * (f * J + j), 3 * (f * J + j) + 3);
-        return y - (an.floor.slopeX * x + an.floor.slopeZ * z + an.floor.offset) - p.clearance;
+        return y - (an.floor.slopeX * (x - an.floor.pivotX) + an.floor.slopeZ * (z - an.floor.pivotZ) + an.floor.offset) - p.clearance;
       };
       for (const [a, b] of p.ranges) {
         let lowest = Infinity;
@@ -337,7 +337,7 @@ describe('stage 3 root projection over generated ground (CMU walk)', () => {
     // Flat y = 0 ground vs the tilted capture floor: the offset is minus the floor height under the hips.
     const hip = rootOffsets(core, asset, flat).hip;
     for (const i of [20, 150, 300]) {
-      const floorY = an.floor.slopeX * hip[3 * i] + an.floor.slopeZ * hip[3 * i + 2] + an.floor.offset;
+      const floorY = an.floor.slopeX * (hip[3 * i] - an.floor.pivotX) + an.floor.slopeZ * (hip[3 * i + 2] - an.floor.pivotZ) + an.floor.offset;
       expect(f[i]).toBeCloseTo(-floorY, 2);
     }
     flat.dispose();

@@ -263,3 +263,16 @@ describe('adapt: the built-in walk (heel, ball and toe joints) and a skinned glT
     for (const a of [back, r.asset, input, ground]) a.dispose();
   });
 });
+
+describe('adapt: the built-in walk over generated ground', () => {
+  let runs;
+  beforeAll(async () => {
+    const core = await loadCore();
+    runs = adaptOverGrounds(core, core.sample('walk').asset);
+  });
+  it.each(Object.keys(grounds))('%s: a foot joint drifts less than 5 mm over every slow stretch', (name) => {
+    // 1.1-4.1 mm; 12.1 mm on bumps while a point about to touch down was drawn only by the
+    // capture floor's correction on any ground.
+    expect(runs[name].report.metrics.maxDrift).toBeLessThan(0.005);
+  });
+});

@@ -11,16 +11,17 @@ import { identityFigures } from './terrain_measures.mjs';
 // flexion within 3 degrees, hips within 1 cm (median).
 const TARGET = { joint: 0.025, foot: 0.015, knee: 3, hip: 0.01 };
 // Clips that do not meet every target yet, held to what they reach so they get no worse. What
-// is left is the feet rolling off the ball: a point that comes down while another holds the foot
-// is locked where the rigid foot puts it, while the capture slides it on (CMU 02_01's ball moves
-// 5 cm forward as its heel rises).
+// is left is mostly height: the toe tips 2-3.5 cm low as they come down (CMU clips, whose toe
+// end sites the toe bend puts on their clearance while the input still lowers them), and the
+// heel low as it rises off its lock. CMU 131_01 also slides 4.5 cm inside one slow stretch of
+// its heel (frames 829-928), which the lock takes out. CesiumMan's knee median is 3.38° (3.3°
+// before the locks glided with the input).
 const KNOWN_GAPS = {
-  'sample:walk': { joint: 0.033, foot: 0.033 },
-  'mocap/cmu_02_01_walk.bvh': { joint: 0.075, foot: 0.054 },
-  'mocap/cmu_02_03_run_jog_daz.bvh': { foot: 0.022 },
-  'mocap/cmu_131_01_start_walk_stop.bvh': { joint: 0.097, foot: 0.078 },
-  'mocap/cmu_49_04_run_leap.bvh': { joint: 0.047, foot: 0.032 },
-  'gltf/CesiumMan.glb': { joint: 0.049, foot: 0.04, knee: 3.35 },
+  'sample:walk': { joint: 0.026, foot: 0.02 },
+  'mocap/cmu_02_01_walk.bvh': { joint: 0.063, foot: 0.039 },
+  'mocap/cmu_131_01_start_walk_stop.bvh': { joint: 0.097, foot: 0.067 },
+  'mocap/cmu_49_04_run_leap.bvh': { joint: 0.038, foot: 0.027 },
+  'gltf/CesiumMan.glb': { joint: 0.046, foot: 0.025, knee: 3.4 },
 };
 
 const clips = [...bvhFiles, ...gltfFiles];

@@ -52,10 +52,10 @@ export async function identityFigures(core, asset) {
     }),
   );
   r.asset.dispose();
-  const { slopeX, slopeZ } = report.floor;
+  const { slopeX, slopeZ, pivotX, pivotZ } = report.floor;
   // An in-place cycle walks forward at the velocity the report gives (its feet then plant).
   const [vx, vy, vz] = report.forwardVelocity;
-  const untilt = (p, f) => [p[0] + (vx * f) / clip.fps, p[1] - slopeX * p[0] - slopeZ * p[2] + (vy * f) / clip.fps, p[2] + (vz * f) / clip.fps];
+  const untilt = (p, f) => [p[0] + (vx * f) / clip.fps, p[1] - slopeX * (p[0] - pivotX) - slopeZ * (p[2] - pivotZ) + (vy * f) / clip.fps, p[2] + (vz * f) / clip.fps];
   const index = (n) => names.indexOf(n);
   const footJoints = new Set();
   for (const leg of report.legs) {

@@ -12,6 +12,7 @@ import { makeTube } from '../../wasm/js/preroll.mjs';
 import { usdaOfAsset } from '../../wasm/js/usd.mjs';
 import { usdPython } from '../../scripts/usd_oracle.mjs';
 import { dataPath, hasData, readData } from './data.mjs';
+import { skinnedPoints } from './geometry.mjs';
 
 const cli = new URL('../../wasm/js/cli.mjs', import.meta.url).pathname;
 const readStage = new URL('./usd/read_stage.py', import.meta.url).pathname;
@@ -40,25 +41,6 @@ function maxDiff(a, b) {
   let worst = 0;
   for (let i = 0; i < x.length; i++) worst = Math.max(worst, Math.abs(x[i] - y[i]));
   return worst;
-}
-
-// Linear blend skinning of a mesh of ours at a frame, with the core's own model matrices.
-function skinnedPoints(asset, meshIndex, clip, frame) {
-  const m = asset.mesh(meshIndex);
-  const model = asset.modelMatrices(clip, frame);
-  const out = [];
-  for (let v = 0; v < m.positions.length / 3; v++) {
-    const p = [...m.positions.subarray(3 * v, 3 * v + 3), 1];
-    const q = [0, 0, 0];
-    for (let k = 0; k < 4; k++) {
-      const w = m.skinWeights[4 * v + k], j = m.skinJoints[4 * v + k];
-      if (!w) continue;
-      const local = [0, 1, 2, 3].map((r) => [0, 1, 2, 3].reduce((s, c) => s + m.inverseBind[16 * j + 4 * c + r] * p[c], 0));
-      for (let r = 0; r < 3; r++) q[r] += w * [0, 1, 2, 3].reduce((s, c) => s + model[16 * j + 4 * c + r] * local[c], 0);
-    }
-    out.push(q);
-  }
-  return out;
 }
 
 let core;

@@ -221,6 +221,8 @@ val analysis_js(const Skeleton& sk, const TerrainAnalysis& an) {
   floor.set("slopeX", an.floor.slope_x);
   floor.set("slopeZ", an.floor.slope_z);
   floor.set("offset", an.floor.offset);
+  floor.set("pivotX", an.floor.pivot_x);
+  floor.set("pivotZ", an.floor.pivot_z);
   floor.set("level", std::string(option_name(an.floor.level)));
   floor.set("lowestContact", an.floor.lowest_contact);
   out.set("floor", floor);

@@ -110,7 +110,8 @@ export const springFilter = (core, values, halflife, fps) =>
 export const coreTerrainDefaults = (core) => core.module.terrainDefaults();
 
 /**
- * Stages 2 and 4 on the clip: { ok, firstFrame, floor: {slopeX, slopeZ, offset}, hip, legs,
+ * Stages 2 and 4 on the clip: { ok, firstFrame, floor: {slopeX, slopeZ, offset, pivotX, pivotZ}
+ * (y = slopeX (x - pivotX) + slopeZ (z - pivotZ) + offset), hip, legs,
  * points: [{ name, role, leg, joint, derived, offset, clearance, ranges: [[first, last]] }], notes }.
  * feet: [{ ankle, heel, ball, toe }] joint names (default: mapped from names);
  * tags: [{ point, first, last, down }] manual contacts that win over detection.

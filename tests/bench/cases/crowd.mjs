@@ -39,7 +39,8 @@ export async function run({ hasData, dataPath, runNative }) {
   if (failed.length) throw new Error(`crowd: ${failed.length} agents failed, first: ${failed[0].error}`);
   const { user, system } = process.cpuUsage(cpu0); // every thread of this process: main and workers
   const agentFrames = crowd.results.reduce((n, r) => n + r.frames, 0);
-  const wasm = { wall_s: crowd.wallMs / 1000, perCore: agentFrames / (crowd.wallMs / 1000) / workers, drift: Math.max(...crowd.results.map((r) => r.metrics.maxDrift)), cpu_s: (user + system) / 1e6 };
+  const drifts = crowd.results.map((r) => r.metrics.maxDrift);
+  const wasm = { wall_s: crowd.wallMs / 1000, perCore: agentFrames / (crowd.wallMs / 1000) / workers, drift: Math.max(...drifts), driftAgent: drifts.indexOf(Math.max(...drifts)), cpu_s: (user + system) / 1e6 };
 
   const tmp = mkdtempSync(join(tmpdir(), 'rigless-crowd-bench-'));
   const list = join(tmp, 'agents.txt');
@@ -49,7 +50,7 @@ export async function run({ hasData, dataPath, runNative }) {
   if (native.failed) throw new Error(`crowd: ${native.failed} agents failed natively`);
 
   const name = `crowd ${agents.length} agents x ${frames} frames, ${file.split('/').pop()} over bumps (${crowd.triangles} triangles), agent-frames/s per core, ${workers} cores`;
-  console.log(`${name}: wall ${wasm.wall_s.toFixed(2)} s WASM (target <= 6 s; CPU ${wasm.cpu_s.toFixed(1)} s), ${native.wall_s.toFixed(2)} s native (CPU ${native.cpu_s.toFixed(1)} s); load average at start ${load.toFixed(2)}`);
+  console.log(`${name}: wall ${wasm.wall_s.toFixed(2)} s WASM (target <= 6 s; CPU ${wasm.cpu_s.toFixed(1)} s), ${native.wall_s.toFixed(2)} s native (CPU ${native.cpu_s.toFixed(1)} s); load average at start ${load.toFixed(2)}; worst drift ${(1000 * wasm.drift).toFixed(1)} mm (agent ${wasm.driftAgent}) WASM, ${(1000 * native.max_drift).toFixed(1)} mm (agent ${native.max_drift_agent}) native`);
   return [
     { case: name, impl: 'rigless-wasm', ops_per_s: wasm.perCore, error: wasm.drift, wall_s: wasm.wall_s, cpu_s: wasm.cpu_s, agent_frames: agentFrames },
     { case: name, impl: 'rigless-native', ops_per_s: native.agent_frames_per_s_per_core, error: native.max_drift, wall_s: native.wall_s, cpu_s: native.cpu_s, agent_frames: native.agent_frames },

@@ -11,7 +11,7 @@ export const usage = `usage: rigless adapt CLIP --terrain GROUND --out OUT.glb [
                     [--set name=value ...] [--tags TAGS.json] [--clip N] [--unit-scale M]
                     [--terrain-up y|z] [--terrain-unit-scale M]
 
-  CLIP            BVH, FBX, GLB or glTF with a walking clip, used where it stands (metres as rigless info says)
+  CLIP            BVH, FBX, GLB, glTF or USD with a walking clip, used where it stands (metres as rigless info says)
   --terrain G     an OBJ, GLB or glTF ground mesh, or a preset laid along the walk 1 m ahead of its start:
                   flat, stairs, stairs-down, slope, slope-down, bumps; options after a colon, e.g.
                   stairs:riser=0.17,tread=0.3,count=10  slope:slopeDegrees=12  bumps:amplitude=0.05,wavelength=1

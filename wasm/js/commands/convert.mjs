@@ -1,4 +1,4 @@
-// rigless convert IN OUT: from BVH, FBX, GLB/glTF and OBJ, keeping joint names exactly.
+// rigless convert IN OUT: from BVH, FBX, GLB/glTF, OBJ and USD, keeping joint names exactly.
 import { extname } from 'node:path';
 import { parseArgs } from '../cli-context.mjs';
 import { usdaOfAsset } from '../usd.mjs';
@@ -6,11 +6,11 @@ import { usdaOfAsset } from '../usd.mjs';
 export const summary = 'convert a clip to GLB or BVH, or a mesh to OBJ or GLB';
 export const usage = `usage: rigless convert IN OUT [--clip N] [--unit-scale M]
 
-  IN              BVH, FBX, GLB, glTF or OBJ
+  IN              BVH, FBX, GLB, glTF, OBJ or USD (.usda, .usdc, .usdz)
   OUT             .glb (skeleton + clips + meshes), .bvh (one clip), .obj (first mesh),
                   .usda (UsdSkel: skeleton, every clip as a SkelAnimation, skinned meshes)
   --clip N        clip to write (BVH: default 0; GLB: default all; USD: the one bound, default 0)
-  --unit-scale M  metres per input file unit (BVH/OBJ; FBX: replaces its UnitScaleFactor); default: detect`;
+  --unit-scale M  metres per input file unit (BVH/OBJ; FBX/USD: replaces its UnitScaleFactor/metersPerUnit); default: detect`;
 
 const formats = { '.glb': 'glb', '.bvh': 'bvh', '.obj': 'obj', '.usda': 'usda' };
 

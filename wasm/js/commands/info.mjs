@@ -4,9 +4,9 @@ import { parseArgs } from '../cli-context.mjs';
 export const summary = 'print joints, clips, fps, duration, figure height, units and meshes of a file';
 export const usage = `usage: rigless info FILE [--json] [--unit-scale M]
 
-  FILE            BVH, FBX, GLB, glTF or OBJ
+  FILE            BVH, FBX, GLB, glTF, OBJ or USD (.usda, .usdc, .usdz)
   --json          print the information as JSON
-  --unit-scale M  metres per file unit (BVH/OBJ); default: detect`;
+  --unit-scale M  metres per file unit (BVH/OBJ; FBX/USD: replaces the file's); default: detect`;
 
 function tree(names, parents) {
   const children = names.map(() => []);

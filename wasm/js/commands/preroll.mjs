@@ -11,7 +11,7 @@ export const summary = 'pre-roll from a neutral shape into a target by Poisson s
 export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames N --out OUT [options]
    or: rigless preroll --replay REPORT.json [--out OUT] [--report R2.json] [--force]
 
-  --from NEUTRAL     the neutral (rest) shape: OBJ, GLB or glTF
+  --from NEUTRAL     the neutral (rest) shape: OBJ, GLB, glTF, FBX or USD (a point cache: its first frame)
   --to TARGET        the shot's first frame, same topology
   --via SHAPE@FRAME  an intermediate shape the sequence passes through at FRAME (repeatable)
   --frames N         pre-roll length: frames 0..N, frame 0 the aligned neutral, N the target
@@ -38,7 +38,8 @@ export const usage = `usage: rigless preroll --from NEUTRAL --to TARGET --frames
   --end-frame F      number the written frames so that the last one, the target (the shot's
                      first frame), is F: --frames 24 --end-frame 1001 writes name.0977.obj ..
                      name.1001.obj (default: frames 0..N)
-  --shot NEXT        the shot's frame after the target (same topology): the last frames take on
+  --shot NEXT        the shot's frame after the target (same topology; a USD point cache: its
+                     second frame, so --to and --shot may name the same stage): the last frames take on
                      the shot's per-vertex velocity instead of stopping at the target
   --shot-fps F       frames per second of the shot (default --fps)
   --match-frames W   frames before the target over which the velocity is blended in (default ${param('preroll.matchFrames').default})
@@ -86,8 +87,9 @@ function wholeNumber(ctx, flag, text) {
   return n;
 }
 
-// The positions and triangles of one mesh of a file, picked by --mesh name or the first.
-function loadShape(ctx, path, meshName, unitScale) {
+// The positions and triangles of one mesh of a file, picked by --mesh name or the first; of a
+// point cache (a USD mesh with time-sampled points), its first frame, or with `next` its second.
+function loadShape(ctx, path, meshName, unitScale, next = false) {
   const asset = ctx.loadAsset(path, { unitScale });
   try {
     const meshes = asset.info.meshes;
@@ -96,6 +98,8 @@ function loadShape(ctx, path, meshName, unitScale) {
     if (index < 0) ctx.fail(`${path}: no mesh named '${meshName}' (has ${meshes.map((m) => `'${m.name}'`).join(', ')})`);
     const s = shapeOfAsset(asset, path, index);
     if (!s.ok) ctx.fail(s.error);
+    const cache = asset.info.clips.some((c) => c.name === meshes[index].name) && asset.mesh(index).morphTargets[0]?.name.startsWith('frame_');
+    if (next && cache) s.positions = s.positions.map((p, i) => p + asset.mesh(index).morphTargets[0].deltas[i]);
     return s;
   } finally {
     asset.dispose();
@@ -156,7 +160,7 @@ export async function run(argv, ctx) {
     const s = loadShape(ctx, v.slice(0, at), flags.mesh, unitScale);
     return { name: v.slice(0, at), positions: s.positions, triangles: s.triangles, frame };
   });
-  const shot = flags.shot === undefined ? null : loadShape(ctx, flags.shot, flags.mesh, unitScale);
+  const shot = flags.shot === undefined ? null : loadShape(ctx, flags.shot, flags.mesh, unitScale, true);
   const shotFps = flags['shot-fps'] === undefined ? fps : Number(flags['shot-fps']);
   if (!(shotFps > 0 && shotFps <= 1000)) ctx.fail(`--shot-fps must be a number in (0, 1000], got '${flags['shot-fps']}'`);
   const matchFrames = flags['match-frames'] === undefined ? param('preroll.matchFrames').default : wholeNumber(ctx, 'match-frames', flags['match-frames']);

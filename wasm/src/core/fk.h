@@ -9,6 +9,8 @@ namespace rigless {
 
 // local: #J local transforms; out_model: #J model-space matrices (parents-first order).
 void local_to_model(const Skeleton& skeleton, const std::vector<Transform>& local, std::vector<Mat4>& out_model);
+// The same over arrays: local #joints transforms, parents #joints (parents first), out_model #joints.
+void local_to_model(const Transform* local, const int* parents, int joints, Mat4* out_model);
 
 // Convenience: model-space joint positions of one (fractional) frame of a clip.
 void model_positions(const Skeleton& skeleton, const Clip& clip, float frame, std::vector<Vec3>& out_positions);

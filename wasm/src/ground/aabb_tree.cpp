@@ -29,8 +29,9 @@ struct Builder {
       clo = clo.cwiseMin(centroid[tree.order[i]]);
       chi = chi.cwiseMax(centroid[tree.order[i]]);
     }
-    tree.nodes[index].lo = lo;
-    tree.nodes[index].hi = hi;
+    const float pad = 1e-5f * (1.0f + (hi - lo).maxCoeff() + hi.cwiseAbs().cwiseMax(lo.cwiseAbs()).maxCoeff());
+    tree.nodes[index].lo = lo - Vec3::Constant(pad);
+    tree.nodes[index].hi = hi + Vec3::Constant(pad);
     if (count <= kLeafSize) {
       tree.nodes[index].first = first;
       tree.nodes[index].count = count;
@@ -74,23 +75,6 @@ float box_entry(const AabbNode& n, const Ray& r, float t_max) {
   return t0;
 }
 
-// Moller-Trumbore; two-sided.
-bool ray_triangle(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c, float& t) {
-  const Vec3 e1 = b - a, e2 = c - a;
-  const Vec3 p = d.cross(e2);
-  const float det = e1.dot(p);
-  if (std::fabs(det) < 1e-12f) return false;
-  const float inv = 1.0f / det;
-  const Vec3 s = o - a;
-  const float u = s.dot(p) * inv;
-  if (u < -1e-6f || u > 1.0f + 1e-6f) return false;
-  const Vec3 q = s.cross(e1);
-  const float v = d.dot(q) * inv;
-  if (v < -1e-6f || u + v > 1.0f + 1e-6f) return false;
-  t = e2.dot(q) * inv;
-  return true;
-}
-
 }  // namespace
 
 void build_aabb_tree(const std::vector<Vec3>& V, const std::vector<std::array<uint32_t, 3>>& F, AabbTree& out) {
@@ -130,7 +114,8 @@ RayHit ray_cast(const AabbTree& tree, const std::vector<Vec3>& V, const std::vec
       for (int i = n.first; i < n.first + n.count; ++i) {
         const auto& f = F[tree.order[i]];
         float t;
-        if (ray_triangle(origin, direction, V[f[0]], V[f[1]], V[f[2]], t) && t >= 0.0f && t <= best_t) {
+        if (ray_triangle(origin, direction, V[f[0]], V[f[1]], V[f[2]], t) && t >= 0.0f &&
+            nearer_hit(t, tree.order[i], best_t, best)) {
           best_t = t;
           best.hit = true;
           best.t = t;

@@ -7,24 +7,11 @@
 
 namespace rigless {
 
-namespace {
-constexpr float kFacing = 0.8660254f;  // cos 30°
-}
-
 GroundFrameGuess guess_ground_frame(const Ground& ground, float leg_length) {
   GroundFrameGuess g;
-  double total = 0, facing_y = 0, facing_z = 0;
-  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-  const std::vector<Vec3>& p = ground.positions;
-  for (const Vec3& v : p) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);  // make_ground keeps them finite
-  for (const auto& f : ground.triangles) {
-    const Vec3 n = (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]);
-    const double area = 0.5 * n.norm();
-    if (!(area > 0) || !std::isfinite(area)) continue;
-    total += area;
-    if (std::abs(n.y()) >= kFacing * n.norm()) facing_y += area;
-    if (std::abs(n.z()) >= kFacing * n.norm()) facing_z += area;
-  }
+  const GroundAreas& a = ground.areas;  // measured by index_ground for the positions as they are
+  const double total = a.total, facing_y = a.facing_y, facing_z = a.facing_z;
+  const Vec3 lo = a.lo, hi = a.hi;
   if (!(total > 0) || !lo.allFinite()) return g;
   g.area_facing_y = static_cast<float>(facing_y / total);
   g.area_facing_z = static_cast<float>(facing_z / total);
@@ -54,7 +41,7 @@ std::vector<std::string> ground_frame_warnings(const GroundFrameGuess& g) {
 
 void convert_ground_frame(Ground& ground, bool z_up, float metres_per_unit) {
   for (Vec3& p : ground.positions) p = (z_up ? Vec3(p.x(), p.z(), -p.y()) : p) * metres_per_unit;
-  build_aabb_tree(ground.positions, ground.triangles, ground.tree);
+  index_ground(ground);
 }
 
 std::string describe_ground_conversion(bool z_up, float metres_per_unit) {

@@ -8,6 +8,7 @@
 #include "fbx.h"
 #include "gltf.h"
 #include "obj.h"
+#include "usd.h"
 
 namespace rigless {
 
@@ -31,8 +32,10 @@ std::string detect_format(const std::vector<uint8_t>& bytes, const std::string& 
   if (bytes.size() - i >= 9 && std::equal(kHierarchy, kHierarchy + 9, bytes.begin() + i)) return "bvh";
   static const char kFbxAscii[] = "; FBX ";  // ASCII FBX opens with "; FBX 7.4.0 project file"
   if (bytes.size() - i >= 6 && std::equal(kFbxAscii, kFbxAscii + 6, bytes.begin() + i)) return "fbx";
+  if (looks_like_usd(bytes)) return "usd";
   const std::string ext = lower_extension(file_name);
   if (ext == "bvh" || ext == "glb" || ext == "gltf" || ext == "obj" || ext == "fbx") return ext;
+  if (ext == "usd" || ext == "usda" || ext == "usdc" || ext == "usdz") return "usd";
   return "";
 }
 
@@ -58,12 +61,12 @@ Status load_asset(const std::vector<uint8_t>& bytes, const std::string& file_nam
     ObjImportOptions o;
     o.unit_scale = options.unit_scale;
     s = import_obj(std::string(bytes.begin(), bytes.end()), o, out);
-  } else if (const std::string ext = lower_extension(file_name);
-             ext == "usd" || ext == "usda" || ext == "usdc" || ext == "usdz") {
-    return Status::error(file_name +
-                         ": USD is written (--out OUT.usda), not read yet: bring the stage in as GLB, FBX or BVH");
+  } else if (format == "usd") {
+    UsdImportOptions o;
+    o.unit_scale = options.unit_scale;
+    s = import_usd(bytes, file_name, o, out);
   } else {
-    return Status::error(file_name + ": unknown format (expected BVH, FBX, GLB, glTF or OBJ)");
+    return Status::error(file_name + ": unknown format (expected BVH, FBX, GLB, glTF, OBJ or USD)");
   }
   if (!s) return Status::error(file_name + ": " + s.message);
   if (out.source_format.empty()) out.source_format = format;

@@ -72,9 +72,10 @@ std::string floor_note(const CaptureFloor& floor) {
   const char* level = floor.level == FloorLevel::file       ? "the file's floor (y = 0)"
                       : floor.level == FloorLevel::contacts ? "the lowest foot contact"
                                                             : "the given height";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "capture floor: level from %s at %.3f m, tilt %.2f%% along x and %.2f%% along z",
-                level, floor.offset, floor.slope_x * 100.0f, floor.slope_z * 100.0f);
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "capture floor: level from %s at %.3f m, tilt %.2f%% along x and %.2f%% along z about x %.2f, z %.2f",
+                level, floor.offset, floor.slope_x * 100.0f, floor.slope_z * 100.0f, floor.pivot_x, floor.pivot_z);
   return buf;
 }
 
@@ -99,6 +100,8 @@ Status analyse_clip(const Skeleton& sk, const Clip& clip, const TerrainParams& p
                        std::to_string(unit) + " m per unit (thresholds and quality figures in metres)");
     out.feet = fm;
     out.floor.offset /= unit;
+    out.floor.pivot_x /= unit;
+    out.floor.pivot_z /= unit;
     out.floor.lowest_contact /= unit;
     for (float& c : out.clearance) c /= unit;
     return Status::success();
@@ -216,6 +219,8 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
                            " m per unit (thresholds and quality figures in metres)");
     out.analysis.feet = mapped;
     out.analysis.floor.offset *= inv;
+    out.analysis.floor.pivot_x *= inv;
+    out.analysis.floor.pivot_z *= inv;
     out.analysis.floor.lowest_contact *= inv;
     for (float& c : out.analysis.clearance) c *= inv;
     return Status::success();

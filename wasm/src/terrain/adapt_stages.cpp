@@ -71,6 +71,7 @@ LegMotion leg_motion(const Skeleton& sk, const TerrainAnalysis& an, const ClipMo
   for (int i = 0; i < P; ++i) {
     slow[k0 + i] = slow_frames(motion, leg.points[i], an.first_frame);
     for (int f = 0; f < n; ++f) lm.slow[f] |= slow[k0 + i][f];
+    lm.point_slow.push_back(slow[k0 + i]);
   }
   for (int f = 0; f < n; ++f) {
     const Vec3 a = motion.position(f, leg.ankle);

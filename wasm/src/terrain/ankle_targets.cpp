@@ -27,10 +27,26 @@ Vec3 settled_spot(const LegMotion& leg, const Lock& l, const Quat& slope, const 
   for (int g = l.first; g <= l.last; ++g) {
     const float w = lock_weight(l, g, blend);
     sum += w * (leg.ankle_position[g] + shift +
-                (slope * leg.ankle_rotation[g]).normalized() * leg.point_offset[l.point][g]);
+                (slope * leg.ankle_rotation[g]).normalized() * leg.point_offset[l.point][g] - l.glide_at(g));
     wsum += w;
   }
   return sum / wsum;
+}
+
+// A gliding lock stays on the ground: each spot it glides to at the point's clearance over the
+// ground under it (the glide is along the ground's slope at the touch-down, which a curved ground
+// leaves).
+void glide_on_ground(const Ground& ground, const CaptureFloor& floor, const ProjectOptions& project, float clearance,
+                     Lock& l) {
+  for (size_t i = 1; i < l.glide.size(); ++i) {
+    Vec3& g = l.glide[i];
+    if (g.x() == l.glide[i - 1].x() && g.z() == l.glide[i - 1].z()) {
+      g.y() = l.glide[i - 1].y();
+      continue;
+    }
+    const Vec3 p = l.at + g;
+    g.y() = ground_y(ground, p, project, floor.height(p)) + clearance - l.at.y();
+  }
 }
 
 // Locks each point where it touches down (the ground under the foot fitted onto the locks placed
@@ -53,6 +69,7 @@ void place_phase(const LegMotion& leg, const Ground& ground, const CaptureFloor&
       const Vec3 p =
           held_by_others ? Vec3(a + q * leg.point_offset[l.point][f]) : settled_spot(leg, l, slope, shift, B);
       l.at = Vec3(p.x(), ground_y(ground, p, options.project, floor.height(p)) + leg.clearance[l.point], p.z());
+      glide_on_ground(ground, floor, options.project, leg.clearance[l.point], l);
     }
     Vec3 a = leg.ankle_position[f], c;
     Quat q = q0;
@@ -75,13 +92,15 @@ void contact_phase(const LegMotion& leg, const Ground& ground, const CaptureFloo
   Vec3 normal;
   ground_y(ground, p0, options.project, floor.height(p0), &normal);
   const Quat slope = Quat::FromTwoVectors(floor.normal(), normal);  // at contact the foot takes the ground's slope
+  add_glides(leg, normal, locks);
   const Vec3 shift =
       ph.carried + step_clear_shift(leg, locks, s, ph.last, slope, ph.carried, ground, floor, options.project);
   const ContactFit fit(leg, locks, B, pivot);
   place_phase(leg, ground, floor, options, fit, ph, slope, shift, locks, poses);
   if (leg.point_offset.size() < 2) {
     for (int f = s; f <= ph.last; ++f)
-      poses.position[f].y() = locks[0].at.y() - (poses.rotation[f] * leg.point_offset[locks[0].point][f]).y();
+      poses.position[f].y() =
+          locks[0].on(std::min(f, locks[0].last)).y() - (poses.rotation[f] * leg.point_offset[locks[0].point][f]).y();
     return;
   }
   FootSettle settle(leg, locks, fit, B, options.first, ground, floor, options.project);

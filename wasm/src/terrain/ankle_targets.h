@@ -41,6 +41,8 @@ struct LegMotion {
   // horizontally in the input for more than 5 frames, which issue 4 counts as a contact. The
   // blends out of and into a contact run outside those frames.
   std::vector<uint8_t> slow;
+  // #P x #frames (or empty): each point's own slow stretches (as `slow`), where a lock holds it.
+  std::vector<std::vector<uint8_t>> point_slow;
 };
 
 struct AnkleTargets {

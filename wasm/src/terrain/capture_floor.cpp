@@ -48,6 +48,13 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
     std::nth_element(heights.begin(), heights.begin() + heights.size() / 10, heights.end());
     level[k] = heights[heights.size() / 10];
   }
+  // The pivot: the middle of the candidates, so the fit and the levels do not depend on where
+  // the clip stands (and the ridge below weighs the same there).
+  double px = 0.0, pz = 0.0;
+  for (const Sample& s : candidates) px += s.p.x(), pz += s.p.z();
+  const float pivot_x = static_cast<float>(px / candidates.size()),
+              pivot_z = static_cast<float>(pz / candidates.size());
+  for (Sample& s : candidates) s.p -= Vec3(pivot_x, 0.0f, pivot_z);
   // Unknowns [slope_x, slope_z, level_0 .. level_P-1]; a light ridge on the slopes keeps the fit
   // defined when all contacts lie along one line (a straight walk constrains side tilt weakly).
   const float band = 0.03f;
@@ -59,12 +66,13 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
     for (const Sample& s : candidates) {
       const float r = s.p.y() - (sx * s.p.x() + sz * s.p.z() + level[s.point]);
       if (r > band) continue;
-      Eigen::VectorXd row = Eigen::VectorXd::Zero(2 + P);
-      row[0] = s.p.x();
-      row[1] = s.p.z();
-      row[2 + s.point] = 1.0;
-      A += row * row.transpose();
-      b += row * s.p.y();
+      // A += row row^T and b += row y for row = [x, z, 0 .. 1 (this point) .. 0]: its three
+      // non-zero entries only (the zeros add nothing).
+      const double x = s.p.x(), z = s.p.z(), y = s.p.y();
+      const int k = 2 + s.point;
+      A(0, 0) += x * x, A(0, 1) += x * z, A(1, 0) += z * x, A(1, 1) += z * z;
+      A(0, k) += x, A(k, 0) += x, A(1, k) += z, A(k, 1) += z, A(k, k) += 1.0;
+      b[0] += x * y, b[1] += z * y, b[k] += y;
       ++used;
     }
     const double ridge = 1e-3 * std::max(used, 1);
@@ -80,7 +88,7 @@ Status fit_capture_floor(const std::vector<std::vector<Vec3>>& tracks, int first
   }
   const float lowest = *std::min_element(level.begin(), level.end());
   const float offset = floor_level == FloorLevel::file ? 0.0f : floor_level == FloorLevel::contacts ? lowest : height;
-  out_floor = CaptureFloor{sx, sz, offset, floor_level, lowest};
+  out_floor = CaptureFloor{sx, sz, offset, pivot_x, pivot_z, floor_level, lowest};
   out_clearance.resize(P);
   for (int k = 0; k < P; ++k) out_clearance[k] = level[k] - offset;
   return Status::success();

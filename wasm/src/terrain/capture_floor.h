@@ -16,18 +16,23 @@ namespace rigless {
 // detected as a pose jump from frame 0 to 1 far above the clip's usual per-frame change.
 int first_analysed_frame(const ClipMotion& motion, int root_joint);
 
+// y = slope_x * (x - pivot_x) + slope_z * (z - pivot_z) + offset (model space). The pivot is the
+// middle of the contacts, so the floor moves with the clip: a clip placed far from the model
+// origin keeps its floor under its feet (a tilt pivoted on the origin would lift it there).
 struct CaptureFloor {
-  float slope_x = 0.0f, slope_z = 0.0f, offset = 0.0f;  // y = slope_x * x + slope_z * z + offset (model space)
+  float slope_x = 0.0f, slope_z = 0.0f, offset = 0.0f;
+  float pivot_x = 0.0f, pivot_z = 0.0f;
   FloorLevel level = FloorLevel::file;  // where offset came from
   float lowest_contact = 0.0f;          // m: the lowest foot point's contact level over the file's floor
-  float height(const Vec3& p) const { return slope_x * p.x() + slope_z * p.z() + offset; }
+  float height(const Vec3& p) const { return slope_x * (p.x() - pivot_x) + slope_z * (p.z() - pivot_z) + offset; }
   Vec3 normal() const { return Vec3(-slope_x, 1.0f, -slope_z).normalized(); }
 };
 
 // tracks  #P foot point tracks (#frames positions each); frames before `first` are ignored.
 // Samples slower than speed_threshold (m/s) are the candidates; a robust least-squares fit of
 // one plane with a height per point (the clearance) keeps, over 4 rounds, the samples within
-// `band` metres above the current fit. The floor's level is the file's own (offset 0), the
+// `band` metres above the current fit, about the mean of the candidates (x, z). The floor's
+// level there is the file's own (offset 0), the
 // lowest point's contacts (its clearance 0) or `height`, as `level` says; every clearance is a
 // point's contact level over it (negative where a point's contacts sit below the floor).
 // Fails when a point has no slow sample.

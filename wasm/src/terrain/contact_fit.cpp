@@ -73,7 +73,7 @@ Vec3 ContactFit::point_offset(const Lock& l, int f, const Quat& q, const ToeStat
   // its lock as the tip's weight grows.
   float y = bend.y();
   if (t.ball_lock) {
-    const Vec3 d = l.at - t.ball_lock->at;
+    const Vec3 d = l.on(f) - t.ball_lock->on(std::min(f, t.ball_lock->last));
     const float reach = std::hypot(d.x(), d.z());
     if (reach < r) {
       h += t.reach_share * (reach - h);
@@ -92,8 +92,8 @@ bool ContactFit::fit(int f, Quat& q, size_t count, Vec3& a, Vec3& centre, HeldTu
     const Lock& l = locks_[i];
     if (f < l.first || f > l.last) continue;
     const float w = fit_weight(l, f, t);
-    sum += w * (l.at - q * point_offset(l, f, q, t));
-    csum += w * l.at;
+    sum += w * (l.on(f) - q * point_offset(l, f, q, t));
+    csum += w * l.on(f);
     wsum += w;
     if (w > best) best = w, pivot_[f] = l.point;
   }
@@ -122,7 +122,7 @@ void ContactFit::turn_about_vertical(int f, size_t count, const ToeState& t, con
     const Lock& l = locks_[i];
     if (f < l.first || f > l.last) continue;
     const float w = fit_weight(l, f, t);
-    const Vec3 u = a + q * point_offset(l, f, q, t) - pc, v = l.at - centre;
+    const Vec3 u = a + q * point_offset(l, f, q, t) - pc, v = l.on(f) - centre;
     dot += w * (v.x() * u.x() + v.z() * u.z());
     cross += w * (v.x() * u.z() - v.z() * u.x());
   }

@@ -30,11 +30,35 @@ std::vector<Lock> phase_locks(const LegMotion& leg, const ContactPhase& ph) {
       if (!leg.down[k][f]) continue;
       int e = f;
       while (e + 1 <= ph.last && leg.down[k][e + 1]) ++e;
-      locks.push_back({k, f, e, Vec3::Zero()});
+      locks.push_back({k, f, e, Vec3::Zero(), {}});
       f = e;
     }
   std::sort(locks.begin(), locks.end(), [](const Lock& a, const Lock& b) { return a.first < b.first; });
   return locks;
+}
+
+void add_glides(const LegMotion& leg, const Vec3& normal, std::vector<Lock>& locks) {
+  if (leg.point_slow.empty() || !(normal.y() > 1e-3f)) return;
+  // A step from f - 1 to f in which point k is held: slow in the input at both ends.
+  auto held = [&](int k, int f) { return leg.point_slow[k][f - 1] && leg.point_slow[k][f]; };
+  for (Lock& l : locks) {
+    l.glide.assign(l.last - l.first + 1, Vec3::Zero());
+    auto point = [&](int f) {
+      return Vec3(leg.ankle_position[f] + leg.ankle_rotation[f] * leg.point_offset[l.point][f]);
+    };
+    for (int f = l.first + 1; f <= l.last; ++f) {
+      // Held by the input, or by another point held on it: the foot is rigid, so the point
+      // moving on would slide the held one.
+      bool stays = held(l.point, f);
+      for (const Lock& o : locks) stays = stays || (&o != &l && f > o.first && f <= o.last && held(o.point, f));
+      Vec3 d = Vec3::Zero();
+      if (!stays) {
+        d = point(f) - point(f - 1);
+        d.y() = -(normal.x() * d.x() + normal.z() * d.z()) / normal.y();
+      }
+      l.glide[f - l.first] = l.glide[f - 1 - l.first] + d;
+    }
+  }
 }
 
 Vec3 carried_displacement(const LegMotion& leg, const ContactPhase& before, const ContactPhase& phase,

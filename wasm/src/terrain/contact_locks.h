@@ -16,11 +16,22 @@ struct ContactPhase {
 };
 
 // A run of frames in which one foot point is down, and where it stands: the ground under the
-// point where it touched down, plus the point's clearance.
+// point where it touched down, plus the point's clearance, and how far it glides from there.
+// The lock holds the point only while the input holds it too (slower than kSlowSpeed, which
+// issue 4 counts as a contact); where the input moves the point on (a foot rolling onto its
+// ball), the point goes with it, along the ground. On the clip's own floor the lock then leaves
+// the input as it is but for the slide of its slow stretches.
 struct Lock {
   int point, first, last;
   Vec3 at = Vec3::Zero();
+  std::vector<Vec3> glide;  // #(last - first + 1) from `at` (empty: none)
+  Vec3 on(int f) const { return glide.empty() ? at : Vec3(at + glide[f - first]); }
+  Vec3 glide_at(int f) const { return glide.empty() ? Vec3::Zero() : glide[f - first]; }
 };
+
+// Each lock's glide: the input point's moves between frames of which either is fast, along the
+// ground of normal `normal` (the ground under the touch-down).
+void add_glides(const LegMotion& leg, const Vec3& normal, std::vector<Lock>& locks);
 
 // The phases of one leg, in frame order.
 std::vector<ContactPhase> contact_phases(const LegMotion& leg);

@@ -28,7 +28,7 @@ void scale_ground(const Ground& ground, float s, Ground& out) {
   out.positions = ground.positions;
   for (Vec3& p : out.positions) p *= s;
   out.triangles = ground.triangles;
-  build_aabb_tree(out.positions, out.triangles, out.tree);
+  index_ground(out);
 }
 
 }  // namespace rigless

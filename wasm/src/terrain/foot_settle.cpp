@@ -52,7 +52,7 @@ FootSettle::FitPoints FootSettle::gather(int f, const Vec3& a, const Quat& q) co
     if (toe_out(l)) continue;
     if (f >= l.first && f <= l.last) {
       fp.points.push_back(point_at(l, f, a, q));
-      fp.heights.push_back(l.at.y());
+      fp.heights.push_back(l.on(f).y());
       fp.weights.push_back(l.point == leg_.bent_toe ? toe_share_ : 1.0f);
     } else if (f < l.first && f >= l.first - blend_) {
       fp.ramps.push_back({&l, smoothstep(float(f - (l.first - blend_ - 1)) / float(blend_ + 1))});
@@ -70,6 +70,26 @@ float FootSettle::roll_back(const Quat& q) const {
   return -std::asin(std::clamp(Vec3(q * side_ref_).y(), -1.0f, 1.0f));
 }
 
+// How far a point about to touch down must go beyond where the input puts it. Where it and the
+// point down now both stand on the capture floor: its lock height less the height the input
+// gives it at its touch-down over the point down (on that point's lock). The input brings its
+// own foot down flat on its floor, so on the clip's own floor this is about zero and the foot
+// comes down as the input's does. Elsewhere (a step, a slope, a bump, or no point down): all
+// the way to its lock from where the foot would hold it.
+float FootSettle::ramp_correction(const Lock& l, const Lock* down, float free, int f, const Quat& q_free) const {
+  auto on_floor = [&](const Lock& k, const Vec3& p) {
+    return std::fabs(p.y() - leg_.clearance[k.point] - floor_.height(p)) < 1e-3f;
+  };
+  if (!down || !on_floor(l, l.at) || !on_floor(*down, down->on(std::min(l.first, down->last)))) return l.at.y() - free;
+  const int t = l.first;
+  const Vec3 spot = down->on(std::min(t, down->last));
+  // The input foot at the touch-down turned as the contact turns it now (the ground's slope).
+  const Quat turn = q_free * leg_.ankle_rotation[f].inverse();
+  const Vec3 rise =
+      (turn * leg_.ankle_rotation[t]) * (leg_.point_offset[l.point][t] - leg_.point_offset[down->point][t]);
+  return l.at.y() - (spot.y() + rise.y());
+}
+
 // Two passes of the plane fit, each followed by the rigid fit along the ground; returns the
 // (pitch, roll) applied.
 Vec3 FootSettle::tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& along, const Vec3& side, FitPoints& fp) {
@@ -83,10 +103,13 @@ Vec3 FootSettle::tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& a
       const Vec3 x = foot_plane_fit(fp.points, fp.heights, fp.weights, c, along, side, roll_back(q));
       turn_foot(x, c, along, side, a1, q1);
       a1.y() += x.z();
+      const Lock* down = nullptr;
+      for (const Lock& l : locks_)
+        if (in_fit(l, f)) down = &l;
       for (const auto& [l, w] : fp.ramps) {
         const float free = point_at(*l, f, a1, q1).y();
         all.push_back(point_at(*l, f, a, q));
-        target.push_back(free + w * (l->at.y() - free));
+        target.push_back(free + w * ramp_correction(*l, down, free, f, q1));
         w_all.push_back(1.0f);
       }
     }
@@ -110,7 +133,7 @@ void FootSettle::hand_back_to_tip(int f, Vec3& a, const Quat& q) {
   for (const Lock& l : locks_)
     if (release_ && in_fit(l, f)) last_alone_ = &l;
   if (others_ == 0 && last_alone_ && f > last_alone_->last && f <= last_alone_->last + blend_) {
-    const float held_y = a.y() + last_alone_->at.y() - point_at(*last_alone_, f, a, q).y();
+    const float held_y = a.y() + last_alone_->on(last_alone_->last).y() - point_at(*last_alone_, f, a, q).y();
     a.y() += (1.0f - smoothstep(float(f - last_alone_->last) / float(blend_ + 1))) * (held_y - a.y());
   }
 }
@@ -129,7 +152,8 @@ void FootSettle::relock(int f, const Vec3& a, const Quat& q, const Vec3& side) {
       const Vec3 p = point_at(l, f, a, q) +
                      (l.first == f ? Vec3::Zero()
                                    : Vec3(q * (leg_.point_offset[l.point][l.first] - leg_.point_offset[l.point][f])));
-      l.at = Vec3(p.x(), ground_y(ground_, p, project_, floor_.height(p)) + leg_.clearance[l.point], p.z());
+      l.at = Vec3(p.x(), ground_y(ground_, p, project_, floor_.height(p)) + leg_.clearance[l.point], p.z()) -
+             l.glide_at(f);
     }
 }
 

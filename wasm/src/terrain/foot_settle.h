@@ -38,6 +38,7 @@ class FootSettle {
   void update_toe_share(int f);
   FitPoints gather(int f, const Vec3& a, const Quat& q) const;
   float roll_back(const Quat& q) const;
+  float ramp_correction(const Lock& l, const Lock* down, float free, int f, const Quat& q_free) const;
   Vec3 tilt_onto_plane(int f, Vec3& a, Quat& q, Vec3& c, const Vec3& along, const Vec3& side, FitPoints& fp);
   void hand_back_to_tip(int f, Vec3& a, const Quat& q);
   void relock(int f, const Vec3& a, const Quat& q, const Vec3& side);

@@ -23,7 +23,7 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
     const int e = has_prev ? phases[i - 1].last : 0, s = has_next ? phases[i].first : 0;
     // What the next contact carried from the last is held across the gap, not blended.
     const Vec3 common = has_prev && has_next ? phases[i].carried : Vec3::Zero();
-    const Vec3 d_prev = has_prev ? Vec3(contact_pos[e] - leg.ankle_position[e] - common) : Vec3::Zero();
+    Vec3 d_prev = has_prev ? Vec3(contact_pos[e] - leg.ankle_position[e] - common) : Vec3::Zero();
     const Vec3 d_next = has_next ? Vec3(contact_pos[s] - leg.ankle_position[s] - common) : Vec3::Zero();
     const Quat r_prev = has_prev ? Quat(contact_rot[e] * leg.ankle_rotation[e].inverse()) : Quat::Identity();
     const Quat r_next = has_next ? Quat(contact_rot[s] * leg.ankle_rotation[s].inverse()) : Quat::Identity();
@@ -34,6 +34,14 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
     while (m1 >= gap_first && slow(m1)) --m1;
     if (m0 > m1) m0 = gap_first, m1 = gap_last;  // slow throughout: the contacts agree along the ground (the carry)
     const int moving = m1 - m0 + 1;
+    // Slow frames right after the contact are still the contact's: the ankle stays where it left
+    // it along the ground (the input's slide there is what the contact takes out), and the blend
+    // out starts from there.
+    const bool hold_after = has_prev && m0 > gap_first && m0 <= m1;
+    if (hold_after) {
+      d_prev.x() = contact_pos[e].x() - leg.ankle_position[m0 - 1].x() - common.x();
+      d_prev.z() = contact_pos[e].z() - leg.ankle_position[m0 - 1].z() - common.z();
+    }
     // A displacement that the blend frames would release faster than the input ankle moves (a
     // foot moved 20 cm off a step edge, released over 8 frames: 35 mm/frame over the input's
     // step, CMU 131_01 on the stairs) takes more of the swing, so the foot moves at most about
@@ -57,6 +65,10 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
                                     : 0.0f;
       const float keep = (1.0f - w_in) * w_out;
       out.position[f] = leg.ankle_position[f] + common + keep * d_prev + w_in * d_next;
+      if (hold_after && f < m0) {
+        out.position[f].x() = contact_pos[e].x();
+        out.position[f].z() = contact_pos[e].z();
+      }
       // Height changes across the whole swing, so a foot climbs (or descends) a step while it
       // travels instead of in the last blend frames.
       if (has_prev && has_next) {

@@ -11,14 +11,9 @@ void evaluate_motion(const Skeleton& skeleton, const Clip& clip, ClipMotion& out
   out.joints = skeleton.joint_count();
   out.fps = clip.fps;
   out.model.resize(static_cast<size_t>(out.frames) * out.joints);
-  std::vector<Transform> local;
-  std::vector<Mat4> model;
-  for (int f = 0; f < out.frames; ++f) {
-    local.assign(clip.local.begin() + static_cast<size_t>(f) * clip.joint_count,
-                 clip.local.begin() + static_cast<size_t>(f + 1) * clip.joint_count);
-    local_to_model(skeleton, local, model);
-    std::copy(model.begin(), model.end(), out.model.begin() + static_cast<size_t>(f) * out.joints);
-  }
+  for (int f = 0; f < out.frames; ++f)
+    local_to_model(clip.local.data() + static_cast<size_t>(f) * clip.joint_count, skeleton.parents.data(), out.joints,
+                   out.model.data() + static_cast<size_t>(f) * out.joints);
 }
 
 std::vector<Vec3> point_track(const ClipMotion& motion, const FootPoint& point) {

@@ -66,7 +66,7 @@ export function createPrerollControls(gui, store, view, notice) {
     return null;
   }
   for (const which of SHAPES) {
-    const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.fbx,.glb,.gltf', hidden: true, id: `preroll-${which}-input` });
+    const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.fbx,.glb,.gltf,.usd,.usda,.usdc,.usdz', hidden: true, id: `preroll-${which}-input` });
     document.body.append(input);
     input.addEventListener('change', async () => {
       const file = input.files[0];
@@ -130,7 +130,7 @@ export function createPrerollControls(gui, store, view, notice) {
     return taken && get().via.some((v) => v.frame === f) ? `Frame ${label(f)} has an intermediate shape already: move or remove it first.` : '';
   }
   // A local file's mesh of the neutral's topology, at the current frame.
-  const viaInput = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.fbx,.glb,.gltf', hidden: true, id: 'preroll-via-input' });
+  const viaInput = Object.assign(document.createElement('input'), { type: 'file', accept: '.obj,.fbx,.glb,.gltf,.usd,.usda,.usdc,.usdz', hidden: true, id: 'preroll-via-input' });
   document.body.append(viaInput);
   viaInput.addEventListener('change', async () => {
     const file = viaInput.files[0];

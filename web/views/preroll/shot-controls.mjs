@@ -17,7 +17,7 @@ const percent = (x) => (Number.isFinite(x) ? `${(100 * x).toFixed(1)}%` : '–')
 export function createShotControls(gui, store, view, notice, legend) {
   const folder = gui.addFolder('Shot');
   folder.domElement.id = 'preroll-shot-controls';
-  const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.glb,.gltf,.fbx,.obj', multiple: true, hidden: true, id: 'preroll-shot-input' });
+  const input = Object.assign(document.createElement('input'), { type: 'file', accept: '.glb,.gltf,.fbx,.obj,.usd,.usda,.usdc,.usdz', multiple: true, hidden: true, id: 'preroll-shot-input' });
   document.body.append(input);
   input.addEventListener('change', async () => {
     const files = await Promise.all([...input.files].map(async (f) => ({ name: f.name, bytes: new Uint8Array(await f.arrayBuffer()) })));

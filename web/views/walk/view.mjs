@@ -21,7 +21,7 @@ import { MAX_STROKES, MAX_TAGS } from './terrain-state.mjs';
  */
 export function createWalkView({ core, view, store, notice, shown }) {
   const setTerrain = (patch, origin) => store.set({ terrain: { ...store.get().terrain, ...patch } }, origin);
-  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.fbx,.glb,.gltf', hidden: true });
+  const groundInput = Object.assign(document.createElement('input'), { type: 'file', id: 'ground-input', accept: '.obj,.fbx,.glb,.gltf,.usd,.usda,.usdc,.usdz', hidden: true });
   document.body.append(groundInput);
   // adapted: { character, report } of the last adapt that succeeded for the shown content.
   const groundView = new GroundView(view.scene);
