@@ -6,6 +6,7 @@ import { round } from './share-link.mjs';
 /** viewer, store: the page's; framing(): the shown mode's camera { position, target }, or null. */
 export function createCamera(viewer, store, framing) {
   let followFrom = null; // root position the camera last followed, model space
+  let framed = null; // the camera frame() last set, while nothing has moved it since
   function save() {
     const c = viewer.getCamera();
     const camera = { position: c.position.map((x) => round(x, 4)), target: c.target.map((x) => round(x, 4)) };
@@ -20,6 +21,15 @@ export function createCamera(viewer, store, framing) {
       const f = framing() || viewer.characterFraming();
       if (f) viewer.setCamera(f);
       save();
+      framed = JSON.stringify(store.get().camera);
+    },
+    /**
+     * Frames again when the camera is still where frame() put it and clear(camera) fails: what
+     * came after the framing (the adapted result's ground) hides the figure from it.
+     */
+    reframeUnless(clear) {
+      const c = store.get().camera;
+      if (framed !== null && c && JSON.stringify(c) === framed && !clear(c)) this.frame();
     },
     /** With on, moves the camera along the ground by the root's move since the last call. */
     follow(root, on) {

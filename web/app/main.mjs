@@ -63,6 +63,7 @@ async function start() {
   const walk = createWalkView({ core, view: viewer, store, notice, shown: () => {
     modes.apply();
     modes.poseDirty = true;
+    if (modes.active() === walk) camera.reframeUnless((c) => walk.cameraClear(c)); // the ground may hide the figure
   } });
   const camera = createCamera(viewer, store, () => modes.active().cameraFraming());
   const modes = createModes({ store, notice, viewer, camera, walk, preroll, crowd, label: $('content-label') });

@@ -5,8 +5,16 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 const BACKGROUND = 0x25282e;
 const FOV = 40;
-// Camera direction for framing: in front of a character facing +Z, a little to its left and above.
+// Camera directions for framing, best first: in front of a character facing +Z, a little to its
+// left and above; then turned about the figure and raised, for when the ground is in the way.
 const VIEW_DIRECTION = new THREE.Vector3(0.55, 0.3, 1).normalize();
+const FRAMING_DIRECTIONS = [0, 25, 45, 65].flatMap((raise) => [0, 50, -70, 100, -120, 180].map((turn) => {
+  if (!raise && !turn) return VIEW_DIRECTION;
+  const elevation = Math.asin(VIEW_DIRECTION.y) + THREE.MathUtils.degToRad(raise);
+  const azimuth = Math.atan2(VIEW_DIRECTION.x, VIEW_DIRECTION.z) + THREE.MathUtils.degToRad(turn);
+  const flat = Math.cos(Math.min(elevation, THREE.MathUtils.degToRad(80)));
+  return new THREE.Vector3(flat * Math.sin(azimuth), Math.sin(Math.min(elevation, THREE.MathUtils.degToRad(80))), flat * Math.cos(azimuth));
+}));
 
 /**
  * A size × size metre grid on y = 0 with 1 m cells, the axes through the origin brighter. Each line
@@ -85,15 +93,23 @@ export class Viewer {
     this.needsRender = true;
   }
 
-  /** The camera ({ position, target }) that fits the character's current bounds in the view, or null. */
-  characterFraming() {
-    const box = this.character?.bounds();
+  /**
+   * The camera ({ position, target }) that fits `character`'s current bounds in the view, or null:
+   * from the first of FRAMING_DIRECTIONS for which clear(camera, box) holds (else the first).
+   */
+  characterFraming({ character = this.character, clear = () => true } = {}) {
+    const box = character?.bounds();
     if (!box || box.isEmpty()) return null;
     const size = box.getSize(new THREE.Vector3());
     const center = box.getCenter(new THREE.Vector3());
     const radius = Math.max(size.length() / 2, 1e-3);
     const distance = radius / Math.sin(THREE.MathUtils.degToRad(FOV / 2)) * 1.05;
-    return { target: center.toArray(), position: center.clone().addScaledVector(VIEW_DIRECTION, distance).toArray() };
+    const from = (d) => ({ target: center.toArray(), position: center.clone().addScaledVector(d, distance).toArray() });
+    for (const d of FRAMING_DIRECTIONS) {
+      const f = from(d);
+      if (clear(f, box)) return f;
+    }
+    return from(FRAMING_DIRECTIONS[0]);
   }
 
   /** { position: [x,y,z], target: [x,y,z] } in world units. */

@@ -11,6 +11,7 @@ import { adaptWalk, adaptedAsset, groundFromFile } from './adapt-job.mjs';
 import { startAdaptWorker } from './adapt-client.mjs';
 import { createAdaptStatus } from './adapt-status.mjs';
 import { GroundView, attachBrush } from './terrain.mjs';
+import { groundClear } from './framing.mjs';
 import { MAX_STROKES, MAX_TAGS } from './terrain-state.mjs';
 
 /**
@@ -54,6 +55,15 @@ export function createWalkView({ core, view, store, notice, shown }) {
       meshGroundKey = meshFile.key;
     }
     return meshGround;
+  }
+
+  /** The figure on screen (the adapted one when it is shown), posed at the state's frame. */
+  function shownFigure() {
+    const s = store.get();
+    const shownAdapted = adapted && s.terrain.show === 'adapted';
+    const character = shownAdapted ? adapted.character : view.character;
+    if (character && !character.jointsModel) character.setPose(shownAdapted ? 0 : s.clip, s.frame); // a result not drawn yet
+    return character;
   }
 
   function clearAdapted() {
@@ -270,8 +280,15 @@ export function createWalkView({ core, view, store, notice, shown }) {
       display.setFrame(s.frame);
       view.needsRender = true;
     },
-    /** The camera on the shown character: the viewer's framing of it. */
-    cameraFraming: () => view.characterFraming(),
+    /** The camera on the shown figure (the adapted one when it is shown), the ground out of the way. */
+    cameraFraming() {
+      return view.characterFraming({ character: shownFigure(), clear: groundClear(groundView.mesh) });
+    },
+    /** No ground stands between `camera` ({ position, target }) and the shown figure. */
+    cameraClear(camera) {
+      const box = shownFigure()?.bounds();
+      return !box || box.isEmpty() || groundClear(groundView.mesh)(camera, box);
+    },
     /** The next (by > 0) or previous contact change of the adapted result from frame, or null. */
     contactChange(frame, by) {
       return adapted ? nextChange(contactChanges(adapted.report, adapted.character.info.clips[0]?.frames ?? 0), frame, by) : null;
