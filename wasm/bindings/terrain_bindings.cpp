@@ -280,8 +280,10 @@ val terrainAnalyse(const AssetHandle& asset, int clip, const val& params, const 
   const Clip* c = clip_of(asset, clip);
   if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
   TerrainAnalysis an;
-  const Status s =
-      analyse_clip(asset.asset().skeleton, *c, terrain_params(params), foot_specs(feet), contact_tags(tags), an);
+  Clip walked;
+  Vec3 velocity;
+  const Status s = analyse_walk(asset.asset().skeleton, *c, terrain_params(params), foot_specs(feet),
+                                contact_tags(tags), walked, velocity, an);
   if (!s) return error_value(s.message);
   return analysis_js(asset.asset().skeleton, an);
 }
@@ -347,15 +349,18 @@ val terrainHipOffsets(const val& sockets_js, const val& targets_js, const val& r
   return r;
 }
 
-// Lays a preset along the clip's walk: returns the preset with origin and heading set.
-val terrainPlacePreset(const AssetHandle& asset, int clip, const val& preset, float ahead) {
+// Lays a preset along the walk the adaptation makes of the clip with `params`: returns the preset
+// with origin and heading set.
+val terrainPlacePreset(const AssetHandle& asset, int clip, const val& preset, float ahead, const val& params) {
   const Clip* c = clip_of(asset, clip);
   if (!c) return error_value("terrain: the asset has no clip " + std::to_string(clip));
   TerrainAnalysis an;
-  const Status s = analyse_clip(asset.asset().skeleton, *c, TerrainParams{}, {}, {}, an);
+  Clip walked;
+  Vec3 velocity;
+  const Status s = analyse_walk(asset.asset().skeleton, *c, terrain_params(params), {}, {}, walked, velocity, an);
   if (!s) return error_value(s.message);
   ClipMotion m;
-  evaluate_motion(asset.asset().skeleton, *c, m);
+  evaluate_motion(asset.asset().skeleton, walked, m);
   std::vector<Vec3> hip(m.frames);
   for (int f = 0; f < m.frames; ++f) hip[f] = m.position(f, an.feet.hip);
   GroundPreset p = ground_preset(preset);

@@ -94,10 +94,13 @@ export const groundFromPreset = (core, preset) => makeGround(core, (h) => h.from
 export const groundFromHeightField = (core, heights, nx, nz, x0, z0, dx, dz) =>
   makeGround(core, (h) => h.fromHeightField(Float32Array.from(heights), nx, nz, x0, z0, dx, dz));
 
-/** A preset laid along the clip's walk, `ahead` metres in front of its start (origin, heading set). */
-export function placePreset(core, asset, preset, { clip = 0, ahead = 1 } = {}) {
+/**
+ * A preset laid along the walk the adaptation with `params` makes of the clip (an in-place cycle
+ * walked forward), `ahead` metres in front of its start on its capture floor (origin, heading set).
+ */
+export function placePreset(core, asset, preset, { clip = 0, ahead = 1, params = {} } = {}) {
   return guarded(core, () => {
-    const r = core.module.terrainPlacePreset(asset.handle, clip, preset, ahead);
+    const r = core.module.terrainPlacePreset(asset.handle, clip, preset, ahead, terrainParams(params).params);
     return r.ok ? { ok: true, preset: { ...preset, origin: r.origin, heading: r.heading } } : failure(r.error);
   });
 }
@@ -110,7 +113,7 @@ export const springFilter = (core, values, halflife, fps) =>
 export const coreTerrainDefaults = (core) => core.module.terrainDefaults();
 
 /**
- * Stages 2 and 4 on the clip: { ok, firstFrame, floor: {slopeX, slopeZ, offset, pivotX, pivotZ}
+ * Stages 2 and 4 on the clip as the adaptation walks it (an in-place cycle walked forward): { ok, firstFrame, floor: {slopeX, slopeZ, offset, pivotX, pivotZ}
  * (y = slopeX (x - pivotX) + slopeZ (z - pivotZ) + offset), hip, legs,
  * points: [{ name, role, leg, joint, derived, offset, clearance, ranges: [[first, last]] }], notes }.
  * feet: [{ ankle, heel, ball, toe }] joint names (default: mapped from names);

@@ -162,7 +162,7 @@ export async function run(argv, ctx) {
     let g;
     let placed = null;
     if (preset) {
-      placed = placePreset(core, input, preset.preset, { clip, ahead: preset.ahead });
+      placed = placePreset(core, input, preset.preset, { clip, ahead: preset.ahead, params });
       if (!placed.ok) ctx.fail(`--terrain ${flags.terrain}: ${placed.error}`);
       g = groundFromPreset(core, placed.preset);
     } else {

@@ -184,6 +184,14 @@ Status TerrainAdaptJob::validate() const {
   return Status::success();
 }
 
+Status analyse_walk(const Skeleton& sk, const Clip& clip, const TerrainParams& params,
+                    const std::vector<FootSpec>& feet, const std::vector<ContactTag>& tags, Clip& walked,
+                    Vec3& velocity, TerrainAnalysis& out) {
+  walked = clip;
+  const Status s = walk_in_place_cycle(sk, feet, params, walked, velocity);
+  return s ? analyse_clip(sk, walked, params, feet, tags, out) : s;
+}
+
 Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
   Status s = validate();
   if (!s) return s;
@@ -226,12 +234,10 @@ Status TerrainAdaptJob::run(TerrainAdaptResult& out) const {
     return Status::success();
   }
   const Skeleton& sk = input->skeleton;
-  Clip clip = input->clips[clip_index];
+  Clip clip;
   const double t0 = now_ms();
-  s = walk_in_place_cycle(sk, feet, params, clip, out.forward_velocity);
-  if (!s) return s;
   TerrainAnalysis& an = out.analysis;
-  s = analyse_clip(sk, clip, params, feet, tags, an);
+  s = analyse_walk(sk, input->clips[clip_index], params, feet, tags, clip, out.forward_velocity, an);
   if (!s) return s;
   ClipMotion motion;
   evaluate_motion(sk, clip, motion);

@@ -45,9 +45,16 @@ struct TerrainAdaptResult {
       0;  // frames with an ankle still over ik_tolerance off its target after the two-bone finish
 };
 
-// Stages 2 and 4 alone (for contact views and reports).
+// Stages 2 and 4 alone on the clip as it is.
 Status analyse_clip(const Skeleton& skeleton, const Clip& clip, const TerrainParams& params,
                     const std::vector<FootSpec>& feet, const std::vector<ContactTag>& tags, TerrainAnalysis& out);
+
+// The analysis the adaptation makes (for contact views, reports and laying a preset along the
+// walk): an in-place cycle walked forward first, as TerrainAdaptJob::run does, then analyse_clip.
+// walked: the clip analysed; velocity: the travel added to its root (zero for a clip that walks).
+Status analyse_walk(const Skeleton& skeleton, const Clip& clip, const TerrainParams& params,
+                    const std::vector<FootSpec>& feet, const std::vector<ContactTag>& tags, Clip& walked,
+                    Vec3& velocity, TerrainAnalysis& out);
 
 struct TerrainAdaptJob {
   const Asset* input = nullptr;   // required: skeleton + clips, model space = world (used where it stands)

@@ -68,7 +68,7 @@ export function createCrowdMode({ core, view, store, notice, gui, overlay, sourc
     const clip = character?.info.clips[s.clip];
     if (!clip || clip.frames < 2) return { ok: false, error: 'the shown content has no clip to walk' };
     const asset = character.asset;
-    const placed = placePreset(core, asset, presetOf(s.terrain), { clip: s.clip, ahead: s.terrain.ahead });
+    const placed = placePreset(core, asset, presetOf(s.terrain), { clip: s.clip, ahead: s.terrain.ahead, params: terrainParamsOf(s) });
     if (!placed.ok) return placed;
     // The clip's start and heading as the core's placement reads them (placed where it is).
     const at = placeClip(core, asset, { clip: s.clip });

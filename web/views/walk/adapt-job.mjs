@@ -37,17 +37,18 @@ export function groundFromFile(core, { bytes, name }) {
 
 /**
  * The ground for a terrain state: { ok, ground, shared? } or { ok: false, error }.
- * asset/clip: the walk the preset is laid along; meshGround: the loaded ground (kind 'mesh') or null;
+ * asset/clip: the walk the preset is laid along (as the adaptation with the terrain parameters
+ * `params` walks it); meshGround: the loaded ground (kind 'mesh') or null;
  * shared: the ground is meshGround itself (the caller must not dispose it).
  */
-export function buildGround(core, asset, clip, terrain, meshGround) {
+export function buildGround(core, asset, clip, terrain, meshGround, params = {}) {
   let base;
   if (terrain.kind === 'mesh') {
     if (!meshGround) return { ok: false, error: `the ground file '${terrain.meshName}' is not in this browser: load it again` };
     if (!terrain.strokes.length) return { ok: true, ground: meshGround, shared: true };
     base = meshGround;
   } else {
-    const placed = placePreset(core, asset, presetOf(terrain), { clip, ahead: terrain.ahead });
+    const placed = placePreset(core, asset, presetOf(terrain), { clip, ahead: terrain.ahead, params });
     if (!placed.ok) return placed;
     // Just the walk's ground: a preset is square about its origin, and a smaller one leaves the
     // figure against the sky (readable) rather than against ground far behind it.
@@ -79,7 +80,7 @@ function coreTags(core, asset, clip, params, tags) {
  */
 export function adaptWalk(core, asset, { clip, terrain, params }, meshGround, stage = () => {}) {
   stage('ground');
-  const g = buildGround(core, asset, clip, terrain, meshGround);
+  const g = buildGround(core, asset, clip, terrain, meshGround, params);
   if (!g.ok) return { ok: false, error: `Terrain: ${g.error}` };
   const groundMesh = g.ground.mesh();
   const groundConversion = terrain.kind === 'mesh' && meshGround?.conversion
