@@ -2,7 +2,7 @@
 // npm run fuzz: builds the libFuzzer harnesses (make -C wasm fuzz) and runs each for a bounded
 // time, seeded from small files the core generates (samples exported as BVH / OBJ / GLB, plus a
 // few hand-written edge cases) and, read-only, /work/shared/data when present.
-//   node scripts/fuzz.mjs [--seconds N] [--no-build] [bvh obj glb fbx]   (default 60 s each; FUZZ_SECONDS too)
+//   node scripts/fuzz.mjs [--seconds N] [--no-build] [bvh obj glb fbx usd]   (default 60 s each; FUZZ_SECONDS too)
 // A crash or hang stops with exit 1 and leaves the input in wasm/build/fuzz/artifacts/: copy it
 // into tests/fuzz/regressions/ (with the format's extension) so tests/unit/fuzz_regressions.test.mjs
 // keeps it fixed.
@@ -11,12 +11,13 @@ import { existsSync, mkdirSync, readdirSync, statSync, writeFileSync } from 'nod
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { loadCore } from '../wasm/js/core.mjs';
+import { usdaOfAsset } from '../wasm/js/usd.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const args = process.argv.slice(2);
 const at = args.indexOf('--seconds');
 const seconds = Number(at >= 0 ? args.splice(at, 2)[1] : process.env.FUZZ_SECONDS ?? 60);
-const targets = args.filter((a) => !a.startsWith('--')).length ? args.filter((a) => !a.startsWith('--')) : ['bvh', 'obj', 'glb', 'fbx'];
+const targets = args.filter((a) => !a.startsWith('--')).length ? args.filter((a) => !a.startsWith('--')) : ['bvh', 'obj', 'glb', 'fbx', 'usd'];
 const build = join(root, 'wasm', 'build', 'fuzz');
 const shared = '/work/shared/data';
 
@@ -28,7 +29,7 @@ if (!args.includes('--no-build')) {
 /** Seed files per harness, written fresh into build/fuzz/seeds/<target>. */
 async function writeSeeds() {
   const core = await loadCore();
-  const seeds = { bvh: {}, obj: {}, glb: {}, fbx: {} };
+  const seeds = { bvh: {}, obj: {}, glb: {}, fbx: {}, usd: {} };
   for (const name of core.sampleNames()) {
     const r = core.sample(name);
     if (!r.ok) continue;
@@ -36,6 +37,8 @@ async function writeSeeds() {
       const e = r.asset.export(format, r.asset.info.clips.length ? 0 : -1);
       if (e.ok && e.bytes.length <= 1 << 20) seeds[format][`${name}.${format}`] = e.bytes;
     }
+    const u = usdaOfAsset(r.asset, 0);
+    if (u.ok && u.bytes.length <= 1 << 20) seeds.usd[`${name}.usda`] = u.bytes;
     r.asset.dispose();
   }
   Object.assign(seeds.bvh, {
@@ -51,6 +54,9 @@ async function writeSeeds() {
   Object.assign(seeds.fbx, {
     'bone.fbx': '; FBX 7.4.0 project file\nFBXHeaderExtension: {\n FBXVersion: 7400\n}\nObjects: {\n Model: 1, "Model::a", "LimbNode" {\n  Properties70: {\n   P: "Lcl Translation", "Lcl Translation", "", "A",0,1,0\n  }\n }\n}\nConnections: {\n C: "OO",1,0\n}\n',
   });
+  Object.assign(seeds.usd, {
+    'ref.usda': '#usda 1.0\n(\n    subLayers = [@./missing.usda@]\n)\ndef Xform "A" (prepend references = @./b.usda@</B>)\n{\n    double3 xformOp:translate.timeSamples = {1: (0, 1, 0), 2: (1, 0, 0)}\n    uniform token[] xformOpOrder = ["xformOp:translate"]\n    def Mesh "M" { int[] faceVertexCounts = [3]\n int[] faceVertexIndices = [0, 1, 2]\n point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0)] }\n}\n',
+  });
   const dirs = {};
   for (const [target, files] of Object.entries(seeds)) {
     dirs[target] = join(build, 'seeds', target);
@@ -63,7 +69,7 @@ async function writeSeeds() {
 /** Shared real files of the target's formats, when present (read in place, never copied). */
 function sharedDirs(target) {
   if (!existsSync(shared)) return [];
-  const want = { bvh: ['.bvh'], obj: ['.obj'], glb: ['.glb', '.gltf'], fbx: ['.fbx'] }[target];
+  const want = { bvh: ['.bvh'], obj: ['.obj'], glb: ['.glb', '.gltf'], fbx: ['.fbx'], usd: ['.usd', '.usda', '.usdc', '.usdz'] }[target];
   const found = new Set();
   const walk = (dir) => {
     for (const e of readdirSync(dir)) {
