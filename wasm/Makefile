@@ -13,27 +13,27 @@ INCLUDE := $(BUILD)/include
 # ufbx (FBX reader, C): fetched by scripts/fetch_ufbx.mjs into the build tree, compiled as C.
 UFBX_DIR := $(BUILD)/third_party/ufbx
 # TinyUSDZ 0.9.4 (USD reader, C++, Apache-2.0): fetched by scripts/fetch_tinyusdz.mjs into the
-# build tree. The reader's part of its library (CMake's TINYUSDZ_SOURCES less images, audio,
-# MaterialX, composition, the USDA writer, validation, and two files that repeat others' symbols;
-# usdc-writer.cc is kept: built with the writers off it is the stub that tinyusdz.cc calls),
-# warnings off, C++17 without exceptions like ours.
+# build tree. Only what the importer links (the objects a native link of import_usd pulls from
+# the archive): readers, composition, prims; not the stage converters (sconv-*), physics, the
+# command-line parser, images, audio, MaterialX (usdMtlx.cc is its stub without
+# TINYUSDZ_USE_USDMTLX), the USDA writer or validation. usdc-writer.cc is kept: built with the
+# writers off it is the stub that tinyusdz.cc calls. Warnings off, C++17 without exceptions like ours.
 TINYUSDZ_DIR := $(BUILD)/third_party/tinyusdz/src
-TINYUSDZ_SRCS := arg-parser.cc ascii-parser-basetype.cc \
+TINYUSDZ_SRCS := ascii-parser-basetype.cc \
   ascii-parser-entry.cc ascii-parser-props.cc ascii-parser-timesamples-array.cc \
-  ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc chunk-reader.cc \
-  core/instance-key.cc crate-format.cc crate-path-utils/path_sort.cc \
-  crate-path-utils/tree_encode.cc crate-pprint.cc crate-reader-arrays.cc crate-reader-paths.cc \
+  ascii-parser-timesamples.cc ascii-parser.cc asset-resolution.cc \
+  composition.cc composition-reconstruct.cc core/instance-key.cc crate-format.cc \
+  crate-reader-arrays.cc crate-reader-paths.cc \
   crate-reader-timesamples.cc crate-reader-values.cc crate-reader.cc enum-handlers.cc hash-util.cc \
-  integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc lz4/lz4.c mjcPhysics.cc \
+  integerCoding.cpp io-util.cc layer.cc linear-algebra.cc lz4-compression.cc lz4/lz4.c \
   parser-timing.cc path-util.cc pprint-ar.cc pprint-enum.cc pprint-geom.cc pprint-light.cc pprint-media.cc \
   pprint-meta.cc pprint-physics.cc pprint-shader.cc pprint-skel.cc pprinter.cc \
   prim-reconstruct-ar.cc prim-reconstruct-media.cc prim-reconstruct-physics.cc \
-  prim-reconstruct-shader.cc prim-reconstruct.cc prim-types.cc primvar.cc sconv-ar.cc sconv-geom.cc \
-  sconv-layer.cc sconv-light.cc sconv-media.cc sconv-physics.cc sconv-shader.cc sconv-skel.cc \
-  stage-converter.cc stage.cc str-util.cc timesamples-inst-array-basic.cc \
-  timesamples-inst-array-role.cc timesamples-inst-array.cc timesamples-inst-scalar-role.cc \
-  timesamples-inst-scalar.cc timesamples-pprint.cc timesamples.cc tiny-format.cc tiny-string.cc \
-  tinyusdz.cc typed-array.cc usdGeom.cc usdLux.cc usdPhysics.cc usdShade.cc usdSkel.cc \
+  prim-reconstruct-shader.cc prim-reconstruct.cc prim-types.cc primvar.cc \
+  stage.cc str-util.cc timesamples-inst-array-basic.cc \
+  timesamples-inst-array-role.cc timesamples-inst-scalar-role.cc \
+  timesamples-pprint.cc timesamples.cc tiny-format.cc tiny-string.cc \
+  tinyusdz.cc usdGeom.cc usdLux.cc usdMtlx.cc \
   usda-reader.cc usdc-reader-prim.cc usdc-reader-property.cc usdc-reader-reconstruct.cc \
   usdc-reader.cc usdc-writer.cc value-eval-util.cc value-pprint.cc value-types.cc xform.cc
 TINYUSDZ_FLAGS := -std=c++17 -fno-exceptions -w -DNDEBUG -DTINYUSDZ_PRODUCTION_BUILD \

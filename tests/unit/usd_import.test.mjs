@@ -154,6 +154,36 @@ describe('our own USD exports read back', () => {
 // Ours from theirs: Z-up centimetres -> metres, +Y up.
 const toModel = ([x, y, z]) => [0.01 * x, 0.01 * z, -0.01 * y];
 
+// Clip 0 and mesh 0 against what UsdSkel computes (write_stages.py's skel_facts): joint world
+// transforms at every frame (in metres and +Y up; ours keep unit-scale frames), the mesh's bind
+// points and its skinned points at every frame.
+function expectLikeUsdSkel(asset, expected) {
+  expect(asset.info.clips[0].frames).toBe(expected.times.length);
+  let worstT = 0, worstR = 0;
+  expected.world.forEach((joints, f) => {
+    const model = asset.modelMatrices(0, f);
+    joints.forEach((rows, j) => {
+      const at = 16 * j;
+      worstT = Math.max(worstT, worstOf(Array.from(model.subarray(at + 12, at + 15)), toModel(rows[3])));
+      for (let c = 0; c < 3; c++) {
+        const axis = toModel(rows[c]).map((v) => v * 100);
+        worstR = Math.max(worstR, worstOf(Array.from(model.subarray(at + 4 * c, at + 4 * c + 3)), axis));
+      }
+    });
+  });
+  expect(worstT, 'joint positions (m)').toBeLessThan(1e-5);
+  expect(worstR, 'joint axes').toBeLessThan(1e-5);
+  const m = asset.mesh(0);
+  expect(m.indices.length / 3).toBe(expected.triangles);
+  expect(worstOf(m.positions, expected.bindPoints.flatMap(toModel))).toBeLessThan(1e-6);
+  let worstSkin = 0;
+  expected.skinned.forEach((points, f) => {
+    worstSkin = Math.max(worstSkin, worstOf(skinned(asset, f), points.flatMap(toModel)));
+  });
+  expect(worstSkin, 'skinned points (m)').toBeLessThan(1e-5);
+  return { worstT, worstR, worstSkin };
+}
+
 describe('stages authored by usd-core', () => {
   for (const ext of ['usda', 'usdc', 'usdz']) {
     it(`a Blender-like UsdSkel stage (.${ext}): joints, frames, world transforms, skinned points`, () => {
@@ -166,31 +196,8 @@ describe('stages authored by usd-core', () => {
       expect(info.clips[0].fps).toBe(24);
       expect(info.notes.join('\n')).toMatch(/units: the stage says 0\.01 m per unit/);
       expect(info.notes.join('\n')).toMatch(/up is \+Z/);
-      // Joint world transforms: UsdSkel's, in metres and +Y up; ours keep unit-scale frames.
-      let worstT = 0, worstR = 0;
-      expected.world.forEach((joints, f) => {
-        const model = asset.modelMatrices(0, f);
-        joints.forEach((rows, j) => {
-          const at = 16 * j;
-          worstT = Math.max(worstT, worstOf(Array.from(model.subarray(at + 12, at + 15)), toModel(rows[3])));
-          for (let c = 0; c < 3; c++) {
-            const axis = toModel(rows[c]).map((v) => v * 100);
-            worstR = Math.max(worstR, worstOf(Array.from(model.subarray(at + 4 * c, at + 4 * c + 3)), axis));
-          }
-        });
-      });
-      expect(worstT, 'joint positions (m)').toBeLessThan(1e-5);
-      expect(worstR, 'joint axes').toBeLessThan(1e-5);
-      // The mesh: quads as triangles, bind points, and UsdSkel's skinned points at every frame.
+      expectLikeUsdSkel(asset, expected);
       const m = asset.mesh(0);
-      expect(m.indices.length / 3).toBe(expected.triangles);
-      expect(worstOf(m.positions, expected.bindPoints.flatMap(toModel))).toBeLessThan(1e-6);
-      let worstSkin = 0;
-      expected.skinned.forEach((points, f) => {
-        const ours = skinned(asset, f);
-        worstSkin = Math.max(worstSkin, worstOf(ours, points.flatMap(toModel)));
-      });
-      expect(worstSkin, 'skinned points (m)').toBeLessThan(1e-5);
       // The sparse blend shape: a morph target with the offsets on its two points, weights per frame.
       const [target] = m.morphTargets;
       expect(target.name).toBe('smile');
@@ -221,6 +228,56 @@ describe('stages authored by usd-core', () => {
 
 // Linear blend skinning of mesh 0 at a frame of clip 0, flat #V*3.
 const skinned = (asset, frame) => skinnedPoints(asset, 0, 0, frame).flat();
+
+describe('composed and moving stages authored by usd-core', () => {
+  // The skeleton and mesh come through the reference, /World's transform through the sublayer.
+  // Not yet: the SkelAnimation (a child prim of the referencing SkelRoot, filled by a payload
+  // or a reference) is not a SkelAnimation after TinyUSDZ 0.9.4's composition, so no clip.
+  it('a .usdz whose root layer sublayers its layout and references the character: skeleton and mesh', () => {
+    const asset = load(read(join(tmp, 'shot.usdz')), 'shot.usdz');
+    expect(asset.info.jointNames).toEqual(facts.shot.names);
+    expect(asset.info.parents).toEqual([-1, 0, 1, 0, 3]);
+    expect(asset.info.notes.join('\n')).toMatch(/composition: sublayers, references and payloads composed from the package/);
+    const m = asset.mesh(0);
+    expect(m.indices.length / 3).toBe(facts.shot.triangles);
+    expect(worstOf(m.positions, facts.shot.bindPoints.flatMap(toModel)), 'bind points (m)').toBeLessThan(1e-6);
+    asset.dispose();
+  });
+
+  it('the same stage as a loose .usda: refused with the layers that were not loaded named', () => {
+    const r = core.loadAsset(read(join(tmp, 'shot.usda')), 'shot.usda');
+    expect(r.ok).toBe(false);
+    expect(r.error).toMatch(/^shot\.usda: USD: the stage has no Skeleton and no Mesh/);
+    for (const layer of ['layout', 'char', 'anim']) expect(r.error).toMatch(new RegExp(`not loaded \\([^)]*${layer}\\.usda`));
+    expect(r.error).toMatch(/a \.usdz package carries its layers/);
+  });
+
+  for (const ext of ['usda', 'usdc', 'usdz']) {
+    it(`a SkelRoot moving with time-sampled xformOps, 48 time codes/s at 24 fps, two skeletons (.${ext})`, () => {
+      const asset = load(read(join(tmp, `moving.${ext}`)), `moving.${ext}`);
+      const notes = asset.info.notes.join('\n');
+      expect(facts.moving.fps).toBe(24);
+      expect(asset.info.clips[0].fps).toBe(facts.moving.fps);
+      expect(notes).toMatch(/48 time codes per second, clips at the stage's 24 frames per second/);
+      expect(notes).toMatch(/1 more Skeleton\(s\) not imported \(\/World\/Other\/Skel\): the first, \/World\/Char\/Skel/);
+      expect(notes).toMatch(/prim transform is animated: baked into the root joint/);
+      expectLikeUsdSkel(asset, facts.moving);
+      // The point cache under a moving Xform: each frame's world points, one frame per 2 time codes.
+      const cache = asset.info.meshes.findIndex((m) => m.name === 'Cloth');
+      expect(cache).toBeGreaterThanOrEqual(0);
+      const m = asset.mesh(cache);
+      const expected = facts.movingCache;
+      let worst = 0;
+      expected.points.forEach((points, f) => {
+        const ours = f === 0 ? m.positions : m.positions.map((p, i) => Math.fround(p + m.morphTargets[f - 1].deltas[i]));
+        worst = Math.max(worst, worstOf(ours, points.flatMap(toModel)));
+      });
+      expect(m.morphTargets.length).toBe(expected.times.length - 1);
+      expect(worst, 'moving cache points (m)').toBeLessThan(1e-6);
+      asset.dispose();
+    });
+  }
+});
 
 describe('bad stages', () => {
   it('corrupt and truncated stages are refused with one line', () => {

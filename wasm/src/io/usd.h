@@ -3,6 +3,7 @@
 // point cache of time-sampled points).
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ namespace rigless {
 // a non-finite value or an unreadable file is refused with one line.
 struct UsdImportOptions {
   float unit_scale = 0.0f;  // metres per stage unit, replacing metersPerUnit; 0 = the stage's
+  // Other layers by file name ("anim.usda") for the stage's sublayers, references and payloads;
+  // a .usdz package's own files are found without them.
+  std::map<std::string, std::vector<uint8_t>> layers;
 };
 Status import_usd(const std::vector<uint8_t>& bytes, const std::string& file_name, const UsdImportOptions& options,
                   Asset& out);

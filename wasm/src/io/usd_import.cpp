@@ -56,28 +56,45 @@ bool looks_like_usd(const std::vector<uint8_t>& bytes) {
   return ends(".usda") || ends(".usdc") || ends(".usd");
 }
 
+Mat4d world_at(const UsdStageWalk& walk, int index, double t) {
+  Mat4d local = Mat4d::Identity();
+  const UsdPrim& at = walk.prims[index];
+  bool reset = false;
+  if (at.xformable) {
+    auto m = at.xformable->GetLocalMatrix(t, tinyusdz::value::TimeSampleInterpolationType::Linear, &reset);
+    if (m) local = usd_matrix(m.value().m);
+  }
+  if (reset || at.parent < 0) return local;
+  return world_at(walk, at.parent, t) * local;
+}
+
+void xform_times(const UsdStageWalk& walk, int index, std::set<double>& times) {
+  for (int i = index; i >= 0; i = walk.prims[i].parent) {
+    if (!walk.prims[i].xformable) continue;
+    for (const tinyusdz::XformOp& op : walk.prims[i].xformable->xformOps) {
+      const auto samples = op.get_timesamples();
+      if (samples) times.insert(samples->get_times().begin(), samples->get_times().end());
+    }
+  }
+}
+
 namespace {
 
 // Every prim, parents first, with its world transform at the stage's first time code.
 void walk_prims(const tinyusdz::Stage& stage, UsdStageWalk& walk) {
-  std::function<void(const tinyusdz::Prim&, const Mat4d&, int)> visit = [&](const tinyusdz::Prim& prim,
-                                                                            const Mat4d& parent, int skel_root) {
-    Mat4d world = parent;
-    const tinyusdz::Xformable* xformable = nullptr;
-    if (tinyusdz::CastToXformable(prim, &xformable) && xformable) {
-      bool reset = false;
-      auto local =
-          xformable->GetLocalMatrix(walk.first_time, tinyusdz::value::TimeSampleInterpolationType::Linear, &reset);
-      if (local) world = (reset ? Mat4d::Identity() : parent) * usd_matrix(local.value().m);
-      if (xformable->has_timesamples()) ++walk.animated_xforms;
-    }
+  std::function<void(const tinyusdz::Prim&, int, int)> visit = [&](const tinyusdz::Prim& prim, int parent,
+                                                                   int skel_root) {
     const int index = static_cast<int>(walk.prims.size());
     if (prim.as<tinyusdz::SkelRoot>()) skel_root = index;
-    walk.prims.push_back({&prim, prim.absolute_path().full_path_name(), world, skel_root});
+    UsdPrim at{&prim, prim.absolute_path().full_path_name(), Mat4d::Identity(), skel_root, parent, nullptr};
+    if (!tinyusdz::CastToXformable(prim, &at.xformable)) at.xformable = nullptr;
+    if (at.xformable && at.xformable->has_timesamples()) ++walk.animated_xforms;
+    walk.prims.push_back(at);
+    walk.prims.back().world = world_at(walk, index, walk.first_time);
     walk.by_path[walk.prims.back().path] = index;
-    for (const tinyusdz::Prim& child : prim.children()) visit(child, world, skel_root);
+    for (const tinyusdz::Prim& child : prim.children()) visit(child, index, skel_root);
   };
-  for (const tinyusdz::Prim& root : stage.root_prims()) visit(root, Mat4d::Identity(), -1);
+  for (const tinyusdz::Prim& root : stage.root_prims()) visit(root, -1, -1);
 }
 
 // Stage units and up axis -> metres, +Y up, with notes saying from what.
@@ -111,12 +128,25 @@ Status stage_conversion(const tinyusdz::Stage& stage, const UsdImportOptions& op
   }
   walk.to_model = axes;
   walk.to_model.block<3, 3>(0, 0) *= meters;
-  double tcps = metas.timeCodesPerSecond.get_value();
+  // USD's rule: timeCodesPerSecond, else framesPerSecond, else 24. Clips take a frame per
+  // framesPerSecond when it is authored (a 48 time code stage at 24 fps: every second code).
+  const bool has_fps = metas.framesPerSecond.authored();
+  double tcps = metas.timeCodesPerSecond.authored() ? metas.timeCodesPerSecond.get_value()
+                : has_fps                            ? metas.framesPerSecond.get_value()
+                                                     : 24.0;
   if (!(tcps > 0 && tcps <= 1000)) {
     asset.notes.push_back("the stage's timeCodesPerSecond is not usable: clips at 24 fps");
     tcps = 24;
   }
-  walk.time_codes_per_second = tcps;
+  walk.time_codes_per_second = walk.frames_per_second = tcps;
+  const double fps = metas.framesPerSecond.get_value();
+  if (has_fps && fps > 0 && fps <= 1000 && fps != tcps) {
+    walk.frames_per_second = fps;
+    walk.frame_step = tcps / fps;
+    std::snprintf(line, sizeof line, "time: %g time codes per second, clips at the stage's %g frames per second", tcps,
+                  fps);
+    asset.notes.push_back(line);
+  }
   const double start = metas.startTimeCode.get_value();
   walk.first_time = std::isfinite(start) ? start : 0.0;
   return Status::success();
@@ -130,22 +160,17 @@ Status import_usd(const std::vector<uint8_t>& bytes, const std::string& file_nam
   if (options.unit_scale != 0.0f && (!(options.unit_scale > 0.0f) || !std::isfinite(options.unit_scale)))
     return Status::error("unit scale must be a positive number");
   tinyusdz::Stage stage;
-  std::string warn, err;
-  tinyusdz::USDLoadOptions load;
-  load.load_assets = false;  // textures and audio are not needed
-  load.num_threads = 1;       // the WASM build has no threads
-  load.max_memory_limit_in_mb = 1024;
-  if (!tinyusdz::LoadUSDFromMemory(bytes.data(), bytes.size(), file_name, &stage, &warn, &err, load))
-    return Status::error("USD: " + first_line(err, "the stage could not be read (corrupt or truncated?)"));
-  if (!warn.empty()) out.notes.push_back("USD reader: " + first_line(warn, ""));
+  Status s = read_usd_stage(bytes, file_name, options.layers, stage, out);
+  if (!s) return s;
   out.source_format = "usd";
   UsdStageWalk walk;
-  Status s = stage_conversion(stage, options, walk, out);
+  s = stage_conversion(stage, options, walk, out);
   if (!s) return s;
   walk_prims(stage, walk);
   if (walk.animated_xforms)
     out.notes.push_back(std::to_string(walk.animated_xforms) +
-                        " prim transform(s) are animated: read at the stage's first time code");
+                        " prim transform(s) are animated: followed by the skeleton's clips and point caches; "
+                        "other meshes are placed at the stage's first time code");
   UsdSkeletonBinding binding;
   s = import_usd_skeleton(stage, walk, binding, out);
   if (!s) return s;
@@ -154,8 +179,12 @@ Status import_usd(const std::vector<uint8_t>& bytes, const std::string& file_nam
   if (!s) return s;
   s = import_usd_clips(stage, walk, binding, shapes, out);
   if (!s) return s;
-  if (out.skeleton.joint_count() == 0 && out.meshes.empty())
-    return Status::error("USD: the stage has no Skeleton and no Mesh");
+  if (out.skeleton.joint_count() == 0 && out.meshes.empty()) {
+    std::string why;  // a stage made of arcs to layers that were not at hand says which
+    for (const std::string& note : out.notes)
+      if (note.rfind("composition: not loaded", 0) == 0) why = "; " + note;
+    return Status::error("USD: the stage has no Skeleton and no Mesh" + why);
+  }
   return Status::success();
 }
 

@@ -50,7 +50,26 @@ struct ClipReader {
   Asset& asset;
 
   Status read(const UsdPrim& at, const SkelAnimation& anim, Clip& clip);
+  void move_roots(const Mat4d& skel_to_model_at_t, int frame, Clip& clip) const;
 };
+
+// The root joints of `frame`, placed through the skeleton's transform at the first time code,
+// re-placed through its transform at the frame's: D = G(t) G0^-1, a turn, uniform scale and shift.
+void ClipReader::move_roots(const Mat4d& g, int frame, Clip& clip) const {
+  const Mat4d d = g * binding.skel_to_model.inverse();
+  const Eigen::Matrix3d linear = d.block<3, 3>(0, 0);
+  const double scale = std::cbrt(linear.determinant());
+  const Eigen::Matrix3d turn = linear / scale;
+  const Eigen::Quaterniond q(turn);
+  const Eigen::Vector3d shift = d.block<3, 1>(0, 3);
+  for (int j = 0; j < asset.skeleton.joint_count(); ++j) {
+    if (asset.skeleton.parents[j] >= 0) continue;
+    Transform& x = clip.at(frame, j);
+    x.translation = (linear * x.translation.cast<double>() + shift).cast<float>();
+    x.rotation = (q * x.rotation.cast<double>()).normalized().cast<float>();
+    x.scale *= static_cast<float>(scale);
+  }
+}
 
 Status ClipReader::read(const UsdPrim& at, const SkelAnimation& anim, Clip& clip) {
   const std::string where = "SkelAnimation " + at.path;
@@ -73,23 +92,33 @@ Status ClipReader::read(const UsdPrim& at, const SkelAnimation& anim, Clip& clip
   sample_times(anim.rotations, times);
   sample_times(anim.scales, times);
   sample_times(anim.blendShapeWeights, times);
+  // A skeleton whose prim (or an ancestor) moves: its motion is baked into the root joints, over
+  // the union of both ranges.
+  std::set<double> moves;
+  xform_times(walk, binding.prim, moves);
+  times.insert(moves.begin(), moves.end());
+  const double step = walk.frame_step;
   const double first = times.empty() ? value::TimeCode::Default() : *times.begin();
-  const double frames = times.empty() ? 1 : std::floor(*times.rbegin() - first + 0.5) + 1;
+  const double frames = times.empty() ? 1 : std::floor((*times.rbegin() - first) / step + 0.5) + 1;
   Status st = limits::check(where + ": frames", uint64_t(std::min(frames, 1e18)), limits::kFrames);
   if (st)
     st = limits::check(where + ": frames x joints", uint64_t(frames) * uint64_t(std::max(J, 1)),
                        limits::kClipTransforms);
   if (!st) return st;
-  for (double t : times)
-    if (std::fabs(t - std::round(t)) > 1e-9) {
-      asset.notes.push_back(where + ": time samples between whole time codes: sampled at each time code");
+  for (double t : times) {
+    const double k = (t - first) / step;
+    if (std::fabs(k - std::round(k)) > 1e-9) {
+      asset.notes.push_back(where + ": time samples between frames: sampled at each frame");
       break;
     }
+  }
+  if (!moves.empty())
+    asset.notes.push_back(where + ": the skeleton's prim transform is animated: baked into the root joint(s)");
   if (!times.empty() && first != 0)
     asset.notes.push_back(where + ": starts at time code " + format_time(first) + ", the clip's frame 0");
 
   clip.name = at.prim->element_name();
-  clip.fps = static_cast<float>(walk.time_codes_per_second);
+  clip.fps = static_cast<float>(walk.frames_per_second);
   std::vector<value::token> shape_tokens;
   anim.blendShapes.get_value(&shape_tokens);
   std::vector<std::vector<int>> shape_index;  // per entry of `shapes`, per target: index into the animation's weights
@@ -117,7 +146,7 @@ Status ClipReader::read(const UsdPrim& at, const SkelAnimation& anim, Clip& clip
   std::vector<value::half3> scales;
   std::vector<float> weights;
   for (int f = 0; f < clip.frame_count; ++f) {
-    const double t = times.empty() ? first : first + f;
+    const double t = times.empty() ? first : first + f * step;
     for (int j = 0; j < J; ++j) clip.at(f, j) = sk.rest_local[j];
     const bool has_t = values_at(anim.translations, t, translations);
     const bool has_r = values_at(anim.rotations, t, rotations);
@@ -149,6 +178,7 @@ Status ClipReader::read(const UsdPrim& at, const SkelAnimation& anim, Clip& clip
                        value::half_to_float(scales[k][2]));
       clip.at(f, j) = x;
     }
+    if (!moves.empty()) move_roots(walk.to_model * world_at(walk, binding.prim, t), f, clip);
     if (!clip.morph_weights.empty() && values_at(anim.blendShapeWeights, t, weights)) {
       if (weights.size() != shape_tokens.size())
         return Status::error("USD: " + where + ": blendShapeWeights at time code " + format_time(t) + " has " +

@@ -3,6 +3,7 @@
 // skeleton, blend shapes as morph targets, and time-sampled points as a point cache.
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
@@ -303,8 +304,8 @@ Status MeshReader::point_cache(const UsdPrim& at, const tinyusdz::Animatable<std
   if (!out.morph_targets.empty())
     return Status::error("USD: " + where + " has both blend shapes and time-sampled points");
   const auto& samples = points.get_timesamples().get_samples();
-  const double first = samples.front().t, last = samples.back().t;
-  const double frames = std::floor(last - first + 0.5) + 1;
+  const double first = samples.front().t, last = samples.back().t, step = walk.frame_step;
+  const double frames = std::floor((last - first) / step + 0.5) + 1;
   Status st = limits::check(where + ": point cache frames", uint64_t(std::min(frames, 1e18)), limits::kFrames);
   if (st)
     st = limits::check(where + ": point cache frames x points", uint64_t(frames) * out.positions.size(),
@@ -312,12 +313,24 @@ Status MeshReader::point_cache(const UsdPrim& at, const tinyusdz::Animatable<std
   if (!st) return st;
   const int F = static_cast<int>(frames);
   bool between = false;
-  for (const auto& s : samples)
-    if (std::fabs(s.t - std::round(s.t)) > 1e-9) between = true;
-  if (between) asset.notes.push_back(where + ": time samples between whole time codes: sampled at each time code");
+  for (const auto& s : samples) {
+    const double k = (s.t - first) / step;
+    if (std::fabs(k - std::round(k)) > 1e-9) between = true;
+  }
+  if (between) asset.notes.push_back(where + ": time samples between frames: sampled at each frame");
+  // A mesh that moves as well: each frame's points through its transform at that time.
+  std::set<double> moves;
+  const int index = int(&at - walk.prims.data());
+  xform_times(walk, index, moves);
+  if (!moves.empty()) {
+    const Mat4d at_first = walk.to_model * world_at(walk, index, first);
+    const std::vector<value::point3f>& p0 = samples.front().value;
+    for (size_t v = 0; v < p0.size() && v < out.positions.size(); ++v) out.positions[v] = apply(at_first, p0[v]);
+  }
   std::vector<value::point3f> p;
   for (int f = 1; f < F; ++f) {
-    const double t = first + f;
+    const double t = first + f * step;
+    const Mat4d to_model_t = moves.empty() ? to_model : walk.to_model * world_at(walk, index, t);
     if (!sample_at(points, t, p))
       return Status::error("USD: " + where + ": points at time code " + format_time(t) + " are not readable");
     if (p.size() != out.positions.size())
@@ -328,7 +341,7 @@ Status MeshReader::point_cache(const UsdPrim& at, const tinyusdz::Animatable<std
     target.name = "frame_" + format_time(t);
     target.position_deltas.resize(p.size());
     for (size_t v = 0; v < p.size(); ++v) {
-      const Vec3 q = apply(to_model, p[v]);
+      const Vec3 q = apply(to_model_t, p[v]);
       if (!finite(q))
         return Status::error("USD: " + where + ": point " + std::to_string(v) + " at time code " + format_time(t) +
                              " is not finite");
@@ -338,7 +351,7 @@ Status MeshReader::point_cache(const UsdPrim& at, const tinyusdz::Animatable<std
   }
   Clip clip;
   clip.name = out.name;
-  clip.fps = static_cast<float>(walk.time_codes_per_second);
+  clip.fps = static_cast<float>(walk.frames_per_second);
   MorphWeights weights{static_cast<int>(asset.meshes.size()), F - 1, {}};
   clip.morph_weights.push_back(weights);
   clip.resize(F, asset.skeleton.joint_count());

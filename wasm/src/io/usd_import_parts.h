@@ -3,6 +3,7 @@
 #pragma once
 #include <Eigen/Dense>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct UsdPrim {
   std::string path;       // "/Root/Skeleton"
   Mat4d world;            // prim to world, stage units and axes, column vectors
   int skel_root = -1;     // index of the nearest SkelRoot ancestor (or itself) in UsdStageWalk::prims
+  int parent = -1;        // index of the parent prim, -1 for a root prim
+  const tinyusdz::Xformable* xformable = nullptr;  // its transform ops, when it has them
 };
 
 struct UsdStageWalk {
@@ -31,9 +34,16 @@ struct UsdStageWalk {
   std::map<std::string, int> by_path;    // path -> index in prims
   Mat4d to_model = Mat4d::Identity();    // stage units and axes -> metres, +Y up (rotation and scale)
   double time_codes_per_second = 24;
-  double first_time = 0;                 // the stage's startTimeCode (xforms are read there)
-  int animated_xforms = 0;               // prims whose transform is time-sampled (read at first_time)
+  double frames_per_second = 24;         // the clips' rate: framesPerSecond when authored, else the above
+  double frame_step = 1;                 // time codes per clip frame
+  double first_time = 0;                 // the stage's startTimeCode (still xforms are read there)
+  int animated_xforms = 0;               // prims whose transform is time-sampled
 };
+
+// Prim `index` to world at time code t (stage units and axes).
+Mat4d world_at(const UsdStageWalk& walk, int index, double t);
+// The time codes at which prim `index` or an ancestor has transform samples.
+void xform_times(const UsdStageWalk& walk, int index, std::set<double>& times);
 
 // The skeleton as imported: its joint tokens, and how its space maps into the asset's model space.
 struct UsdSkeletonBinding {
@@ -70,6 +80,11 @@ std::string format_time(double t);
 // The first line of a TinyUSDZ message, or `fallback` when it is empty.
 std::string first_line(const std::string& text, const std::string& fallback);
 
+// The stage of `bytes` with its composition arcs resolved from a .usdz package's files and `layers`
+// (loose layers by file name); the arcs no layer provides are skipped with a note.
+Status read_usd_stage(const std::vector<uint8_t>& bytes, const std::string& file_name,
+                      const std::map<std::string, std::vector<uint8_t>>& layers, tinyusdz::Stage& stage,
+                      Asset& asset);
 Status import_usd_skeleton(const tinyusdz::Stage& stage, const UsdStageWalk& walk, UsdSkeletonBinding& binding,
                            Asset& asset);
 Status import_usd_meshes(const tinyusdz::Stage& stage, const UsdStageWalk& walk, const UsdSkeletonBinding& binding,

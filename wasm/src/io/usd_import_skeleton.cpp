@@ -35,15 +35,20 @@ Transform trs_of(const Mat4d& m, bool& sheared) {
 
 Status import_usd_skeleton(const tinyusdz::Stage& stage, const UsdStageWalk& walk, UsdSkeletonBinding& binding,
                            Asset& asset) {
-  int skeletons = 0;
+  std::string others;  // the Skeletons after the first: an asset has one skeleton
+  int skipped = 0;
   for (size_t i = 0; i < walk.prims.size(); ++i)
     if (walk.prims[i].prim->as<tinyusdz::Skeleton>()) {
-      if (binding.prim < 0) binding.prim = static_cast<int>(i);
-      ++skeletons;
+      if (binding.prim < 0) {
+        binding.prim = static_cast<int>(i);
+      } else if (++skipped <= 8) {
+        others += (others.empty() ? "" : ", ") + walk.prims[i].path;
+      }
     }
-  if (skeletons > 1)
-    asset.notes.push_back(std::to_string(skeletons - 1) + " more Skeleton prim(s) skipped: the first, " +
-                          walk.prims[binding.prim].path + ", is imported");
+  if (skipped)
+    asset.notes.push_back(std::to_string(skipped) + " more Skeleton(s) not imported (" + others +
+                          (skipped > 8 ? ", …" : "") + "): the first, " + walk.prims[binding.prim].path +
+                          ", is the asset's skeleton");
   if (binding.prim < 0) return Status::success();
   const UsdPrim& at = walk.prims[binding.prim];
   const tinyusdz::Skeleton& skel = *at.prim->as<tinyusdz::Skeleton>();
