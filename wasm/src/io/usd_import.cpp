@@ -132,8 +132,8 @@ Status stage_conversion(const tinyusdz::Stage& stage, const UsdImportOptions& op
   // framesPerSecond when it is authored (a 48 time code stage at 24 fps: every second code).
   const bool has_fps = metas.framesPerSecond.authored();
   double tcps = metas.timeCodesPerSecond.authored() ? metas.timeCodesPerSecond.get_value()
-                : has_fps                            ? metas.framesPerSecond.get_value()
-                                                     : 24.0;
+                : has_fps                           ? metas.framesPerSecond.get_value()
+                                                    : 24.0;
   if (!(tcps > 0 && tcps <= 1000)) {
     asset.notes.push_back("the stage's timeCodesPerSecond is not usable: clips at 24 fps");
     tcps = 24;

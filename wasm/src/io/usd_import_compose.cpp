@@ -44,8 +44,7 @@ struct LayerFiles {
   }
 };
 
-int resolve_layer(const char* name, const std::vector<std::string>&, std::string* resolved, std::string*,
-                  void* user) {
+int resolve_layer(const char* name, const std::vector<std::string>&, std::string* resolved, std::string*, void* user) {
   const std::string* key = static_cast<const LayerFiles*>(user)->find(name);
   if (!key) return -1;
   *resolved = *key;
@@ -81,8 +80,7 @@ void missing_from_warnings(const std::string& warn, std::set<std::string>& missi
 }  // namespace
 
 Status read_usd_stage(const std::vector<uint8_t>& bytes, const std::string& file_name,
-                      const std::map<std::string, std::vector<uint8_t>>& layers, tinyusdz::Stage& stage,
-                      Asset& asset) {
+                      const std::map<std::string, std::vector<uint8_t>>& layers, tinyusdz::Stage& stage, Asset& asset) {
   tinyusdz::USDLoadOptions load;
   load.load_assets = false;  // textures and audio are not needed
   load.num_threads = 1;       // the WASM build has no threads
@@ -170,8 +168,9 @@ Status read_usd_stage(const std::vector<uint8_t>& bytes, const std::string& file
   if (!missing.empty()) {
     std::string list;
     for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
-    asset.notes.push_back("composition: not loaded (" + list + "): " +
-                          (is_package ? "not in the package" : "only this file was given; a .usdz package carries its layers"));
+    asset.notes.push_back(
+        "composition: not loaded (" + list +
+        "): " + (is_package ? "not in the package" : "only this file was given; a .usdz package carries its layers"));
   } else if (arcs) {
     asset.notes.push_back("composition: sublayers, references and payloads composed from " +
                           std::string(is_package ? "the package" : "the layers given"));

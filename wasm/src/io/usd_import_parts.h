@@ -83,8 +83,7 @@ std::string first_line(const std::string& text, const std::string& fallback);
 // The stage of `bytes` with its composition arcs resolved from a .usdz package's files and `layers`
 // (loose layers by file name); the arcs no layer provides are skipped with a note.
 Status read_usd_stage(const std::vector<uint8_t>& bytes, const std::string& file_name,
-                      const std::map<std::string, std::vector<uint8_t>>& layers, tinyusdz::Stage& stage,
-                      Asset& asset);
+                      const std::map<std::string, std::vector<uint8_t>>& layers, tinyusdz::Stage& stage, Asset& asset);
 Status import_usd_skeleton(const tinyusdz::Stage& stage, const UsdStageWalk& walk, UsdSkeletonBinding& binding,
                            Asset& asset);
 Status import_usd_meshes(const tinyusdz::Stage& stage, const UsdStageWalk& walk, const UsdSkeletonBinding& binding,

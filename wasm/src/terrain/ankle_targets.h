@@ -38,7 +38,7 @@ struct LegMotion {
   int bent_toe = -1;
   int bent_toe_ball = -1;  // the slot of the ball joint it hangs from
   // #frames (or empty): inside a stretch in which one of the points moves slower than 0.15 m/s
-  // horizontally in the input for more than 5 frames, which issue 4 counts as a contact. The
+  // horizontally in the input for more than 5 frames, a contact by motion.h's rule. The
   // blends out of and into a contact run outside those frames.
   std::vector<uint8_t> slow;
   // #P x #frames (or empty): each point's own slow stretches (as `slow`), where a lock holds it.

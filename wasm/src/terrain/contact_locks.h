@@ -17,8 +17,8 @@ struct ContactPhase {
 
 // A run of frames in which one foot point is down, and where it stands: the ground under the
 // point where it touched down, plus the point's clearance, and how far it glides from there.
-// The lock holds the point only while the input holds it too (slower than kSlowSpeed, which
-// issue 4 counts as a contact); where the input moves the point on (a foot rolling onto its
+// The lock holds the point only while the input holds it too (slower than kSlowSpeed, the drift
+// measure's contact rule, motion.h); where the input moves the point on (a foot rolling onto its
 // ball), the point goes with it, along the ground. On the clip's own floor the lock then leaves
 // the input as it is but for the slide of its slow stretches.
 struct Lock {

@@ -28,7 +28,7 @@ void blend_swings(const LegMotion& leg, const std::vector<ContactPhase>& phases,
     const Quat r_prev = has_prev ? Quat(contact_rot[e] * leg.ankle_rotation[e].inverse()) : Quat::Identity();
     const Quat r_next = has_next ? Quat(contact_rot[s] * leg.ankle_rotation[s].inverse()) : Quat::Identity();
     // The blends run over the frames in which the input foot moves: slow frames at either end
-    // of the gap still count as the contact's (issue 4), so they keep its displacement.
+    // of the gap still count as the contact's (motion.h's rule), so they keep its displacement.
     int m0 = gap_first, m1 = gap_last;
     while (m0 <= gap_last && slow(m0)) ++m0;
     while (m1 >= gap_first && slow(m1)) --m1;

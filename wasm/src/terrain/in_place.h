@@ -1,5 +1,5 @@
 // In-place cycles (CesiumMan, Fox): their supporting foot slides back under a root that stays
-// put. Walking them forward at that speed makes the feet plant (issue 4, stage 8).
+// put. Walking them forward at that speed makes the feet plant.
 #pragma once
 #include <vector>
 

@@ -1,4 +1,4 @@
-// The quality figures of issue 4, measured on an adapted clip against its input.
+// The quality figures of an adapted clip, measured against its input.
 #pragma once
 #include <cstdint>
 #include <vector>

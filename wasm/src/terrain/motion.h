@@ -34,15 +34,15 @@ std::vector<Vec3> point_track(const ClipMotion& motion, const FootPoint& point);
 std::vector<float> track_speed(const std::vector<Vec3>& track, float fps, int first, bool horizontal_only);
 
 // Inclusive frame runs from `first` on in which speed stays under `below` for more than
-// `longer_than` frames: issue 4 counts each as a contact of the point (0.15 m/s, 5 frames).
+// `longer_than` frames: each is a contact of the point for the drift measure (0.15 m/s, 5 frames).
 std::vector<std::pair<int, int>> slow_stretches(const std::vector<float>& speed, int first, float below,
                                                 int longer_than);
 
-// Issue 4's contact rule for drift: a point slower than this horizontally for more than this many frames.
+// The contact rule for drift: a point slower than this horizontally for more than this many frames.
 constexpr float kSlowSpeed = 0.15f;
 constexpr int kSlowLongerThan = 5;
 
-// #frames flags, 1 inside the slow stretches of one foot point's horizontal track (issue 4's rule).
+// #frames flags, 1 inside the slow stretches of one foot point's horizontal track (that rule).
 std::vector<uint8_t> slow_frames(const ClipMotion& motion, const FootPoint& point, int first);
 
 }  // namespace rigless

@@ -74,8 +74,8 @@ float bend_toe(const Skeleton& sk, const Leg& leg, int toe_slot, const std::vect
               : std::min(0.0f,
                          a);  // a swinging toe bends down no further; on a planted foot it is raised to its clearance
   }
-  // Held: over a run of frames in which the tip is down, or slow in the input (issue 4 counts
-  // those as contacts) while the foot is planted, the tip stays on one spot, where it first rests
+  // Held: over a run of frames in which the tip is down, or slow in the input (contacts by
+  // motion.h's rule) while the foot is planted, the tip stays on one spot, where it first rests
   // on its clearance in the run (or where the run begins): the toe also turns about the vertical
   // onto it, and off contact takes the height that keeps its distance from the ball (not under
   // its clearance). The input's toe moving on a planted foot slid the tip 5-11 mm (CMU 131_01).
